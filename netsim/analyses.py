@@ -11,7 +11,7 @@ from .values import Values, suggest
 
 ANALYSES = ("transient", "ac", "transfer_function", "modes")
 TRANSIENT_KEYS = ("stop", "step", "start", "rtol", "atol", "method", "initial")
-METHODS = ("auto", "dop853", "radau", "bdf", "lsoda", "trapezoid")
+METHODS = ("auto", "dop853", "radau", "bdf", "lsoda", "radau5", "trapezoid")
 MAX_POINTS = 50_000_000
 
 

@@ -30,19 +30,22 @@ LOCAL = 0.03             # local error per step, as a fraction of the promised g
 
 
 class Factored:
-    """A factorization of one sparse matrix, banded LAPACK or SuperLU, with `solve(b)`."""
+    """A factorization of one sparse matrix (real or complex), banded LAPACK or SuperLU,
+    with `solve(b)`."""
 
     def __init__(self, A: sp.csr_matrix, perm, band):
         self.perm = perm
+        cplx = np.iscomplexobj(A.data)
         if band == (1, 1):   # ladders and chains: LAPACK's tridiagonal solver, twice as fast
             from scipy.linalg import lapack
 
             P = A[perm][:, perm].tocsr()
             dl, d, du = P.diagonal(-1).copy(), P.diagonal(0).copy(), P.diagonal(1).copy()
-            dl_, d_, du_, du2, ipiv, info = lapack.dgttrf(dl, d, du)
+            trf, trs = (lapack.zgttrf, lapack.zgttrs) if cplx else (lapack.dgttrf, lapack.dgttrs)
+            dl_, d_, du_, du2, ipiv, info = trf(dl, d, du)
             if info != 0:
                 raise SimulationError("the network's matrix is singular at this step size")
-            self._solve = lambda b: lapack.dgttrs(dl_, d_, du_, du2, ipiv, b)[0]
+            self._solve = lambda b: trs(dl_, d_, du_, du2, ipiv, b)[0]
             self.kind = "tridiagonal"
         elif band is not None:
             from scipy.linalg import lapack
@@ -50,12 +53,13 @@ class Factored:
             kl, ku = band
             P = A[perm][:, perm].tocoo()
             n = A.shape[0]
-            ab = np.zeros((2 * kl + ku + 1, n))
+            ab = np.zeros((2 * kl + ku + 1, n), dtype=A.dtype)
             ab[kl + ku + P.row - P.col, P.col] = P.data
-            lu, piv, info = lapack.dgbtrf(ab, kl, ku)
+            trf, trs = (lapack.zgbtrf, lapack.zgbtrs) if cplx else (lapack.dgbtrf, lapack.dgbtrs)
+            lu, piv, info = trf(ab, kl, ku)
             if info != 0:
                 raise SimulationError("the network's matrix is singular at this step size")
-            self._solve = lambda b: lapack.dgbtrs(lu, kl, ku, b, piv)[0]
+            self._solve = lambda b: trs(lu, kl, ku, b, piv)[0]
             self.kind = "banded"
         else:
             from scipy.sparse.linalg import splu
@@ -91,7 +95,7 @@ def _ordering(E, G):
 class Stepper:
     """Integrates one assembled (index-1) system; `run(grid, t_stop, rtol, atol)` → probes."""
 
-    def __init__(self, system, progress=None):
+    def __init__(self, system, progress=None, scheme="radau"):
         from .transient import Inputs
 
         self.s = system
@@ -107,8 +111,11 @@ class Stepper:
         self._herm_key, self._herm = None, None
         self._explicit: dict = {}
         self.steps = self.rejected = 0
-        self.used = "trapezoid (" + ("tridiagonal LAPACK" if self.band == (1, 1) else
-                                     "banded LAPACK" if self.band else "SuperLU") + ")"
+        self.scheme = scheme
+        solver = ("tridiagonal LAPACK" if self.band == (1, 1) else
+                  "banded LAPACK" if self.band else "SuperLU")
+        self.used = (f"radau5 (sparse Radau IIA, {solver})" if scheme == "radau"
+                     else f"trapezoid ({solver})")
         self._u_cache: dict = {}
 
     def factor(self, h: float, theta: float) -> Factored:
@@ -156,20 +163,46 @@ class Stepper:
         rhs = ex / h + (self.B @ self.u(t + h, left) if self.inputs.waves else 0.0)
         return self.factor(h, 1.0).solve(np.asarray(rhs, float))
 
+    def restart(self, ex, t, eps):
+        """The state at t⁺ that keeps the stored quantities ex = E·x and meets the algebraic
+        constraints for u(t⁺): backward-Euler steps of lengths ε and 2ε onto t, extrapolated
+        to zero length (one step alone would also advance the state by ε·ẋ)."""
+        return 2.0 * self.be(ex, t - eps, eps) - self.be(ex, t - 2 * eps, 2 * eps)
+
     def run(self, grid, t_stop, rtol, atol=None):
         """Probe values on `grid`, each probe's error of the order of rtol × its peak."""
         grid = np.asarray(grid, float)
         h_out = float(np.min(np.diff(grid))) if grid.size > 1 else t_stop
-        # a coarse fixed-step pass (at most 250 steps) only to learn each probe's scale
+        # a coarse fixed-step pass (at most 250 steps) only to learn the scales of the
+        # probes and of every state
+        peaks_x = np.zeros(self.E.shape[0])
         pilot = self._march(grid[:: max(1, grid.size // 250)], t_stop, None, None,
-                            fixed=max(h_out, t_stop / 250))
+                            fixed=max(h_out, t_stop / 250), peaks=peaks_x)
         peak = np.abs(pilot).max(axis=1) if pilot.size else np.zeros(self.Cx.shape[0])
         floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-300)
-        # local error per step kept well below the promise, which is about the global error
-        # local error per step kept well below the promise, which is about the global error
-        return self._march(grid, t_stop, LOCAL * (rtol * np.maximum(peak, 0.0) + floor), rtol)
+        ptol = rtol * np.maximum(peak, 0.0) + floor
+        if self.scheme == "radau":
+            from .radau import LOCAL as RLOCAL, march
 
-    def _march(self, grid, t_stop, ptol, rtol, fixed=None):
+            return march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * self._state_tol(peaks_x, rtol), rtol)
+        # local error per step kept well below the promise, which is about the global error
+        return self._march(grid, t_stop, LOCAL * ptol, rtol)
+
+    def _state_tol(self, peaks, rtol):
+        """rtol × each state's peak, floored at 1e-3 of the largest peak of its kind
+        (across, through, integral: the prefix of its name), so quiet states are not
+        held to rounding level."""
+        names = self.s.names
+        kinds = np.array([nm.split("(", 1)[0] for nm in names]) if names else np.array([""] * peaks.size)
+        top = float(peaks.max(initial=0.0)) or 1.0
+        scale = peaks.copy()
+        for k in set(kinds.tolist()):
+            sel = kinds == k
+            g = float(peaks[sel].max(initial=0.0)) or top
+            scale[sel] = np.maximum(peaks[sel], 1e-3 * g)
+        return rtol * scale
+
+    def _march(self, grid, t_stop, ptol, rtol, fixed=None, peaks=None):
         """Step over [0, t_stop]; record probes at `grid` by Hermite interpolation."""
         n = self.E.shape[0]
         out = np.empty((self.Cx.shape[0], grid.size))
@@ -185,7 +218,7 @@ class Stepper:
                 continue
             # restart: keep the stored quantities E·x, let the algebraic unknowns follow u(t+)
             # (a backward-Euler step of negligible length eps onto the constraints)
-            x = self.be(ex if x is None else self.E @ x, t - eps, eps)
+            x = self.restart(ex if x is None else self.E @ x, t, eps)
             x_restart = x                    # samples at t wait for ẋ(t+) from the first step
             h = h0
             hist = []                        # (t, x) since the last restart, for the error estimate
@@ -243,6 +276,8 @@ class Stepper:
                 if len(hist) > 3:
                     hist.pop(0)
                 t, x, xd = t_new, x_new, xd_new
+                if peaks is not None:
+                    np.maximum(peaks, np.abs(x), out=peaks)
                 restart = False
                 self.steps += 1
                 if self.progress and self.steps % 500 == 0 and _time.monotonic() - tstart > 1:

@@ -204,14 +204,15 @@ SPARSE_MIN = 400   # unknowns above which `auto` prefers the sparse stepper (den
 
 
 def _sparse(net, system, method) -> bool:
-    """Use the sparse trapezoidal stepper? Asked for, or `auto` on a large index-1 network."""
+    """Use the sparse stepper (radau5 or trapezoid)? Asked for, or `auto` on a large
+    index-1 network."""
     from .stepper import index_one
 
-    if method == "trapezoid":
+    if method in ("radau5", "trapezoid"):
         if not index_one(net):
             from .errors import InputError
 
-            raise InputError("method trapezoid needs an index-1 network: an across source meets"
+            raise InputError(f"method {method} needs an index-1 network: an across source meets"
                              " an A-kind element, or a through source a T-kind one", net.where(),
                              "use method auto")
         return True
@@ -232,7 +233,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
     if _sparse(net, system, tr.method):
         from .stepper import Stepper
 
-        integ = Stepper(system, progress)
+        integ = Stepper(system, progress, "trapezoid" if tr.method == "trapezoid" else "radau")
     else:
         red = reduce_system(system.E, system.G, system.B, system.names)
         integ = Integrator(system, red, tr.method, progress)

@@ -1,4 +1,5 @@
-"""The sparse trapezoidal stepper (large index-1 networks) against the exact dense engine.
+"""The sparse steppers for large index-1 networks (radau5: Radau IIA of order 5, and the
+adaptive trapezoid) against the exact dense engine and closed forms.
 
 Reference: netsim's dense path (exact DAE->ODE reduction, DOP853 at rtol 1e-10), itself
 checked against closed forms and solve_ivp in test_references.py and test_rail2dof.py.
@@ -17,25 +18,70 @@ CASES = ["netlists/rail2dof_mech.yaml", "netlists/examples/quarter_car.yaml",
          "netlists/examples/rlc_ladder.yaml"]
 
 
+@pytest.mark.parametrize("method", ["radau5", "trapezoid"])
 @pytest.mark.parametrize("path", CASES)
-def test_trapezoid_matches_the_exact_engine(path):
+def test_sparse_steppers_match_the_exact_engine(path, method):
     net = netsim.load(path)
     tr = net.analyses["transient"]
     tr.rtol = 1e-10
     ref = netsim.simulate(net)
     fast = copy.copy(tr)
-    fast.method, fast.rtol = "trapezoid", 1e-4
+    fast.method, fast.rtol = method, 1e-4
     res = netsim.simulate(net, analysis=fast)
-    assert res.method.startswith("trapezoid")
+    assert res.method.startswith(method)
     for p in ref.probes:
         peak = np.abs(ref[p]).max()
         assert np.abs(res[p] - ref[p]).max() <= 5 * 1e-4 * peak, p
 
 
-def test_sample_on_a_jump_holds_the_value_after_it():
+@pytest.mark.parametrize("rtol", [1e-4, 1e-7])
+def test_radau5_rc_step_against_the_closed_form(rtol):
+    """Closed form: v_C = V (1 − e^(−(t−t0)/τ)) after the 5 V step at t0 = 1 ms, τ = 1 ms,
+    i = (V/R) e^(−(t−t0)/τ). Tolerance: 3 × rtol × peak (5 V, 5 mA) on every sample."""
     net = netsim.load("netlists/examples/rc_step.yaml")
     tr = copy.copy(net.analyses["transient"])
-    tr.method, tr.rtol = "trapezoid", 1e-6
+    tr.method, tr.rtol = "radau5", rtol
+    res = netsim.simulate(net, analysis=tr)
+    t = res.t
+    on = t >= 1e-3
+    vc = np.where(on, 5.0 * (1 - np.exp(-(t - 1e-3) / 1e-3)), 0.0)
+    i = np.where(on, 5e-3 * np.exp(-(t - 1e-3) / 1e-3), 0.0)
+    assert np.abs(res["v(out)"] - vc).max() <= 3 * rtol * 5.0
+    assert np.abs(res["i(R1)"] - i).max() <= 3 * rtol * 5e-3
+
+
+def test_radau5_underdamped_rlc_against_the_closed_form():
+    """A series RLC (R = 2 Ω, L = 1 mH, C = 10 µF: ω0 = 1e4 rad/s, ζ = 0.1) switched onto
+    1 V at t = 0: v_C = 1 − e^(−ζω0 t)(cos ωd t + ζω0/ωd sin ωd t), over 40 periods.
+    Tolerance: 1e-6 of the 2 V peak-to-peak scale at rtol 1e-6 (a wave-like, lightly
+    damped case: the trapezoid's phase error would need far more steps)."""
+    net = netsim.loads("""
+netsim: 1
+name: rlc
+domain: electrical
+elements:
+  V1: {type: voltage_source, nodes: [in, 0], waveform: 1}
+  R1: {type: resistor, nodes: [in, a], R: 2}
+  L1: {type: inductor, nodes: [a, b], L: 1 mH}
+  C1: {type: capacitor, nodes: [b, 0], C: 10 uF}
+analyses:
+  transient: {stop: 25 ms, step: 10 us, rtol: 1e-6, method: radau5}
+probes: [v(b)]
+""")
+    res = netsim.simulate(net)
+    assert res.method.startswith("radau5")
+    w0, z = 1e4, 0.1
+    wd = w0 * np.sqrt(1 - z * z)
+    t = res.t
+    vc = 1 - np.exp(-z * w0 * t) * (np.cos(wd * t) + z * w0 / wd * np.sin(wd * t))
+    assert np.abs(res["v(b)"] - vc).max() <= 1e-6 * 2.0
+
+
+@pytest.mark.parametrize("method", ["radau5", "trapezoid"])
+def test_sample_on_a_jump_holds_the_value_after_it(method):
+    net = netsim.load("netlists/examples/rc_step.yaml")
+    tr = copy.copy(net.analyses["transient"])
+    tr.method, tr.rtol = method, 1e-6
     res = netsim.simulate(net, analysis=tr)
     i = int(np.argmin(np.abs(res.t - 1e-3)))
     assert res["v(in)"][i] == pytest.approx(5.0) and res["v(in)"][i - 1] == 0.0

@@ -1,0 +1,194 @@
+"""Radau IIA of order 5 on the sparse descriptor system `E·ẋ + G·x = B·u`, for large
+index-1 networks: an L-stable, stiffly accurate collocation method with three stages.
+
+Why: the trapezoidal rule's phase error grows as (ωh)²/12 per unit time, so a wave that
+travels down a long chain collects it over every section, and matching a fine fixed-step
+run needs ten times more steps than its local error suggests. Radau IIA's error is of
+order h⁵ and its stages satisfy the algebraic constraints exactly, so a 10⁴-mass chain is
+as accurate as ngspice's 10⁴ trapezoidal steps in about a thousand steps.
+
+How (Hairer & Wanner, Solving ODEs II, IV.8): the network is linear, so the stage
+equations `(A⁻¹/h ⊗ E + I ⊗ G)·Z = −1 ⊗ G·xₙ + U` are solved exactly, not iterated. A⁻¹
+has one real eigenvalue γ and a complex pair α ± iβ: after the change of basis T the
+system splits into one real solve with `γ/h·E + G` and one complex solve with
+`(α − iβ)/h·E + G`, both factored once per step size (binary ladder, as the trapezoid's).
+The local error comes from Radau5's embedded formula (one more solve with the real
+matrix), measured on the probes (rtol × each probe's peak) and on every state against its
+own peak (a wave that has not reached a probe yet still counts). Output samples come from
+the collocation polynomial, evaluated in probe space.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+
+import numpy as np
+
+from .errors import SimulationError
+
+LOCAL = 1.0              # the embedded estimate's tolerance, as a fraction of rtol × peak
+_S6 = math.sqrt(6.0)
+C = np.array([(4 - _S6) / 10, (4 + _S6) / 10, 1.0])                 # collocation nodes
+A = np.array([[(88 - 7 * _S6) / 360, (296 - 169 * _S6) / 1800, (-2 + 3 * _S6) / 225],
+              [(296 + 169 * _S6) / 1800, (88 + 7 * _S6) / 360, (-2 - 3 * _S6) / 225],
+              [(16 - _S6) / 36, (16 + _S6) / 36, 1 / 9]])
+DD = np.array([-(13 + 7 * _S6) / 3, (-13 + 7 * _S6) / 3, -1 / 3])   # embedded error weights
+
+
+def _basis():
+    """T with A⁻¹·T = T·diag(γ, [[α, β], [−β, α]]), its inverse, γ and α − iβ."""
+    lam, V = np.linalg.eig(np.linalg.inv(A))
+    ir = int(np.argmin(np.abs(lam.imag)))
+    ic = next(i for i in range(3) if i != ir and lam[i].imag > 0)
+    T = np.column_stack([V[:, ir].real, V[:, ic].real, V[:, ic].imag])
+    return T, np.linalg.inv(T), float(lam[ir].real), complex(np.conj(lam[ic]))
+
+
+T, TI, GAMMA, MU = _basis()
+# the error estimate's weights on Z = T·W, folded: Σ DD_i·Z_i = Σ_j (DD·T)_j W_j
+DDT = DD @ T
+# the Lagrange basis of the collocation polynomial on the nodes 0, c1, c2, 1 (in units of h)
+_NODES = np.concatenate([[0.0], C])
+_VANDER_INV = np.linalg.inv(np.vander(_NODES, 4, increasing=True))
+
+
+def lagrange(s):
+    """Values and s-derivatives of the four Lagrange polynomials at s (each shape (4, len(s)))."""
+    s = np.atleast_1d(np.asarray(s, float))
+    P = np.vander(s, 4, increasing=True) @ _VANDER_INV          # (m, 4)
+    dV = np.column_stack([np.zeros_like(s), np.ones_like(s), 2 * s, 3 * s * s])
+    return P.T, (dV @ _VANDER_INV).T
+
+
+class RadauMarch:
+    """The Radau IIA march of one Stepper (it lends factorizations, inputs and probe maps)."""
+
+    def __init__(self, stepper):
+        self.st = stepper
+        self.cache: dict = {}
+
+    def factors(self, h):
+        """(γ/h·E + G, (α − iβ)/h·E + G) factored, cached by h."""
+        f = self.cache.get(h)
+        if f is None:
+            from .stepper import Factored
+
+            st = self.st
+            if len(self.cache) > 24:
+                self.cache.pop(next(iter(self.cache)))
+            real = Factored((st.E * (GAMMA / h) + st.G).tocsr(), st.perm, st.band)
+            cplx = Factored((st.E.astype(complex) * (MU / h) + st.G).tocsr(), st.perm, st.band)
+            f = self.cache[h] = (real, cplx)
+        return f
+
+    def forcing(self, t, h, lands):
+        """B·u at the three stage times (the last one's left limit when the step lands)."""
+        st = self.st
+        if not st.inputs.waves:
+            return None
+        return [st.B @ st.u(t + C[0] * h), st.B @ st.u(t + C[1] * h), st.B @ st.u(t + h, lands)]
+
+    def step(self, x, t, h, lands, fine):
+        """One step from (t, x): the stage values X₁, X₂, X₃ = x(t+h) and the error vector."""
+        st = self.st
+        real, cplx = self.factors(h)
+        gx = st.G @ x
+        bu = self.forcing(t, h, lands)
+        # right-hand sides R_i = −G·x + B·u(t + c_i h), turned into the basis T: TI·R
+        r = []
+        for i in range(3):
+            ri = -(TI[i, 0] + TI[i, 1] + TI[i, 2]) * gx
+            if bu is not None:
+                ri = ri + TI[i, 0] * bu[0] + TI[i, 1] * bu[1] + TI[i, 2] * bu[2]
+            r.append(ri)
+        w0 = real.solve(r[0])
+        wc = cplx.solve(r[1] + 1j * r[2])
+        w1, w2 = wc.real, wc.imag
+        Z = [T[i, 0] * w0 + T[i, 1] * w1 + T[i, 2] * w2 for i in range(3)]
+        # Radau5's embedded estimate: (γ/h·E + G)⁻¹·(f(t, x) + E·Σ DD_i Z_i / h)
+        f0 = -gx + (st.B @ st.u(t) if st.inputs.waves else 0.0)
+        ez = st.E @ ((DDT[0] * w0 + DDT[1] * w1 + DDT[2] * w2) / h)
+        err = real.solve(np.asarray(f0 + ez, float))
+        if fine:   # first step or after a rejection: filter the stiff part once more
+            f1 = -(st.G @ (x + err)) + (st.B @ st.u(t) if st.inputs.waves else 0.0)
+            err = real.solve(np.asarray(f1 + ez, float))
+        return [x + z for z in Z], err
+
+
+def march(st, grid, t_stop, ptol, stol, rtol):
+    """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid))."""
+    rm = RadauMarch(st)
+    out = np.empty((st.Cx.shape[0], grid.size))
+    edges = list(st.inputs.breakpoints(t_stop)) + [t_stop]
+    h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
+    ex = st.s.e0.copy() if st.s.e0 is not None else st.E @ st.s.x0
+    eps = 1e-7 * h_max
+    x, t, gi = None, 0.0, 0
+    h0 = st._ladder(h_max * 2.0 ** -8, h_max)
+    h_prev = None
+    tstart = _time.monotonic()
+    has_d = st.Cd.nnz > 0
+    for edge in edges:
+        if t >= edge:
+            continue
+        x = st.restart(ex if x is None else st.E @ x, t, eps)   # onto the constraints at t+
+        h = h0 if h_prev is None else max(h0, st._ladder(h_prev / 4, h_max))
+        first, fine = True, True
+        while t < edge:
+            h_try = min(h, edge - t)
+            if edge - t - h_try < 1e-9 * h_try:
+                h_try = edge - t
+            if h_try <= 1e-13 * t_stop:
+                t = edge
+                break
+            lands = t + h_try >= edge and edge < t_stop
+            X, err_v = rm.step(x, t, h_try, lands, fine)
+            e_probe = np.abs(st.Cx @ err_v)
+            if has_d:
+                e_probe = e_probe + np.abs(st.Cd @ err_v) / h_try
+            err = max(float(np.max(e_probe / ptol, initial=0.0)),
+                      float(np.max(np.abs(err_v) / stol, initial=0.0)))
+            if err > 1.0 and h_try > 1e-12 * t_stop:
+                st.rejected += 1
+                h = st._ladder(h_try * max(0.125, 0.9 * err ** -0.25), h_max)
+                fine = True
+                continue
+            h = st._ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** -0.25), h_max)
+            fine = first = False
+            t_new = t + h_try if t + h_try < edge else edge
+            closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop   # a jump's sample waits
+            hi = min(t_new + 1e-12 * t_stop, closing)
+            g1 = gi
+            while g1 < grid.size and grid[g1] <= hi:
+                g1 += 1
+            if g1 > gi:
+                _sample(st, out, grid, gi, g1, t, h_try, x, X, has_d)
+                gi = g1
+            t, x = t_new, X[2]
+            h_prev = h_try
+            st.steps += 1
+            if st.progress and st.steps % 200 == 0 and _time.monotonic() - tstart > 1:
+                st.progress(t)
+        if not np.all(np.isfinite(x)):
+            raise SimulationError(f"the solution is not finite at t = {t:.6g} s")
+    while gi < grid.size:
+        out[:, gi] = st.probes(x, np.zeros_like(x), grid[gi])
+        gi += 1
+    return out
+
+
+def _sample(st, out, grid, g0, g1, t, h, x, X, has_d):
+    """Probe values at grid[g0:g1] from the step's collocation polynomial through x, X₁..X₃."""
+    tq = grid[g0:g1]
+    L, dL = lagrange((tq - t) / h)
+    pts = (x, X[0], X[1], X[2])
+    P = np.column_stack([st.Cx @ p for p in pts])           # (m, 4)
+    vals = P @ L
+    if has_d:
+        Q = np.column_stack([st.Cd @ p for p in pts])
+        vals = vals + (Q @ dL) / h
+    if st.inputs.waves:
+        vals = vals + st.Du @ st.inputs.at(tq, 0)
+        if st.Du1.nnz:
+            vals = vals + st.Du1 @ st.inputs.at(tq, 1)
+    out[:, g0:g1] = vals
