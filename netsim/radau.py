@@ -61,11 +61,21 @@ def lagrange(s):
 
 
 class RadauMarch:
-    """The Radau IIA march of one Stepper (it lends factorizations, inputs and probe maps)."""
+    """The Radau IIA march of one Stepper (it lends factorizations, inputs and probe maps).
+
+    A step costs one real and one complex solve, one more real solve for the error, two
+    sparse products and about fifteen passes over the state; the stage values are kept
+    in probe space only (a few numbers each), the new state in full.
+    """
 
     def __init__(self, stepper):
-        self.st = stepper
+        st = self.st = stepper
         self.cache: dict = {}
+        # the rows of B that any source drives, and B on them (dense: a few numbers)
+        rows = np.unique(st.B.tocoo().row)
+        self.rows, self.Bsub = rows, st.B[rows].toarray()
+        self.tir, self.tic = TI[0], TI[1] + 1j * TI[2]      # rows of TI for W₀ and W₁ + iW₂
+        self.has_d = st.Cd.nnz > 0
 
     def factors(self, h):
         """(γ/h·E + G, (α − iβ)/h·E + G) factored, cached by h."""
@@ -81,47 +91,58 @@ class RadauMarch:
             f = self.cache[h] = (real, cplx)
         return f
 
-    def forcing(self, t, h, lands):
-        """B·u at the three stage times (the last one's left limit when the step lands)."""
-        st = self.st
-        if not st.inputs.waves:
-            return None
-        return [st.B @ st.u(t + C[0] * h), st.B @ st.u(t + C[1] * h), st.B @ st.u(t + h, lands)]
-
     def step(self, x, t, h, lands, fine):
-        """One step from (t, x): the stage values X₁, X₂, X₃ = x(t+h) and the error vector."""
+        """One step from (t, x): x(t+h), the error vector, and the probe-space stage values
+        (Cx·[x, X₁, X₂, X₃], and Cd·[...] when derivative probes exist)."""
         st = self.st
         real, cplx = self.factors(h)
         gx = st.G @ x
-        bu = self.forcing(t, h, lands)
-        # right-hand sides R_i = −G·x + B·u(t + c_i h), turned into the basis T: TI·R
-        r = []
-        for i in range(3):
-            ri = -(TI[i, 0] + TI[i, 1] + TI[i, 2]) * gx
-            if bu is not None:
-                ri = ri + TI[i, 0] * bu[0] + TI[i, 1] * bu[1] + TI[i, 2] * bu[2]
-            r.append(ri)
-        w0 = real.solve(r[0])
-        wc = cplx.solve(r[1] + 1j * r[2])
+        # right-hand sides R_i = −G·x + B·u(t + c_i h), in the basis T: TI·R
+        r0 = gx * -self.tir.sum()
+        rc = gx * -self.tic.sum()
+        if st.inputs.waves:
+            U = np.column_stack([st.u(t + C[0] * h), st.u(t + C[1] * h), st.u(t + h, lands)])
+            r0[self.rows] += self.Bsub @ (U @ self.tir)
+            rc[self.rows] += self.Bsub @ (U @ self.tic)
+        w0 = real.solve(r0)
+        wc = cplx.solve(rc)
         w1, w2 = wc.real, wc.imag
-        Z = [T[i, 0] * w0 + T[i, 1] * w1 + T[i, 2] * w2 for i in range(3)]
+        x_new = x + T[2, 0] * w0
+        x_new += T[2, 1] * w1
+        x_new += T[2, 2] * w2
         # Radau5's embedded estimate: (γ/h·E + G)⁻¹·(f(t, x) + E·Σ DD_i Z_i / h)
-        f0 = -gx + (st.B @ st.u(t) if st.inputs.waves else 0.0)
-        ez = st.E @ ((DDT[0] * w0 + DDT[1] * w1 + DDT[2] * w2) / h)
-        err = real.solve(np.asarray(f0 + ez, float))
+        dz = (DDT[0] / h) * w0
+        dz += (DDT[1] / h) * w1
+        dz += (DDT[2] / h) * w2
+        ez = st.E @ dz
+        ez -= gx
+        if st.inputs.waves:
+            ez[self.rows] += self.Bsub @ st.u(t)
+        err = real.solve(ez)
         if fine:   # first step or after a rejection: filter the stiff part once more
-            f1 = -(st.G @ (x + err)) + (st.B @ st.u(t) if st.inputs.waves else 0.0)
-            err = real.solve(np.asarray(f1 + ez, float))
-        return [x + z for z in Z], err
+            ez -= st.G @ err
+            err = real.solve(ez)
+        stages = self._stages(st.Cx, x, w0, w1, w2)
+        dstages = self._stages(st.Cd, x, w0, w1, w2) if self.has_d else None
+        return x_new, err, stages, dstages
+
+    @staticmethod
+    def _stages(Cm, x, w0, w1, w2):
+        """Cm·[x, X₁, X₂, X₃] from Cm·x and Cm·W (X_i = x + Σ_j T_ij W_j)."""
+        cw = np.column_stack([Cm @ w0, Cm @ w1, Cm @ w2])     # (m, 3)
+        cx = Cm @ x
+        return np.column_stack([cx, cx[:, None] + cw @ T.T])  # (m, 4)
 
 
-def march(st, grid, t_stop, ptol, stol, rtol):
-    """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid))."""
+def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
+    """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid)).
+    `ftz`: subnormals are flushed by the processor, so the states need not be."""
     rm = RadauMarch(st)
+    inv_stol = 1.0 / stol
     out = np.empty((st.Cx.shape[0], grid.size))
     edges = list(st.inputs.breakpoints(t_stop)) + [t_stop]
     h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
-    ex = st.s.e0.copy() if st.s.e0 is not None else st.E @ st.s.x0
+    ex = st.e_start.copy()
     eps = 1e-7 * h_max
     x, t, gi = None, 0.0, 0
     h0 = st._ladder(h_max * 2.0 ** -8, h_max)
@@ -142,12 +163,13 @@ def march(st, grid, t_stop, ptol, stol, rtol):
                 t = edge
                 break
             lands = t + h_try >= edge and edge < t_stop
-            X, err_v = rm.step(x, t, h_try, lands, fine)
+            x_new, err_v, P, Q = rm.step(x, t, h_try, lands, fine)
             e_probe = np.abs(st.Cx @ err_v)
             if has_d:
                 e_probe = e_probe + np.abs(st.Cd @ err_v) / h_try
-            err = max(float(np.max(e_probe / ptol, initial=0.0)),
-                      float(np.max(np.abs(err_v) / stol, initial=0.0)))
+            np.abs(err_v, out=err_v)
+            err_v *= inv_stol
+            err = max(float(np.max(e_probe / ptol, initial=0.0)), float(err_v.max(initial=0.0)))
             if err > 1.0 and h_try > 1e-12 * t_stop:
                 st.rejected += 1
                 h = st._ladder(h_try * max(0.125, 0.9 * err ** -0.25), h_max)
@@ -162,9 +184,9 @@ def march(st, grid, t_stop, ptol, stol, rtol):
             while g1 < grid.size and grid[g1] <= hi:
                 g1 += 1
             if g1 > gi:
-                _sample(st, out, grid, gi, g1, t, h_try, x, X, has_d)
+                _sample(st, out, grid, gi, g1, t, h_try, P, Q)
                 gi = g1
-            t, x = t_new, X[2]
+            t, x = t_new, (x_new if ftz else st.flush(x_new))
             h_prev = h_try
             st.steps += 1
             if st.progress and st.steps % 200 == 0 and _time.monotonic() - tstart > 1:
@@ -177,15 +199,13 @@ def march(st, grid, t_stop, ptol, stol, rtol):
     return out
 
 
-def _sample(st, out, grid, g0, g1, t, h, x, X, has_d):
-    """Probe values at grid[g0:g1] from the step's collocation polynomial through x, X₁..X₃."""
+def _sample(st, out, grid, g0, g1, t, h, P, Q):
+    """Probe values at grid[g0:g1] from the step's collocation polynomial, whose values at
+    the nodes 0, c₁, c₂, 1 are P (= Cx·[x, X₁, X₂, X₃]) and Q (the same through Cd)."""
     tq = grid[g0:g1]
     L, dL = lagrange((tq - t) / h)
-    pts = (x, X[0], X[1], X[2])
-    P = np.column_stack([st.Cx @ p for p in pts])           # (m, 4)
     vals = P @ L
-    if has_d:
-        Q = np.column_stack([st.Cd @ p for p in pts])
+    if Q is not None:
         vals = vals + (Q @ dL) / h
     if st.inputs.waves:
         vals = vals + st.Du @ st.inputs.at(tq, 0)

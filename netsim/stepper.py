@@ -25,59 +25,121 @@ import scipy.sparse as sp
 from .errors import SimulationError
 
 MAX_BAND = 80
+TINY = 1e-30             # states below this fraction of their scale are flushed to zero
+TINY_ABS = 1e-200        # ... and below this absolute value before the scales are known
 STATE_GUARD = 30.0       # whole-state error may be this many times looser than the probes'
 LOCAL = 0.03             # local error per step, as a fraction of the promised global error
 
 
+def klu_available() -> bool:
+    """True when KLU (the PyPI wheel `pyklu`) can be imported."""
+    try:
+        import PyKLU  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def solver_name(band) -> str:
+    """The sparse solver Factored picks for this bandwidth (for --json and the docs)."""
+    if band == (1, 1):
+        return "tridiagonal LAPACK"
+    if klu_available():
+        return "KLU"
+    return "banded LAPACK" if band else "SuperLU"
+
+
 class Factored:
-    """A factorization of one sparse matrix (real or complex), banded LAPACK or SuperLU,
-    with `solve(b)`."""
+    """A factorization of one sparse matrix (real or complex) with `solve(b)`: LAPACK's
+    tridiagonal solver for bandwidth 1 (ladders), KLU otherwise when installed, else banded
+    LAPACK up to bandwidth MAX_BAND and SuperLU beyond (the choice and its measurements:
+    benchmarks/README.md). The unknowns come already in reverse Cuthill–McKee order."""
 
     def __init__(self, A: sp.csr_matrix, perm, band):
-        self.perm = perm
         cplx = np.iscomplexobj(A.data)
-        if band == (1, 1):   # ladders and chains: LAPACK's tridiagonal solver, twice as fast
-            from scipy.linalg import lapack
-
-            P = A[perm][:, perm].tocsr()
-            dl, d, du = P.diagonal(-1).copy(), P.diagonal(0).copy(), P.diagonal(1).copy()
-            trf, trs = (lapack.zgttrf, lapack.zgttrs) if cplx else (lapack.dgttrf, lapack.dgttrs)
-            dl_, d_, du_, du2, ipiv, info = trf(dl, d, du)
-            if info != 0:
-                raise SimulationError("the network's matrix is singular at this step size")
-            self._solve = lambda b: trs(dl_, d_, du_, du2, ipiv, b)[0]
-            self.kind = "tridiagonal"
+        if band == (1, 1):
+            self._tridiagonal(A, cplx)
+        elif klu_available():
+            self._klu(A)
         elif band is not None:
-            from scipy.linalg import lapack
-
-            kl, ku = band
-            P = A[perm][:, perm].tocoo()
-            n = A.shape[0]
-            ab = np.zeros((2 * kl + ku + 1, n), dtype=A.dtype)
-            ab[kl + ku + P.row - P.col, P.col] = P.data
-            trf, trs = (lapack.zgbtrf, lapack.zgbtrs) if cplx else (lapack.dgbtrf, lapack.dgbtrs)
-            lu, piv, info = trf(ab, kl, ku)
-            if info != 0:
-                raise SimulationError("the network's matrix is singular at this step size")
-            self._solve = lambda b: trs(lu, kl, ku, b, piv)[0]
-            self.kind = "banded"
+            self._banded(A, band, cplx)
         else:
-            from scipy.sparse.linalg import splu
+            self._superlu(A)
 
-            try:
-                lu = splu(A.tocsc(), permc_spec="COLAMD")
-            except RuntimeError:
-                raise SimulationError("the network's matrix is singular at this step size") from None
-            self._solve = lu.solve
-            self.perm = None
-            self.kind = "superlu"
+    def _tridiagonal(self, A, cplx):
+        from scipy.linalg import lapack
 
-    def solve(self, b):
-        if self.perm is None:
-            return self._solve(b)
-        x = np.empty_like(b)
-        x[self.perm] = self._solve(b[self.perm])
-        return x
+        dl, d, du = A.diagonal(-1).copy(), A.diagonal(0).copy(), A.diagonal(1).copy()
+        trf, trs = (lapack.zgttrf, lapack.zgttrs) if cplx else (lapack.dgttrf, lapack.dgttrs)
+        dl_, d_, du_, du2, ipiv, info = trf(dl, d, du)
+        if info != 0:
+            raise SimulationError("the network's matrix is singular at this step size")
+        self.solve = lambda b: trs(dl_, d_, du_, du2, ipiv, b)[0]
+        self.kind = "tridiagonal"
+
+    def _banded(self, A, band, cplx):
+        from scipy.linalg import lapack
+
+        kl, ku = band
+        P = A.tocoo()
+        ab = np.zeros((2 * kl + ku + 1, A.shape[0]), dtype=A.dtype)
+        ab[kl + ku + P.row - P.col, P.col] = P.data
+        trf, trs = (lapack.zgbtrf, lapack.zgbtrs) if cplx else (lapack.dgbtrf, lapack.dgbtrs)
+        lu, piv, info = trf(ab, kl, ku)
+        if info != 0:
+            raise SimulationError("the network's matrix is singular at this step size")
+        self.solve = lambda b: trs(lu, kl, ku, b, piv)[0]
+        self.kind = "banded"
+
+    def _superlu(self, A):
+        from scipy.sparse.linalg import splu
+
+        try:
+            lu = splu(A.tocsc(), permc_spec="COLAMD")
+        except RuntimeError:
+            raise SimulationError("the network's matrix is singular at this step size") from None
+        self.solve = lu.solve
+        self.kind = "superlu"
+
+    def _klu(self, A):
+        """KLU, checked on one solve: the binding reports a singular matrix only by printing
+        on stdout and returning the right-hand side, so that solve runs with stdout muted
+        and a bad residual falls back to SuperLU, which raises the proper error."""
+        import PyKLU
+
+        Ac = A.tocsc()
+        Ac.indices, Ac.indptr = Ac.indices.astype(np.int32), Ac.indptr.astype(np.int32)
+        k = PyKLU.Klu(Ac)
+        b = np.linspace(1.0, 2.0, A.shape[0]) * (1 + 1j if np.iscomplexobj(Ac.data) else 1)
+        with _quiet_stdout():
+            x = k.solve(b)
+        r = Ac @ x - b
+        scale = abs(Ac) @ np.abs(x) + np.abs(b)
+        if not np.all(np.isfinite(x)) or np.any(np.abs(r) > 1e-8 * scale):
+            self._superlu(A)
+            return
+        self.solve = k.solve
+        self.kind = "klu"
+
+
+class _quiet_stdout:
+    """File descriptor 1 sent to /dev/null for the block (C code printing on it)."""
+
+    def __enter__(self):
+        import os
+        import sys
+
+        sys.stdout.flush()
+        self.saved = os.dup(1)
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.close(null)
+
+    def __exit__(self, *exc):
+        import os
+
+        os.dup2(self.saved, 1)
+        os.close(self.saved)
 
 
 def _ordering(E, G):
@@ -99,24 +161,30 @@ class Stepper:
         from .transient import Inputs
 
         self.s = system
-        self.E = system.E.tocsr()
-        self.G = system.G.tocsr()
-        self.B = system.B.tocsr()
-        self.Cx, self.Cd = system.Cx.tocsr(), system.Cd.tocsr()
+        # the unknowns in reverse Cuthill–McKee order once and for all, so that banded
+        # solves need no gather and scatter of every right-hand side
+        perm, self.band = _ordering(system.E.tocsr(), system.G.tocsr())
+        self.E = system.E.tocsr()[perm][:, perm].tocsr()
+        self.G = system.G.tocsr()[perm][:, perm].tocsr()
+        self.B = system.B.tocsr()[perm]
+        self.Cx, self.Cd = system.Cx.tocsc()[:, perm].tocsr(), system.Cd.tocsc()[:, perm].tocsr()
         self.Du, self.Du1 = system.Du.tocsr(), system.Du1.tocsr()
+        self.names = [system.names[i] for i in perm] if system.names else []
+        self.e_start = (system.e0[perm].copy() if system.e0 is not None
+                        else self.E @ np.asarray(system.x0, float)[perm])
+        self.perm = None
         self.inputs = Inputs(system.inputs)
         self.progress = progress
-        self.perm, self.band = _ordering(self.E, self.G)
         self.cache: dict = {}
         self._herm_key, self._herm = None, None
         self._explicit: dict = {}
         self.steps = self.rejected = 0
         self.scheme = scheme
-        solver = ("tridiagonal LAPACK" if self.band == (1, 1) else
-                  "banded LAPACK" if self.band else "SuperLU")
+        solver = solver_name(self.band)
         self.used = (f"radau5 (sparse Radau IIA, {solver})" if scheme == "radau"
                      else f"trapezoid ({solver})")
         self._u_cache: dict = {}
+        self.tiny = TINY_ABS
 
     def factor(self, h: float, theta: float) -> Factored:
         """E/h + θ·G factored, cached by (h, θ): θ = 1/2 trapezoid, 1 backward Euler."""
@@ -171,7 +239,14 @@ class Stepper:
 
     def run(self, grid, t_stop, rtol, atol=None):
         """Probe values on `grid`, each probe's error of the order of rtol × its peak."""
-        grid = np.asarray(grid, float)
+        from .fpenv import flush_subnormals
+
+        with flush_subnormals() as ftz:
+            self.ftz = ftz
+            return self._run(np.asarray(grid, float), t_stop, rtol, atol)
+
+    def _run(self, grid, t_stop, rtol, atol):
+        """run() with subnormals flushed: the pilot for the scales, then the march."""
         h_out = float(np.min(np.diff(grid))) if grid.size > 1 else t_stop
         # a coarse fixed-step pass (at most 250 steps) only to learn the scales of the
         # probes and of every state
@@ -181,18 +256,27 @@ class Stepper:
         peak = np.abs(pilot).max(axis=1) if pilot.size else np.zeros(self.Cx.shape[0])
         floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-300)
         ptol = rtol * np.maximum(peak, 0.0) + floor
+        stol = self._state_tol(peaks_x, rtol)
+        self.tiny = np.maximum(TINY / rtol * stol, 1e-300)
         if self.scheme == "radau":
             from .radau import LOCAL as RLOCAL, march
 
-            return march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * self._state_tol(peaks_x, rtol), rtol)
+            return march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol, rtol, self.ftz)
         # local error per step kept well below the promise, which is about the global error
         return self._march(grid, t_stop, LOCAL * ptol, rtol)
+
+    def flush(self, x):
+        """Set the states far below their scale to exact zeros, in place. Ahead of a wave
+        front an implicit step leaves a tail decaying through 1e-300 into subnormal
+        numbers, and arithmetic on subnormals is a hundred times slower."""
+        x[np.abs(x) < self.tiny] = 0.0
+        return x
 
     def _state_tol(self, peaks, rtol):
         """rtol × each state's peak, floored at 1e-3 of the largest peak of its kind
         (across, through, integral: the prefix of its name), so quiet states are not
         held to rounding level."""
-        names = self.s.names
+        names = self.names
         kinds = np.array([nm.split("(", 1)[0] for nm in names]) if names else np.array([""] * peaks.size)
         top = float(peaks.max(initial=0.0)) or 1.0
         scale = peaks.copy()
@@ -208,7 +292,7 @@ class Stepper:
         out = np.empty((self.Cx.shape[0], grid.size))
         edges = [b for b in self.inputs.breakpoints(t_stop)] + [t_stop]
         h_max = fixed or max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
-        ex = self.s.e0.copy() if self.s.e0 is not None else self.E @ self.s.x0
+        ex = self.e_start.copy()
         eps = 1e-7 * h_max
         x, xd, t, gi = None, np.zeros(n), 0.0, 0
         h0 = fixed or self._ladder(h_max * min(2.0 ** -10, math.sqrt(rtol or 1e-6) / 4), h_max)
@@ -275,7 +359,7 @@ class Stepper:
                 hist.append((t, x))
                 if len(hist) > 3:
                     hist.pop(0)
-                t, x, xd = t_new, x_new, xd_new
+                t, x, xd = t_new, self.flush(x_new), xd_new
                 if peaks is not None:
                     np.maximum(peaks, np.abs(x), out=peaks)
                 restart = False
