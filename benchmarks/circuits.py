@@ -117,8 +117,10 @@ def netsim_netlist(c: Circuit, rtol: float, method: str | None = None) -> str:
 
 
 # ---------------------------------------------------------------- ngspice decks
-def spice_deck(c: Circuit, out_file: str) -> str:
-    """The ngspice deck: default tolerances, `.tran TSTEP TSTOP`, wrdata of the probes."""
+def spice_deck(c: Circuit, out_file: str, save_probes: bool = True) -> str:
+    """The ngspice deck: default tolerances, `.tran TSTEP TSTOP`, wrdata of the probes.
+    `save_probes`: a `.save` line keeps only the probed vectors, as netsim records only its
+    probes (ngspice's default keeps every node voltage and branch current of every point)."""
     n = c.n
     lines = [f"* {c.name}: netsim benchmark deck"]
     if c.family == "ladder":
@@ -138,6 +140,8 @@ def spice_deck(c: Circuit, out_file: str) -> str:
         for k in range(1, n + 1):
             lines += [f"L{k} {prev} m{k} {L}", f"R{k} {prev} m{k} {R}", f"C{k} m{k} 0 {C}"]
             prev = f"m{k}"
+    if save_probes:
+        lines.append(".save " + " ".join(c.spice_vectors))
     lines += [
         f".tran {_num(c.step)} {_num(c.stop)}",
         ".control",

@@ -121,12 +121,15 @@ def bench_netsim(c, rtol, repeat, ref, grid):
     return row
 
 
+NGSPICE_SAVE = [True]
+
+
 def bench_ngspice(c, repeat):
     """Run the deck --repeat times; timings plus ngspice's own (t, values) of the first run."""
     tag = f"{c.name}_ngspice"
     data = OUT / f"{tag}.txt"
     cir = OUT / f"{tag}.cir"
-    cir.write_text(circuits.spice_deck(c, str(data)))
+    cir.write_text(circuits.spice_deck(c, str(data), NGSPICE_SAVE[0]))
     walls, mems = [], []
     raw = None
     for r in range(repeat):
@@ -249,6 +252,9 @@ def main(argv=None):
     ap.add_argument("--ngspice-max", type=int, default=10000,
                     help="largest N ngspice is run at; above it its time is extrapolated (default %(default)s)")
     ap.add_argument("--no-ngspice", action="store_true", help="netsim alone")
+    ap.add_argument("--ngspice-save-all", action="store_true",
+                    help="no `.save` line: ngspice keeps every vector (its default; slower, more memory). "
+                         "Default: `.save` of the probes only, like netsim")
     ap.add_argument("--ref-max", type=int, default=10000,
                     help="largest N checked against the reference (default %(default)s; the reference "
                          "costs about as much as ngspice at 10^4 and 10x that at 10^5; cached)")
@@ -273,6 +279,7 @@ def main(argv=None):
     OUT.mkdir(exist_ok=True)
 
     global NGSPICE
+    NGSPICE_SAVE[0] = not args.ngspice_save_all
     NGSPICE = shutil.which("ngspice") or "/usr/bin/ngspice"
     run_spice = not args.no_ngspice and Path(NGSPICE).exists()
     if not run_spice and not args.no_ngspice:
@@ -335,7 +342,9 @@ def render(report):
     m = report["machine"]
     parts = [f"Machine: {m['cpu']}, {m['cores']} cores (shared); Python {m['python']}, numpy "
              f"{m['numpy']}, scipy {m['scipy']}; {m['ngspice']}; netsim {m.get('netsim', '?')}, "
-             f"run started {m.get('started', '?')}.",
+             f"run started {m.get('started', '?')}; ngspice decks "
+             + ("keep every vector (no .save)." if report["args"].get("ngspice_save_all")
+                else "keep only the probes (.save), as netsim does."),
              f"Wall-clock medians of {report['rows'][0]['repeat'] if report['rows'] else '?'} whole-process "
              "runs; '~' marks a spread (max-min)/median above 20 %; '=' marks the equal-accuracy row "
              "(loosest rtol of 1e-3 ... 1e-8 with netsim err <= ngspice err); ratio = ngspice s / netsim s; "

@@ -103,7 +103,29 @@ def _numba_gbtrs():
             b[j] = xj
             for i in range(max(0, j - kd), j):
                 b[i] -= ab[kd + i - j, j] * xj
+
+    @numba.njit(cache=False, nogil=True)
+    def gbtrs_inv(ab, kl, ku, piv, inv, b):
+        """The same with stored reciprocals of U's diagonal: no division on the critical path."""
+        n = b.shape[0]
+        kd = kl + ku
+        for j in range(n - 1):
+            l = piv[j]
+            if l != j:
+                tmp = b[l]
+                b[l] = b[j]
+                b[j] = tmp
+            bj = b[j]
+            lm = min(kl, n - j - 1)
+            for i in range(1, lm + 1):
+                b[j + i] -= ab[kd + i, j] * bj
+        for j in range(n - 1, -1, -1):
+            xj = b[j] * inv[j]
+            b[j] = xj
+            for i in range(max(0, j - kd), j):
+                b[i] -= ab[kd + i - j, j] * xj
     _NB["f"] = gbtrs
+    _NB["inv"] = gbtrs_inv
     return gbtrs
 
 
@@ -141,10 +163,10 @@ def solve_costs(E, G, h, with_klu=True):
         from scipy.linalg import lapack
 
         t0 = time.perf_counter()
-        f = Factored(M, perm, band)
+        f = Factored(M[perm][:, perm].tocsr(), None, band)     # netsim permutes the unknowns once
         tf = time.perf_counter() - t0
         kl, ku = band
-        out[f"netsim Factored: {getattr(f, 'kind', 'banded')} LAPACK after RCM (kl={kl}, ku={ku})"] = (
+        out[f"netsim Factored: {f.kind} after RCM (kl={kl}, ku={ku})"] = (
             tf, _timeit(lambda: f.solve(b)), n * (2 * kl + ku + 1))
         NETSIM_KEY[0] = next(k for k in out if k.startswith("netsim Factored"))
         # the bare dgbtrs call, without the permutation gather/scatter
@@ -176,6 +198,17 @@ def solve_costs(E, G, h, with_klu=True):
                 gbtrs(lu_f, kl, ku, piv32, y)
                 return y
             out["  compiled banded solve (numba loop on dgbtrf's factors)"] = (None, _timeit(nb_solve), None)
+            inv = 1.0 / lu_f[kl + ku]
+            gi = _NB["inv"]
+            y = bp.copy()
+            gi(lu_f, kl, ku, piv32, inv, y)
+            assert np.allclose(y, ref, rtol=1e-9, atol=1e-12 * np.abs(ref).max())
+
+            def nb_solve_inv():
+                y = bp.copy()
+                gi(lu_f, kl, ku, piv32, inv, y)
+                return y
+            out["  compiled banded solve, reciprocal pivots (numba)"] = (None, _timeit(nb_solve_inv), None)
     if with_klu:
         try:
             import PyKLU
@@ -192,57 +225,79 @@ def solve_costs(E, G, h, with_klu=True):
     return out
 
 
+def _scheme_cost(system, tr, scheme):
+    """One in-process run of netsim's sparse stepper with `scheme`; its per-step cost and the
+    cost of one solve with each matrix it factored at its longest step."""
+    from netsim.stepper import Stepper
+
+    st = Stepper(system, scheme=scheme)
+    st.run(tr.grid(), tr.stop, tr.rtol, tr.atol)
+    tm = st.timing
+    steps = st.steps + st.rejected
+    row = dict(scheme=scheme, method=st.used, steps=st.steps, rejected=st.rejected,
+               pilot_s=tm["pilot_s"], march_s=tm["march_s"], per_step_s=tm["march_s"] / max(steps, 1))
+    rng = np.random.default_rng(1)
+    b = rng.uniform(-1, 1, st.E.shape[0])
+    if scheme == "radau":
+        h = max(st.radau.cache)
+        real, cplx = st.radau.cache[h]
+        bc = b + 1j * rng.uniform(-1, 1, b.size)
+        row.update(h=h, real_solve_s=_timeit(lambda: real.solve(b)),
+                   complex_solve_s=_timeit(lambda: cplx.solve(bc)), solver=real.kind)
+        row["step_solves_s"] = 2 * row["real_solve_s"] + row["complex_solve_s"]   # 1 real, 1 complex, 1 real (error)
+    else:
+        h = max(k[0] for k in st.cache if k[1] == 0.5)
+        f = st.cache[(h, 0.5)]
+        row.update(h=h, real_solve_s=_timeit(lambda: f.solve(b)), solver=f.kind)
+        row["step_solves_s"] = row["real_solve_s"]
+    row["per_step_over_solve_pair"] = row["per_step_s"] / row["real_solve_s"]
+    row["per_step_over_own_solves"] = row["per_step_s"] / row["step_solves_s"]
+    return row
+
+
 def step_cost(family, n, rtol, out_dir, log=print):
-    """netsim's per-step cost at N vs one triangular solve pair; a dict for the report."""
+    """netsim's per-step cost at N (both sparse schemes) vs one triangular solve pair of the
+    matrices it factored; plus the solver comparison on E/h + G/2; a dict for the report."""
     c, net, tr, system, t_load, t_asm = load_system(family, n, rtol, out_dir)
     E, G = system.E.tocsr(), system.G.tocsr()
-    row = dict(family=family, n=n, rtol=rtol, unknowns=int(E.shape[0]), load_s=t_load, assemble_s=t_asm)
-    try:
-        from netsim.stepper import Stepper
-
-        t0 = time.perf_counter()
-        st = Stepper(system)
-        t_setup = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        st.run(tr.grid(), tr.stop, tr.rtol, tr.atol)
-        t_run = time.perf_counter() - t0
-        steps = st.steps + st.rejected
-        row.update(stepper_setup_s=t_setup, stepper_run_s=t_run, steps=st.steps, rejected=st.rejected,
-                   factorizations=len(st.cache), per_step_s=t_run / max(steps, 1), method=st.used)
-    except Exception as exc:  # the stepper is netsim's internal API: report, don't crash
-        row["stepper_error"] = f"{type(exc).__name__}: {exc}"
+    row = dict(family=family, n=n, rtol=rtol, unknowns=int(E.shape[0]), load_s=t_load, assemble_s=t_asm,
+               schemes=[])
+    for scheme in ("radau", "trapezoid"):
+        try:
+            r = _scheme_cost(system, tr, scheme)
+        except Exception as exc:  # the stepper is netsim's internal API: report, don't crash
+            r = dict(scheme=scheme, error=f"{type(exc).__name__}: {exc}")
+        row["schemes"].append(r)
+        if "per_step_s" in r:
+            log(f"  {family} N={n} {r['method']}: {r['steps']} steps + {r['rejected']} rejected, "
+                f"{r['per_step_s'] * 1e6:.0f} us/step = {r['per_step_over_solve_pair']:.2f} x one real "
+                f"solve pair ({r['real_solve_s'] * 1e6:.0f} us), {r['per_step_over_own_solves']:.2f} x the "
+                "solves a step makes")
     costs = solve_costs(E, G, c.step)
     row["solvers"] = {k: dict(factor_s=v[0], solve_s=v[1], nnz=v[2]) for k, v in costs.items()}
-    ref_solve = costs["SuperLU (COLAMD)"][1]
-    row["superlu_solve_s"] = ref_solve
-    if NETSIM_KEY[0] in costs:
-        row["netsim_solve_s"] = costs[NETSIM_KEY[0]][1]
-    if "per_step_s" in row:
-        row["per_step_over_superlu"] = row["per_step_s"] / ref_solve
-        if "netsim_solve_s" in row:
-            row["per_step_over_netsim_solve"] = row["per_step_s"] / row["netsim_solve_s"]
-        log(f"  {family} N={n}: {row['steps']} steps + {row['rejected']} rejected, "
-            f"{row['factorizations']} factorizations, run {t_run:.2f} s -> {row['per_step_s'] * 1e6:.0f} us/step "
-            f"= {row['per_step_over_superlu']:.2f} x one SuperLU solve pair ({ref_solve * 1e6:.0f} us)")
     return row
 
 
 def render(rows):
-    lines = ["Per-step cost vs one triangular solve pair of M = E/h + G/2 (in-process, medians):", "",
-             "| family | N | rtol | unknowns | netsim steps (+rej.) | factorizations | stepper run s | "
-             "netsim per step | SuperLU solve | per step / SuperLU solve | netsim's own solve | "
-             "per step / own solve |",
+    lines = ["Per-step cost vs one triangular solve pair of the matrix netsim factored at its longest "
+             "step (in-process, medians; the pilot pass excluded). A radau5 step solves with the real "
+             "matrix twice (stages, error estimate) and with the complex one once; a trapezoid step once.", "",
+             "| family | N | rtol | unknowns | scheme (solver) | steps (+rej.) | run s | per step | "
+             "one real solve pair | per step / real solve pair | the step's own solves | per step / own solves |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        if "per_step_s" not in r:
-            lines.append(f"| {r['family']} | {r['n']:,} | {r.get('rtol', '')} | {r['unknowns']:,} | {r.get('stepper_error')} |")
-            continue
-        own = r.get("netsim_solve_s")
-        lines.append(f"| {r['family']} | {r['n']:,} | {r['rtol']:g} | {r['unknowns']:,} | {r['steps']} (+{r['rejected']}) | "
-                     f"{r['factorizations']} | {r['stepper_run_s']:.2f} | {r['per_step_s'] * 1e6:.0f} µs | "
-                     f"{r['superlu_solve_s'] * 1e6:.0f} µs | {r['per_step_over_superlu']:.2f}× | "
-                     + ("—" if own is None else f"{own * 1e6:.0f} µs | {r['per_step_s'] / own:.2f}×") + " |")
-    lines += ["", "Solvers on the same matrix (factor once, then one solve = forward + back substitution):", "",
+        for s in r.get("schemes", []):
+            if "per_step_s" not in s:
+                lines.append(f"| {r['family']} | {r['n']:,} | {r['rtol']:g} | {r['unknowns']:,} | {s['scheme']}: "
+                             f"{s.get('error')} |")
+                continue
+            lines.append(f"| {r['family']} | {r['n']:,} | {r['rtol']:g} | {r['unknowns']:,} | {s['scheme']} "
+                         f"({s['solver']}) | {s['steps']} (+{s['rejected']}) | {s['march_s']:.2f} | "
+                         f"{s['per_step_s'] * 1e6:.0f} µs | {s['real_solve_s'] * 1e6:.0f} µs | "
+                         f"{s['per_step_over_solve_pair']:.2f}× | {s['step_solves_s'] * 1e6:.0f} µs | "
+                         f"{s['per_step_over_own_solves']:.2f}× |")
+    lines += ["", "Solvers on the same matrix E/h + G/2 at h = the output step (factor once, then one "
+              "solve = forward + back substitution):", "",
               "| family | N | solver | factor | solve | stored factor entries |", "|---|---|---|---|---|---|"]
     for r in rows:
         for name, s in r["solvers"].items():

@@ -26,6 +26,8 @@ import numpy as np
 
 from .errors import SimulationError
 
+MAX_OUT = 16             # the longest step, in output steps (the dense output is cubic)
+START = 6                # the first step after a restart: the longest / 2**START
 LOCAL = 1.0              # the embedded estimate's tolerance, as a fraction of rtol × peak
 _S6 = math.sqrt(6.0)
 C = np.array([(4 - _S6) / 10, (4 + _S6) / 10, 1.0])                 # collocation nodes
@@ -105,15 +107,14 @@ class RadauMarch:
             r0[self.rows] += self.Bsub @ (U @ self.tir)
             rc[self.rows] += self.Bsub @ (U @ self.tic)
         w0 = real.solve(r0)
-        wc = cplx.solve(rc)
-        w1, w2 = wc.real, wc.imag
-        x_new = x + T[2, 0] * w0
-        x_new += T[2, 1] * w1
-        x_new += T[2, 2] * w2
+        wc = np.ascontiguousarray(cplx.solve(rc))
+        wv = wc.view(np.float64).reshape(-1, 2)               # columns W₁, W₂: one BLAS pass
+        x_new = wv @ T[2, 1:]
+        x_new += T[2, 0] * w0
+        x_new += x
         # Radau5's embedded estimate: (γ/h·E + G)⁻¹·(f(t, x) + E·Σ DD_i Z_i / h)
-        dz = (DDT[0] / h) * w0
-        dz += (DDT[1] / h) * w1
-        dz += (DDT[2] / h) * w2
+        dz = wv @ (DDT[1:] / h)
+        dz += (DDT[0] / h) * w0
         ez = st.E @ dz
         ez -= gx
         if st.inputs.waves:
@@ -122,14 +123,15 @@ class RadauMarch:
         if fine:   # first step or after a rejection: filter the stiff part once more
             ez -= st.G @ err
             err = real.solve(ez)
-        stages = self._stages(st.Cx, x, w0, w1, w2)
-        dstages = self._stages(st.Cd, x, w0, w1, w2) if self.has_d else None
+        stages = self._stages(st.Cx, x, w0, wc)
+        dstages = self._stages(st.Cd, x, w0, wc) if self.has_d else None
         return x_new, err, stages, dstages
 
     @staticmethod
-    def _stages(Cm, x, w0, w1, w2):
-        """Cm·[x, X₁, X₂, X₃] from Cm·x and Cm·W (X_i = x + Σ_j T_ij W_j)."""
-        cw = np.column_stack([Cm @ w0, Cm @ w1, Cm @ w2])     # (m, 3)
+    def _stages(Cm, x, w0, wc):
+        """Cm·[x, X₁, X₂, X₃] from Cm·x and Cm·W (X_i = x + Σ_j T_ij W_j; wc = W₁ + iW₂)."""
+        cc = Cm @ wc                                          # contiguous, no copies of views
+        cw = np.column_stack([Cm @ w0, cc.real, cc.imag])     # (m, 3)
         cx = Cm @ x
         return np.column_stack([cx, cx[:, None] + cw @ T.T])  # (m, 4)
 
@@ -137,15 +139,15 @@ class RadauMarch:
 def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
     """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid)).
     `ftz`: subnormals are flushed by the processor, so the states need not be."""
-    rm = RadauMarch(st)
+    rm = st.radau = RadauMarch(st)                 # kept for inspection (benchmarks)
     inv_stol = 1.0 / stol
     out = np.empty((st.Cx.shape[0], grid.size))
     edges = list(st.inputs.breakpoints(t_stop)) + [t_stop]
-    h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
+    h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
     ex = st.e_start.copy()
     eps = 1e-7 * h_max
     x, t, gi = None, 0.0, 0
-    h0 = st._ladder(h_max * 2.0 ** -8, h_max)
+    h0 = st._ladder(h_max * 2.0 ** -START, h_max)
     h_prev = None
     tstart = _time.monotonic()
     has_d = st.Cd.nnz > 0
@@ -159,6 +161,9 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             h_try = min(h, edge - t)
             if edge - t - h_try < 1e-9 * h_try:
                 h_try = edge - t
+                snap = st._ladder(h_try * (1 + 1e-9), h_max)   # a rung within rounding: reuse it
+                if abs(snap - h_try) <= 1e-9 * h_try:
+                    h_try = snap
             if h_try <= 1e-13 * t_stop:
                 t = edge
                 break

@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from .errors import SimulationError
 
 MAX_BAND = 80
+PILOT = 128              # steps of the fixed-step pass that measures the scales
 TINY = 1e-30             # states below this fraction of their scale are flushed to zero
 TINY_ABS = 1e-200        # ... and below this absolute value before the scales are known
 STATE_GUARD = 30.0       # whole-state error may be this many times looser than the probes'
@@ -248,22 +249,28 @@ class Stepper:
     def _run(self, grid, t_stop, rtol, atol):
         """run() with subnormals flushed: the pilot for the scales, then the march."""
         h_out = float(np.min(np.diff(grid))) if grid.size > 1 else t_stop
-        # a coarse fixed-step pass (at most 250 steps) only to learn the scales of the
+        # a coarse fixed-step pass (at most PILOT steps) only to learn the scales of the
         # probes and of every state
         peaks_x = np.zeros(self.E.shape[0])
-        pilot = self._march(grid[:: max(1, grid.size // 250)], t_stop, None, None,
-                            fixed=max(h_out, t_stop / 250), peaks=peaks_x)
+        t_pilot = _time.perf_counter()
+        pilot = self._march(grid[:: max(1, grid.size // PILOT)], t_stop, None, None,
+                            fixed=max(h_out, t_stop / PILOT), peaks=peaks_x)
         peak = np.abs(pilot).max(axis=1) if pilot.size else np.zeros(self.Cx.shape[0])
         floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-300)
         ptol = rtol * np.maximum(peak, 0.0) + floor
         stol = self._state_tol(peaks_x, rtol)
         self.tiny = np.maximum(TINY / rtol * stol, 1e-300)
+        self.timing = {"pilot_s": _time.perf_counter() - t_pilot, "pilot_steps": self.steps}
+        self.steps = self.rejected = 0          # from here on: the steps of the run proper
+        t_march = _time.perf_counter()
         if self.scheme == "radau":
             from .radau import LOCAL as RLOCAL, march
 
-            return march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol, rtol, self.ftz)
-        # local error per step kept well below the promise, which is about the global error
-        return self._march(grid, t_stop, LOCAL * ptol, rtol)
+            out = march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol, rtol, self.ftz)
+        else:  # local error per step kept well below the promise, about the global error
+            out = self._march(grid, t_stop, LOCAL * ptol, rtol)
+        self.timing["march_s"] = _time.perf_counter() - t_march
+        return out
 
     def flush(self, x):
         """Set the states far below their scale to exact zeros, in place. Ahead of a wave
