@@ -80,13 +80,16 @@ class RadauMarch:
         self.has_d = st.Cd.nnz > 0
 
     def factors(self, h):
-        """(γ/h·E + G, (α − iβ)/h·E + G) factored, cached by h."""
-        f = self.cache.get(h)
-        if f is None:
-            from .stepper import Factored
+        """(γ/h·E + G, (α − iβ)/h·E + G) factored, cached by h (least recently used out
+        first; as many as about 250 MB of factors hold, at least 4)."""
+        f = self.cache.pop(h, None)
+        if f is not None:
+            self.cache[h] = f            # most recently used last
+        else:
+            from .stepper import Factored, cache_limit
 
             st = self.st
-            if len(self.cache) > 24:
+            while len(self.cache) >= cache_limit(st.E.nnz + st.G.nnz, 3):
                 self.cache.pop(next(iter(self.cache)))
             real = Factored((st.E * (GAMMA / h) + st.G).tocsr(), st.perm, st.band)
             cplx = Factored((st.E.astype(complex) * (MU / h) + st.G).tocsr(), st.perm, st.band)

@@ -32,6 +32,12 @@ STATE_GUARD = 30.0       # whole-state error may be this many times looser than 
 LOCAL = 0.03             # local error per step, as a fraction of the promised global error
 
 
+def cache_limit(nnz: int, words: int) -> int:
+    """How many factorizations to keep: about 250 MB of them, between 4 and 24 (`words`:
+    8-byte words per stored matrix entry, fill included)."""
+    return max(4, min(24, int(2.5e8 // (8 * words * max(nnz, 1)))))
+
+
 def klu_available() -> bool:
     """True when KLU (the PyPI wheel `pyklu`) can be imported."""
     try:
@@ -192,7 +198,7 @@ class Stepper:
         key = (h, theta)
         f = self.cache.get(key)
         if f is None:
-            if len(self.cache) > 48:
+            while len(self.cache) >= cache_limit(self.E.nnz + self.G.nnz, 2):
                 self.cache.pop(next(iter(self.cache)))
             f = self.cache[key] = Factored((self.E / h + theta * self.G).tocsr(), self.perm, self.band)
         return f
@@ -201,7 +207,7 @@ class Stepper:
         """E/h − G/2, the trapezoid's right-hand matrix, cached like the factorizations."""
         m = self._explicit.get(h)
         if m is None:
-            if len(self._explicit) > 48:
+            while len(self._explicit) >= cache_limit(self.E.nnz + self.G.nnz, 1):
                 self._explicit.pop(next(iter(self._explicit)))
             m = self._explicit[h] = (self.E / h - 0.5 * self.G).tocsr()
         return m
