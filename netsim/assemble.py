@@ -39,10 +39,11 @@ class System:
 
 
 class _Triplets:
-    """COO accumulator for one sparse matrix."""
+    """COO accumulator for one sparse matrix: single entries and whole arrays of them."""
 
     def __init__(self):
         self.r, self.c, self.v = [], [], []
+        self.chunks = []
 
     def add(self, i, j, val):
         if i is not None and j is not None:
@@ -50,8 +51,22 @@ class _Triplets:
             self.c.append(j)
             self.v.append(val)
 
+    def add_arrays(self, i, j, val):
+        """Entries (i[k], j[k], val[k]) where both indices are valid (≥ 0; -1 is ground)."""
+        ok = (i >= 0) & (j >= 0)
+        self.chunks.append((i[ok], j[ok], val[ok]))
+
     def matrix(self, shape):
-        return sp.csr_matrix((self.v, (self.r, self.c)), shape=shape)
+        parts = [(np.asarray(self.r, dtype=np.int64), np.asarray(self.c, dtype=np.int64),
+                  np.asarray(self.v, dtype=float))] + self.chunks
+        r, c, v = (np.concatenate([p[k] for p in parts]) for k in range(3))
+        return sp.csr_matrix((v, (r, c)), shape=shape)
+
+
+def _stamp_two_terminal(T, a, b, c):
+    """The conductance-like stamp of elements between nodes a and b (arrays, -1 = ground)."""
+    T.add_arrays(np.concatenate([a, b, a, b]), np.concatenate([a, b, b, a]),
+                 np.concatenate([c, c, -c, -c]))
 
 
 def assemble(net, probes=None, initial=()) -> System:
@@ -66,11 +81,12 @@ def assemble(net, probes=None, initial=()) -> System:
     col = {}       # source element name -> column of B
     inputs = []
     for el in net.elements.values():
-        if el.kind in ("T", "across_source"):
+        kind = el.etype.kind
+        if kind in ("T", "across_source"):
             var[el.name] = idx
             names.append(f"f({el.name})")
             idx += 1
-        if el.kind in ("across_source", "through_source"):
+        if kind in ("across_source", "through_source"):
             col[el.name] = len(inputs)
             d = el.etype.derivative
             inputs.append(Derived(el.waveform, derivative=d) if d else el.waveform)
@@ -95,31 +111,32 @@ def assemble(net, probes=None, initial=()) -> System:
     def ni(node):
         return node_ix.get(node) if node != GROUND else None
 
-    for el in net.elements.values():
-        a, b = ni(el.nodes[0]), ni(el.nodes[1])
-        if el.kind in ("A", "D"):
-            T = E if el.kind == "A" else G
-            c = el.p if el.kind == "A" else 1.0 / el.p
-            T.add(a, a, c)
-            T.add(b, b, c)
-            T.add(a, b, -c)
-            T.add(b, a, -c)
-        elif el.kind in ("T", "across_source"):
-            j = var[el.name]
-            G.add(a, j, 1.0)
-            G.add(b, j, -1.0)
-            if el.kind == "T":
-                E.add(j, j, el.p)
-                G.add(j, a, -1.0)
-                G.add(j, b, 1.0)
-            else:
-                G.add(j, a, 1.0)
-                G.add(j, b, -1.0)
-                B.add(j, col[el.name], 1.0)
-        else:  # through source: drives its through variable from p to n
-            k = col[el.name]
-            B.add(a, k, -1.0)
-            B.add(b, k, 1.0)
+    els = list(net.elements.values())
+    kind = np.array([el.etype.kind for el in els] or [""], dtype=object)[: len(els)]
+    ia = np.array([node_ix.get(el.nodes[0], -1) for el in els], dtype=np.int64)
+    ib = np.array([node_ix.get(el.nodes[1], -1) for el in els], dtype=np.int64)
+    pv = np.array([np.nan if el.value is None else el.p for el in els], dtype=float)
+    for k, T, coef in (("A", E, pv), ("D", G, 1.0 / np.where(kind == "D", pv, 1.0))):
+        sel = kind == k
+        _stamp_two_terminal(T, ia[sel], ib[sel], coef[sel])
+    for k in ("T", "across_source"):
+        sel = np.flatnonzero(kind == k)
+        j = np.array([var[els[i].name] for i in sel], dtype=np.int64)
+        a, b, one = ia[sel], ib[sel], np.ones(sel.size)
+        G.add_arrays(a, j, one)
+        G.add_arrays(b, j, -one)
+        if k == "T":
+            E.add_arrays(j, j, pv[sel])
+            G.add_arrays(j, a, -one)
+            G.add_arrays(j, b, one)
+        else:
+            G.add_arrays(j, a, one)
+            G.add_arrays(j, b, -one)
+            B.add_arrays(j, np.array([col[els[i].name] for i in sel], dtype=np.int64), one)
+    sel = np.flatnonzero(kind == "through_source")   # drives its through variable from p to n
+    kcol = np.array([col[els[i].name] for i in sel], dtype=np.int64)
+    B.add_arrays(ia[sel], kcol, -np.ones(sel.size))
+    B.add_arrays(ib[sel], kcol, np.ones(sel.size))
     for node, j in integ.items():
         E.add(j, j, 1.0)
         G.add(j, node_ix[node], -1.0)
@@ -200,7 +217,10 @@ def assemble(net, probes=None, initial=()) -> System:
             x0[var[pr.ref.targets[0]]] = value
     Em = E.matrix((n, n))
     e0 = Em @ x0   # the stored quantities the start must keep: charges, momenta, fluxes
-    for el in net.elements.values():
+    pairs = [pr for pr, _, _ in initial if pr.ref.letter == "v" and len(pr.ref.targets) == 2]
+    touched = (net.elements.values() if pairs else   # else only x(E) integrals need fixing
+               [net.elements[name] for name in e_integ])
+    for el in touched:
         if el.kind != "A":
             continue
         a_, b_ = ni(el.nodes[0]), ni(el.nodes[1])
