@@ -14,8 +14,11 @@ system splits into one real solve with `γ/h·E + G` and one complex solve with
 `(α − iβ)/h·E + G`, both factored once per step size (binary ladder, as the trapezoid's).
 The local error comes from Radau5's embedded formula (one more solve with the real
 matrix), measured on the probes (rtol × each probe's peak) and on every state against its
-own peak (a wave that has not reached a probe yet still counts). Output samples come from
-the collocation polynomial, evaluated in probe space.
+own peak (a wave that has not reached a probe yet still counts). Steps longer than 16
+output steps (up to 64) must also bring the estimate down as (16Δt/h)³: the error a long
+step makes in a travelling wave adds up over every later step (a 10⁴-mass chain's far end
+was 11× off its promise with plain control at 64Δt, within it with this rule). Output
+samples come from the collocation polynomial, evaluated in probe space.
 """
 from __future__ import annotations
 
@@ -26,7 +29,9 @@ import numpy as np
 
 from .errors import SimulationError
 
-MAX_OUT = 16             # the longest step, in output steps (the dense output is cubic)
+MAX_OUT = 64             # the longest step, in output steps
+UNIT_POW = 3.0          # beyond 16 output steps the estimate must also fall as (16Δt/h)^3
+HOLD = 8                 # accepted steps without growth after a rejection
 START = 6                # the first step after a restart: the longest / 2**START
 LOCAL = 1.0              # the embedded estimate's tolerance, as a fraction of rtol × peak
 _S6 = math.sqrt(6.0)
@@ -147,6 +152,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
     out = np.empty((st.Cx.shape[0], grid.size))
     edges = list(st.inputs.breakpoints(t_stop)) + [t_stop]
     h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
+    h_unit = min(h_max, 16 * (grid[1] - grid[0]) if grid.size > 1 else h_max)
     ex = st.e_start.copy()
     eps = 1e-7 * h_max
     x, t, gi = None, 0.0, 0
@@ -159,7 +165,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             continue
         x = st.restart(ex if x is None else st.E @ x, t, eps)   # onto the constraints at t+
         h = h0 if h_prev is None else max(h0, st._ladder(h_prev / 4, h_max))
-        first, fine = True, True
+        first, fine, hold = True, True, 0
         while t < edge:
             h_try = min(h, edge - t)
             if edge - t - h_try < 1e-9 * h_try:
@@ -178,12 +184,18 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             np.abs(err_v, out=err_v)
             err_v *= inv_stol
             err = max(float(np.max(e_probe / ptol, initial=0.0)), float(err_v.max(initial=0.0)))
+            q = 4.0                  # the estimate grows as h⁴
+            if h_try > h_unit:       # beyond 16 output steps: also by (h/h_unit)^UNIT_POW
+                err *= (h_try / h_unit) ** UNIT_POW
+                q += UNIT_POW
             if err > 1.0 and h_try > 1e-12 * t_stop:
                 st.rejected += 1
-                h = st._ladder(h_try * max(0.125, 0.9 * err ** -0.25), h_max)
-                fine = True
+                h = st._ladder(h_try * max(0.125, 0.9 * err ** (-1 / q)), h_max)
+                fine, hold = True, HOLD      # and no growth for a while: no rung see-saw
                 continue
-            h = st._ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** -0.25), h_max)
+            h = st._ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** (-1 / q)), h_max)
+            if hold:
+                h, hold = min(h, h_try), hold - 1
             fine = first = False
             t_new = t + h_try if t + h_try < edge else edge
             closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop   # a jump's sample waits

@@ -126,3 +126,32 @@ def test_ode_solvers_agree_with_the_exponential_integrator(method):
     res = netsim.simulate(net, analysis=tr)
     for p in ref.probes:
         assert np.abs(res[p] - ref[p]).max() <= 1e-7 * np.abs(ref[p]).max(), p
+
+
+def _chain(n, rtol, method):
+    lines = ["netsim: 1", f"name: chain{n}", "domain: translational", "elements:",
+             "  V1: {type: velocity_source, nodes: [base, ground], waveform: {shape: sine, "
+             "amplitude: 1, frequency: 50}}"]
+    prev = "base"
+    for k in range(1, n + 1):
+        lines += [f"  K{k}: {{type: spring, nodes: [{prev}, m{k}], k: 1e6}}",
+                  f"  B{k}: {{type: damper, nodes: [{prev}, m{k}], b: 50}}",
+                  f"  M{k}: {{type: mass, nodes: [m{k}], m: 1}}"]
+        prev = f"m{k}"
+    lines += ["analyses:", f"  transient: {{stop: 0.3, step: 1e-4, rtol: {rtol}, method: {method}}}",
+              f"probes: [v(m1), v(m{n // 2}), v(m{n}), f(K{n})]"]
+    return netsim.loads("\n".join(lines))
+
+
+@pytest.mark.parametrize("rtol", [1e-3, 1e-5])
+def test_auto_picks_radau5_on_a_long_chain_and_keeps_each_probes_promise(rtol):
+    """A 250-mass chain (501 unknowns, so `auto` takes the sparse path): the wave from the
+    driven end reaches the far end after 0.25 s, so errors made anywhere on the way arrive
+    at the far probes. Reference: the exact dense engine (DOP853 on the reduced ODE at
+    rtol 1e-10). Tolerance: each probe within 3 × rtol × its own peak."""
+    ref = netsim.simulate(_chain(250, 1e-10, "dop853"))
+    res = netsim.simulate(_chain(250, rtol, "auto"))
+    assert res.method.startswith("radau5")
+    for p in ref.probes:
+        peak = np.abs(ref[p]).max()
+        assert np.abs(res[p] - ref[p]).max() <= 3 * rtol * peak, p
