@@ -1,14 +1,30 @@
 """YAML reading that keeps the source position of every node.
 
-PyYAML's composer gives nodes with marks; we turn them into plain dicts and lists
-(`LMap`, `LList`) that remember where each key and value came from, resolve plain
-scalars by YAML 1.2 core rules (so `1e-9` is a number), reject duplicate keys (YAML's
-silent overwrite would lose an element) and refuse alias bombs and oversized files.
+The result is plain dicts and lists (`LMap`, `LList`) that can tell where each key, value
+and item came from; plain scalars are resolved by YAML 1.2 core rules (so `1e-9` is a
+number), duplicate keys are rejected (YAML's silent overwrite would lose an element), and
+alias bombs and oversized files are refused.
+
+Two readers give the same result:
+
+- a fast reader for the block-and-flow subset that netlists are written in (block
+  mappings and sequences, one-line or continued flow collections, plain and simple quoted
+  scalars, comments). It classifies each line by its *shape* (the line with every name and
+  number character deleted, computed for the whole text at once with `str.translate`), so
+  a netlist of a million elements costs a few dictionary look-ups per line. It keeps no
+  positions, only each collection's line: positions are worked out when asked for, by
+  re-reading that line. Anything outside the subset (and anything YAML would reject) makes
+  it give up, and then
+- the full reader: PyYAML's C parser, whose event stream is turned straight into
+  LMap/LList (no node tree is composed), keeping the parser's marks. It reports every YAML
+  error, duplicate key, alias bomb and oversized document at its position.
 """
 from __future__ import annotations
 
 import os
 import re
+from array import array
+from bisect import bisect_right
 from typing import NamedTuple
 
 import yaml
@@ -26,97 +42,33 @@ _FLOAT = re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$")
 _INF = re.compile(r"^[-+]?\.(inf|Inf|INF)$")
 _NAN = re.compile(r"^\.(nan|NaN|NAN)$")
 
-_DEFAULT_TAGS = {yaml.ScalarNode: "tag:yaml.org,2002:str",
+_STR_TAG = "tag:yaml.org,2002:str"
+_DEFAULT_TAGS = {yaml.ScalarNode: _STR_TAG,
                  yaml.SequenceNode: "tag:yaml.org,2002:seq", yaml.MappingNode: "tag:yaml.org,2002:map"}
+_PLAIN_TAGS = frozenset((
+    "tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null", "tag:yaml.org,2002:timestamp",
+))
 
-try:  # the C composer is several times faster on large netlists and keeps marks too
+try:  # the C parser is several times faster and keeps marks too
     from yaml._yaml import CParser as _Parser
 except ImportError:  # pragma: no cover - PyYAML built without libyaml
-    from yaml.composer import Composer
     from yaml.parser import Parser
     from yaml.reader import Reader
     from yaml.scanner import Scanner
 
-    class _Parser(Reader, Scanner, Parser, Composer):
+    class _Parser(Reader, Scanner, Parser):
         def __init__(self, stream):
             Reader.__init__(self, stream)
             Scanner.__init__(self)
             Parser.__init__(self)
-            Composer.__init__(self)
 
 
-class _Loader(_Parser, yaml.resolver.BaseResolver):
-    """Composer only; every plain scalar stays a string that resolve_plain reads as YAML 1.2."""
+# ---------------------------------------------------------------- scalars
 
-    def __init__(self, stream):
-        _Parser.__init__(self, stream)
-        yaml.resolver.BaseResolver.__init__(self)
-
-    def resolve(self, kind, value, implicit):
-        return _DEFAULT_TAGS[kind]
-
-
-class LMap(dict):
-    """A mapping that knows its own position and those of its keys and values.
-
-    Positions are kept as the parser's marks and turned into `Pos` only when asked for.
-    """
-
-    file: str = "<string>"
-    mark = None
-
-    def _pos(self, mark) -> Pos:
-        if mark is None:
-            return self.pos
-        return Pos(self.file, mark.line + 1, mark.column + 1)
-
-    @property
-    def pos(self) -> Pos:
-        m = self.mark
-        return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
-
-    @pos.setter
-    def pos(self, value: Pos):
-        self.file = value.file
-        self.mark = _Mark(value.line - 1, value.col - 1)
-
-    def where(self, key) -> Pos:
-        """Position of the value under `key` (or of the mapping itself if absent)."""
-        return self._pos(self._vmarks.get(key)) if hasattr(self, "_vmarks") else self.pos
-
-    def where_key(self, key) -> Pos:
-        """Position of `key` itself."""
-        return self._pos(self._kmarks.get(key)) if hasattr(self, "_kmarks") else self.pos
-
-
-class LList(list):
-    """A sequence that knows its own position and those of its items."""
-
-    file: str = "<string>"
-    mark = None
-
-    @property
-    def pos(self) -> Pos:
-        m = self.mark
-        return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
-
-    @property
-    def item_pos(self) -> list:
-        return [self.where(i) for i in range(len(self._marks))]
-
-    def where(self, i: int) -> Pos:
-        """Position of item `i`."""
-        if 0 <= i < len(self._marks):
-            m = self._marks[i]
-            return Pos(self.file, m.line + 1, m.column + 1)
-        return self.pos
-
-
-class _Mark(NamedTuple):
-    line: int
-    column: int
-
-
+_WORDS = {"": None, "~": None, "null": None, "Null": None, "NULL": None,
+          "true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
+_NUMBER_START = frozenset("0123456789+-.")
 _PLAIN_CACHE: dict = {}
 
 
@@ -134,12 +86,8 @@ def resolve_plain(text: str):
 
 
 def _resolve_plain(text: str):
-    if text in ("", "~", "null", "Null", "NULL"):
-        return None
-    if text in ("true", "True", "TRUE"):
-        return True
-    if text in ("false", "False", "FALSE"):
-        return False
+    if text[:1] not in _NUMBER_START:      # names: most scalars, settled by one look-up
+        return _WORDS.get(text, text) if len(text) <= 5 else text
     if _INT.match(text):
         return int(text)
     if _HEX.match(text):
@@ -155,83 +103,252 @@ def _resolve_plain(text: str):
     return text
 
 
-class _Builder:
-    """Turns composed nodes into LMap/LList/scalars, counting nodes to stop alias bombs."""
+class _Scalars(dict):
+    """Raw scalar text (quotes included for quoted ones) -> value, for one document."""
 
-    def __init__(self, file: str):
+    def __missing__(self, raw):
+        c = raw[:1]
+        val = raw[1:-1] if c in ("'", '"') else _resolve_plain(raw)
+        self[raw] = val
+        return val
+
+
+# ---------------------------------------------------------------- positions
+
+class _Mark(NamedTuple):
+    line: int       # 0-based, like the parser's marks
+    column: int
+
+
+class _Source:
+    """One document's text, for the positions the fast reader works out when asked."""
+
+    __slots__ = ("file", "text", "starts", "scalars")
+
+    def __init__(self, file: str, text: str, starts):
         self.file = file
-        self.count = 0
-        self.seen: set[int] = set()
-        self.sizes: dict[int, int] = {}
-        self.alias_nodes = 0
+        self.text = text
+        self.starts = starts        # offset of each line's first character, and len(text) + 1
 
-    def size(self, node) -> int:
-        """Number of nodes `node` expands to (memoised, so shared subtrees cost once)."""
-        key = id(node)
-        if key not in self.sizes:
-            kids = []
-            if isinstance(node, yaml.SequenceNode):
-                kids = node.value
-            elif isinstance(node, yaml.MappingNode):
-                kids = [n for pair in node.value for n in pair]
-            self.sizes[key] = 1 + sum(self.size(k) for k in kids)
-        return self.sizes[key]
+    def line(self, i: int) -> str:
+        return self.text[self.starts[i]:self.starts[i + 1] - 1]
 
-    def pos(self, node) -> Pos:
-        return Pos(self.file, node.start_mark.line + 1, node.start_mark.column + 1)
-
-    def build(self, node):
-        self.count += 1
-        if self.count > MAX_NODES:
-            raise InputError(
-                f"the document expands to more than {MAX_NODES} nodes", self.pos(node))
-        if isinstance(node, (yaml.SequenceNode, yaml.MappingNode)):
-            if id(node) in self.seen:  # an alias: refuse exponential expansion up front
-                self.alias_nodes += self.size(node)
-                if self.alias_nodes > MAX_ALIAS_NODES:
-                    raise InputError(
-                        f"YAML aliases expand to more than {MAX_ALIAS_NODES} nodes"
-                        " (an alias bomb?)", self.pos(node))
-            self.seen.add(id(node))
-        if isinstance(node, yaml.ScalarNode):
-            if not node.style and node.tag in _PLAIN_TAGS:
-                return resolve_plain(node.value)
-            return node.value
-        if isinstance(node, yaml.SequenceNode):
-            out = LList()
-            out.file, out.mark = self.file, node.start_mark
-            out._marks = [item.start_mark for item in node.value]   # not the nodes: let them go
-            for item in node.value:
-                out.append(self.build(item))
-            return out
-        if isinstance(node, yaml.MappingNode):
-            out = LMap()
-            out.file, out.mark = self.file, node.start_mark
-            kmarks, vmarks = {}, {}
-            out._kmarks, out._vmarks = kmarks, vmarks
-            for knode, vnode in node.value:
-                key = self.build(knode)
-                if isinstance(key, (LMap, LList)):
-                    raise InputError("a mapping key must be a plain name", self.pos(knode))
-                if key in out:
-                    first = out.where_key(key)
-                    raise InputError(
-                        f"duplicate key '{key}' (first defined at line {first.line});"
-                        " YAML would silently keep only the last one",
-                        self.pos(knode),
-                    )
-                out[key] = self.build(vnode)
-                kmarks[key] = knode.start_mark
-                vmarks[key] = vnode.start_mark
-            return out
-        raise InputError("unsupported YAML node", self.pos(node))  # pragma: no cover
+    @property
+    def nlines(self) -> int:
+        return len(self.starts) - 1
 
 
-_PLAIN_TAGS = frozenset((
-    "tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
-    "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null", "tag:yaml.org,2002:timestamp",
-))
+def _file_of(s) -> str:
+    return s if isinstance(s, str) else s.file
 
+
+class LMap(dict):
+    """A mapping that knows its own position and those of its keys and values.
+
+    Positions are kept as the parser's marks, or (from the fast reader) as the line of the
+    mapping, and turned into `Pos` only when asked for.
+    """
+
+    __slots__ = ("_s", "_m", "_k", "_v")
+
+    # _s: file name, or the _Source of the fast reader
+    # _m: own mark; or an int (line << 8 | n): the n-th flow collection of that logical line
+    # _k, _v: key -> mark and key -> value mark; or _k a _Block (a block mapping's key lines)
+
+    @property
+    def file(self) -> str:
+        try:
+            return _file_of(self._s)
+        except AttributeError:
+            return "<string>"
+
+    @property
+    def mark(self):
+        try:
+            m = self._m
+        except AttributeError:
+            return None
+        if type(m) is int:
+            _resolve(self)
+            m = self._m
+        return m
+
+    def _pos(self, mark) -> Pos:
+        if mark is None:
+            return self.pos
+        return Pos(self.file, mark.line + 1, mark.column + 1)
+
+    @property
+    def pos(self) -> Pos:
+        m = self.mark
+        return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
+
+    @pos.setter
+    def pos(self, value: Pos):
+        self._s = value.file
+        self._m = _Mark(value.line - 1, value.col - 1)
+
+    def _marks(self):
+        """(key marks, value marks), or None if this mapping has no positions."""
+        if self.mark is None:
+            return None
+        try:
+            return self._k, self._v
+        except AttributeError:
+            return None
+
+    def where(self, key) -> Pos:
+        """Position of the value under `key` (or of the mapping itself if absent)."""
+        marks = self._marks()
+        if marks is None:
+            return self.pos
+        k, v = marks
+        if type(k) is _Block:
+            return self._pos(k.value_mark(self, key))
+        return self._pos(v.get(key))
+
+    def where_key(self, key) -> Pos:
+        """Position of `key` itself."""
+        marks = self._marks()
+        if marks is None:
+            return self.pos
+        k = marks[0]
+        if type(k) is _Block:
+            return self._pos(k.key_mark(self, key))
+        return self._pos(k.get(key))
+
+    def __reduce__(self):   # pickles (and copies) as it was read, positions resolved
+        self._marks()
+        state = {s: getattr(self, s) for s in self.__slots__ if hasattr(self, s)}
+        return (LMap, (), state, None, iter(self.items()))
+
+    def __setstate__(self, state):
+        for k, v in state.items():
+            setattr(self, k, v)
+
+
+class LList(list):
+    """A sequence that knows its own position and those of its items."""
+
+    __slots__ = ("_s", "_m", "_i")
+
+    @property
+    def file(self) -> str:
+        try:
+            return _file_of(self._s)
+        except AttributeError:
+            return "<string>"
+
+    @property
+    def mark(self):
+        try:
+            m = self._m
+        except AttributeError:
+            return None
+        if type(m) is int:
+            _resolve(self)
+            m = self._m
+        return m
+
+    @property
+    def pos(self) -> Pos:
+        m = self.mark
+        return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
+
+    def _items(self) -> list:
+        if self.mark is None:
+            return []
+        try:
+            return self._i
+        except AttributeError:
+            return []
+
+    @property
+    def item_pos(self) -> list:
+        return [self.where(i) for i in range(len(self._items()))]
+
+    def where(self, i: int) -> Pos:
+        """Position of item `i`."""
+        marks = self._items()
+        if 0 <= i < len(marks):
+            m = marks[i]
+            return Pos(self.file, m.line + 1, m.column + 1)
+        return self.pos
+
+    def __reduce__(self):
+        self._items()
+        state = {s: getattr(self, s) for s in self.__slots__ if hasattr(self, s)}
+        return (LList, (), state, iter(self))
+
+    def __setstate__(self, state):
+        for k, v in state.items():
+            setattr(self, k, v)
+
+
+class _Block:
+    """Positions of a block mapping from the fast reader: its keys' lines and indentation;
+    key and value marks are worked out one key at a time, when asked for."""
+
+    __slots__ = ("src", "col", "lines", "_index")
+
+    def __init__(self, src: _Source, col: int):
+        self.src = src
+        self.col = col
+        self.lines = array("l")     # line of each key, in insertion order
+        self._index = None
+
+    def line_of(self, owner: LMap, key):
+        index = self._index
+        if type(index) is dict:
+            return index.get(key)
+        if key not in owner:
+            return None
+        if index is None or index < 8:      # a few look-ups: find the key where it is
+            from operator import indexOf
+
+            self._index = (index or 0) + 1
+            return self.lines[indexOf(owner, key)]
+        self._index = dict(zip(owner.keys(), self.lines))
+        return self._index.get(key)
+
+    def key_mark(self, owner: LMap, key):
+        i = self.line_of(owner, key)
+        return None if i is None else _Mark(i, self.col)
+
+    def value_mark(self, owner: LMap, key):
+        i = self.line_of(owner, key)
+        if i is None:
+            return None
+        value = owner[key]
+        if isinstance(value, (LMap, LList)):
+            return value.mark
+        line = _scan(self.src, i)       # a scalar or nothing: the key's own line says where
+        return line.value_mark
+
+
+def _resolve(obj):
+    """Positions of a collection the fast reader built: re-read its logical line."""
+    code = obj._m
+    src = obj._s
+    line = _scan(src, code >> 8)
+    tree = line.collections()[code & 255]
+    _set_marks(obj, tree)
+
+
+def _set_marks(obj, tree):
+    kind, mark, body = tree
+    obj._m = mark
+    if kind == "m":
+        obj._k = {}
+        obj._v = {}
+        for (kt, vt), key in zip(body, obj.keys()):
+            obj._k[key] = kt[1]
+            obj._v[key] = vt[1]
+    else:
+        obj._i = [t[1] for t in body]
+
+
+# ---------------------------------------------------------------- entry points
 
 def load_text(text: str, file: str = "<string>"):
     """Parse YAML text into LMap/LList/scalars with positions; errors become InputError."""
@@ -242,31 +359,17 @@ def load_text(text: str, file: str = "<string>"):
     was_enabled = gc.isenabled()
     gc.disable()   # millions of new objects, no cycles among them: collections only cost time
     try:
-        return _compose_build(text, file)
+        doc = _fast(text, file)
+        if doc is _GIVE_UP:
+            doc = _stream(text, file)
+        return doc
     finally:
         if was_enabled:
             gc.enable()
 
 
-def _compose_build(text: str, file: str):
-    try:
-        node = yaml.compose(text, Loader=_Loader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        pos = Pos(file, mark.line + 1, mark.column + 1) if mark else Pos(file, 1, 1)
-        raise InputError(f"YAML syntax: {exc.problem or exc.context}", pos) from None
-    except yaml.YAMLError as exc:
-        raise InputError(f"YAML syntax: {exc}", Pos(file, 1, 1)) from None
-    if node is None:
-        raise InputError("the file is empty", Pos(file, 1, 1),
-                         hint="a netlist starts with 'netsim: 1'")
-    return _Builder(file).build(node)
-
-
 def load_file(path: str):
     """Read and parse a YAML file; a missing or unreadable file is an InputError."""
-    import os
-
     try:
         size = os.path.getsize(path)
         if size > MAX_BYTES:
@@ -278,3 +381,1115 @@ def load_file(path: str):
     except UnicodeDecodeError as exc:
         raise InputError(f"not UTF-8 text ({exc.reason})", Pos(path, 1, 1)) from None
     return load_text(text, path)
+
+
+# ---------------------------------------------------------------- the full reader
+
+class _Later(Exception):
+    """A mistake found while building; reported once the parser has read the document,
+    since a YAML error anywhere in it comes first (as when a whole tree was composed)."""
+
+    def __init__(self, error: InputError):
+        self.error = error
+
+
+class _Frame:
+    __slots__ = ("obj", "mark", "anchor", "size", "replay", "key", "kmark", "kmarks", "vmarks",
+                 "imarks")
+
+    def __init__(self, obj, mark, anchor, recording):
+        self.obj = obj
+        self.mark = mark
+        self.anchor = anchor
+        self.size = 1
+        self.replay = [] if recording else None
+        self.key = _NO_KEY
+        self.kmark = None
+
+
+_NO_KEY = object()
+_OPEN = object()
+
+
+def _stream(text: str, file: str):
+    """The full reader: PyYAML's event stream straight into LMap/LList, with its marks."""
+
+    def pos(mark) -> Pos:
+        return Pos(file, mark.line + 1, mark.column + 1)
+
+    def syntax(exc) -> InputError:
+        if isinstance(exc, yaml.MarkedYAMLError):
+            mark = exc.problem_mark or exc.context_mark
+            where = pos(mark) if mark else Pos(file, 1, 1)
+            return InputError(f"YAML syntax: {exc.problem or exc.context}", where)
+        return InputError(f"YAML syntax: {exc}", Pos(file, 1, 1))
+
+    parser = _Parser(text)
+    try:
+        return _stream_events(parser, file, pos)
+    except yaml.YAMLError as exc:
+        raise syntax(exc) from None
+    finally:
+        dispose = getattr(parser, "dispose", None)
+        if dispose is not None:
+            dispose()
+
+
+def _stream_events(parser, file, pos):
+    get = parser.get_event
+    ev = get()                      # StreamStart
+    ev = get()
+    if isinstance(ev, yaml.StreamEndEvent):
+        raise InputError("the file is empty", Pos(file, 1, 1),
+                         hint="a netlist starts with 'netsim: 1'")
+    # DocumentStart
+    anchors: dict = {}              # name -> (value, mark, size, replay) or _OPEN
+    stack: list = []
+    later = None                    # the first building mistake, reported after parsing
+    count = 0
+    alias_nodes = 0
+    root = _NO_KEY
+    ScalarEvent, AliasEvent = yaml.ScalarEvent, yaml.AliasEvent
+    MappingStart, SequenceStart = yaml.MappingStartEvent, yaml.SequenceStartEvent
+    MappingEnd, SequenceEnd = yaml.MappingEndEvent, yaml.SequenceEndEvent
+    cache = _PLAIN_CACHE
+
+    def add(value, mark, size, replay, collection):
+        """Put a finished node into its parent (or make it the document)."""
+        nonlocal root
+        if not stack:
+            root = value
+            return
+        fr = stack[-1]
+        if fr.replay is not None:
+            fr.replay.append(replay)
+            fr.size += size
+        obj = fr.obj
+        if type(obj) is LList:
+            obj.append(value)
+            fr.imarks.append(mark)
+        elif fr.key is _NO_KEY:
+            if collection:
+                raise _Later(InputError("a mapping key must be a plain name", pos(mark)))
+            if value in obj:
+                first = fr.kmarks[value]
+                raise _Later(InputError(
+                    f"duplicate key '{value}' (first defined at line {first.line + 1});"
+                    " YAML would silently keep only the last one", pos(mark)))
+            fr.key, fr.kmark = value, mark
+        else:
+            key = fr.key
+            obj[key] = value
+            fr.kmarks[key] = fr.kmark
+            fr.vmarks[key] = mark
+            fr.key = _NO_KEY
+
+    def count_node(mark):
+        nonlocal count
+        count += 1
+        if count > MAX_NODES:
+            raise _Later(InputError(f"the document expands to more than {MAX_NODES} nodes", pos(mark)))
+
+    def replay(tree):
+        """Count what repeating an anchored node adds, node by node, as the expansion would."""
+        nonlocal alias_nodes
+        todo = [tree]
+        while todo:
+            t = todo.pop()
+            count_node(t[0])
+            if len(t) > 1:          # a collection: (mark, size, children)
+                alias_nodes += t[1]
+                if alias_nodes > MAX_ALIAS_NODES:
+                    raise _Later(InputError(
+                        f"YAML aliases expand to more than {MAX_ALIAS_NODES} nodes"
+                        " (an alias bomb?)", pos(t[0])))
+                todo.extend(reversed(t[2]))
+
+    def register(anchor, mark):
+        if anchor in anchors:
+            raise yaml.composer.ComposerError("found duplicate anchor; first occurrence", None,
+                                              "second occurrence", mark)
+        anchors[anchor] = _OPEN
+
+    while True:
+        ev = get()
+        cls = type(ev)
+        if later is not None:       # only what composing would still have found
+            if cls is ScalarEvent or cls is MappingStart or cls is SequenceStart:
+                if ev.anchor is not None:
+                    register(ev.anchor, ev.start_mark)
+                    anchors[ev.anchor] = None
+            elif cls is AliasEvent:
+                if ev.anchor not in anchors:
+                    raise yaml.composer.ComposerError(None, None, "found undefined alias",
+                                                      ev.start_mark)
+            elif cls is yaml.DocumentEndEvent:
+                break
+            continue
+        try:
+            if cls is ScalarEvent:
+                mark = ev.start_mark
+                count_node(mark)
+                tag = ev.tag
+                if not ev.style and (tag is None or tag == "!" or tag in _PLAIN_TAGS):
+                    raw = ev.value
+                    try:
+                        value = cache[raw]
+                    except KeyError:
+                        value = resolve_plain(raw)
+                else:
+                    value = ev.value
+                if ev.anchor is not None:
+                    register(ev.anchor, mark)
+                    anchors[ev.anchor] = (value, mark, 1, (mark,))
+                add(value, mark, 1, (mark,), False)
+            elif cls is MappingStart or cls is SequenceStart:
+                mark = ev.start_mark
+                count_node(mark)
+                if ev.anchor is not None:
+                    register(ev.anchor, mark)
+                recording = ev.anchor is not None or bool(stack and stack[-1].replay is not None)
+                if cls is MappingStart:
+                    obj = LMap()
+                    fr = _Frame(obj, mark, ev.anchor, recording)
+                    fr.kmarks, fr.vmarks = {}, {}
+                else:
+                    obj = LList()
+                    fr = _Frame(obj, mark, ev.anchor, recording)
+                    fr.imarks = []
+                obj._s, obj._m = file, mark
+                stack.append(fr)
+            elif cls is MappingEnd or cls is SequenceEnd:
+                fr = stack.pop()
+                obj = fr.obj
+                if cls is MappingEnd:
+                    obj._k, obj._v = fr.kmarks, fr.vmarks
+                else:
+                    obj._i = fr.imarks
+                tree = (fr.mark, fr.size, fr.replay) if fr.replay is not None else None
+                if fr.anchor is not None:
+                    anchors[fr.anchor] = (obj, fr.mark, fr.size, tree)
+                add(obj, fr.mark, fr.size, tree, True)
+            elif cls is AliasEvent:
+                name = ev.anchor
+                if name not in anchors:
+                    raise yaml.composer.ComposerError(None, None, "found undefined alias", ev.start_mark)
+                entry = anchors[name]
+                if entry is _OPEN:
+                    raise _Later(InputError(
+                        f"YAML alias '*{name}' refers to a node that contains it (a recursive alias)",
+                        pos(ev.start_mark)))
+                value, mark, size, tree = entry
+                replay(tree)
+                collection = isinstance(value, (LMap, LList))
+                add(_copy(value) if collection else value, mark, size, tree, collection)
+            elif cls is yaml.DocumentEndEvent:
+                break
+        except _Later as exc:
+            later = exc.error
+    ev = get()
+    if not isinstance(ev, yaml.StreamEndEvent):
+        raise yaml.composer.ComposerError("expected a single document in the stream", None,
+                                          "but found another document", ev.start_mark)
+    if later is not None:
+        raise later
+    return root
+
+
+def _copy(obj):
+    """A copy of an anchored collection, with the same marks (as its repetition has)."""
+    if type(obj) is LMap:
+        out = LMap((k, _copy(v) if isinstance(v, (LMap, LList)) else v) for k, v in obj.items())
+        out._s, out._m, out._k, out._v = obj._s, obj._m, obj._k, obj._v
+    else:
+        out = LList(_copy(v) if isinstance(v, (LMap, LList)) else v for v in obj)
+        out._s, out._m, out._i = obj._s, obj._m, obj._i
+    return out
+
+
+# ---------------------------------------------------------------- the fast reader
+#
+# The subset: a block mapping at the top; block mappings and sequences below it, indented
+# with spaces; values that are plain or simple quoted scalars (no escapes, on one line) or
+# flow collections of them (`{type: spring, nodes: [a, b], k: 1e3}`), which may continue on
+# more-indented lines; comments and blank lines. No anchors, aliases, tags, block scalars,
+# multi-line plain scalars, explicit keys, directives or document markers; no tabs, CRs or
+# other characters YAML handles specially.
+#
+# Most lines are read from their shape: the line with every character of
+# `_DELETED` removed (a name or a number leaves only its surrounding spaces and
+# delimiters). The shape says which pieces between delimiters are scalars; the pieces come
+# from the line split at the delimiters. A shape is compiled once into a builder. Lines
+# whose shape has other characters (quotes, comments, units like `µF`, ...) or that hold a
+# `-`, `*` or `:` that could mean something to YAML go through `_scan`, a small parser of
+# one logical line that also gives positions; it is the one that works out the positions of
+# what the shape builders made, when they are asked for.
+
+_GIVE_UP = object()
+
+
+class _Unsupported(Exception):
+    """Outside the fast reader's subset: the full reader decides."""
+
+
+_DELETED = ("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789"
+            "_.+/()^=<$;~-*")
+_DELETE = str.maketrans("", "", _DELETED)
+_SEPARATE = str.maketrans(":{}[],\x02\x03", "\x01" * 8)
+_BAD_CHAR = re.compile("[^\n -~\xa0-\u2027\u202a-\ud7ff\ue000-\ufefe\uff00-\ufffd\U00010000-\U0010ffff]")
+_BAD_ASCII = re.compile("[\x00-\x09\x0b-\x1f\x7f]")
+# a '-' that is not inside or at the start of a name, a '*' that starts one (an alias)
+_DASH_STAR = re.compile(r"[-*](?:(?<=-)(?=[ ,\]}:#\n]|\Z)|(?<=\*)(?<![^ ,\[{:\n]\*))")
+_COLON = re.compile(r":(?=[^ \n])")
+_MAX_KEY = 1000         # YAML's simple keys end within 1024 characters
+_MAX_LINE = 100_000     # a longer line is left to the full reader
+
+_FIRST = "[^\x00-\x20\x7f-\x9f,\\[\\]{}#:'\"\\\\?\\-&*!|>%@`]"
+_SAFE = "[^\x00-\x20\x7f-\x9f,\\[\\]{}#:'\"\\\\?]"
+_BSAFE = "[^\x00-\x20\x7f-\x9f#:'\"\\\\?]"
+_FLOW_PLAIN = re.compile(f"(?:{_FIRST}|-(?={_SAFE})){_SAFE}*(?: +{_SAFE}+)*")
+_BLOCK_PLAIN = re.compile(f"(?:{_FIRST}|-(?={_SAFE})){_BSAFE}*(?: +{_BSAFE}+)*")
+_QUOTED = re.compile("\"[^\"\\\\]*\"|'[^']*'")
+
+
+def _fast(text: str, file: str):
+    """The document, or _GIVE_UP if it is not in the subset (or not valid YAML)."""
+    if text.isascii():
+        if _BAD_ASCII.search(text):
+            return _GIVE_UP
+    elif _BAD_CHAR.search(text):
+        return _GIVE_UP
+    try:
+        return _Reader(text, file).read()
+    except _Unsupported:
+        return _GIVE_UP
+
+
+class _Reader:
+    """The fast reader of one document.
+
+    Lines are read in order, keeping a stack of the open block collections. A line whose
+    shape has a builder and that holds a key of the innermost open block mapping joins the
+    current *run*; the run is built when anything else comes (or at the end): its lines are
+    grouped by shape, each group's pieces are cut into columns (one `split` for the whole
+    group), checked and resolved a column at a time, and the values made with one call per
+    line; then the run's keys go into the mapping in line order."""
+
+    def __init__(self, text: str, file: str):
+        from itertools import accumulate
+
+        lengths = map((1).__add__, map(len, text.split("\n")))
+        starts = array("q", accumulate(lengths, initial=0))
+        self.src = _Source(file, text, starts)
+        self.text = text
+        self.R = _Scalars()
+        self.R[""] = _ABSENT        # an optional last item of a sequence that is not there
+
+    def flagged_lines(self) -> set:
+        """Lines with a character that the shapes cannot vouch for."""
+        text, starts = self.text, self.src.starts
+        hits = []
+        if "-" in text or "*" in text:
+            hits += [m.start() for m in _DASH_STAR.finditer(text)]
+        if text.count(":") != text.count(": ") + text.count(":\n") + text.endswith(":"):
+            hits += [m.start() for m in _COLON.finditer(text)]
+        return {bisect_right(starts, h) - 1 for h in hits}
+
+    # -- the main loop
+
+    def read(self):
+        src, R = self.src, self.R
+        self.flagged = flagged = self.flagged_lines()
+        # ': ' and ', ' as one delimiter each, so that most pieces need no stripping
+        t = self.text.replace(": ", "\x02").replace(", ", "\x03")
+        shapes = t.translate(_DELETE).split("\n")
+        self.pieces = pieces = t.translate(_SEPARATE).split("\n")
+        del t
+        ops = _OPS
+        resolve = _resolve_plain
+        self.count = 0
+        self.stack = []          # open block collections: [indent, obj, -, is_seq, indentless]
+        self.pending = None      # (map, key, line) of a key whose value is on the next lines
+        self.root = None
+        self.run_map = None      # the mapping the current run goes into
+        self.run = {}            # op -> lines of the run
+        run = self.run
+        top_ind = -1             # indentation of the mapping that key lines may join a run of
+        last_op, last_group = _NOTHING, None    # (never an op)
+        skip = 0
+        for i, shape in enumerate(shapes):
+            if i < skip:
+                continue
+            op = ops.get(shape)
+            if op is last_op:               # most lines: the shape of the line before
+                last_group.append(i)
+                continue
+            if op is None:
+                op = ops[shape] = _compile(shape)
+            if type(op) is tuple:
+                ind = op[0]
+                if ind == top_ind and op[2] == 2 and op[8]:     # one more line of the run
+                    last_op = op
+                    last_group = run.get(op)
+                    if last_group is None:
+                        last_group = run[op] = []
+                    last_group.append(i)
+                    continue
+                last_op = _NOTHING
+                p = pieces[i]
+                if i not in flagged and len(p) <= _MAX_KEY and p.startswith(op[1]) \
+                        and p[ind] != " ":
+                    if run:
+                        self.flush()
+                    vkind, build, nodes = op[2], op[3], op[4]
+                    p = p.split("\x01")
+                    key = p[0].strip(" ")
+                    if not key:
+                        raise _Unsupported
+                    key = resolve(key)
+                    value = _NOTHING
+                    if vkind == 2:
+                        value = build(p, R, src, i << 8)
+                    elif vkind == 1:
+                        v = p[1].strip(" ")
+                        if v:
+                            value = R[v]
+                            self.count += 1
+                    if value is not _BAD:
+                        self.count += nodes
+                        self.place_key(ind, key, value, i)
+                        top_ind = self.hot()
+                        continue
+            elif op is _BLANK and not pieces[i].strip(" "):
+                continue
+            last_op = _NOTHING
+            if run:
+                self.flush()
+            line = _scan(src, i)
+            self.place_line(line)
+            top_ind = self.hot()
+            skip = line.last + 1
+        if run:
+            self.flush()
+        if self.count > MAX_NODES:
+            raise _Unsupported
+        self.finish()
+        if self.root is None:
+            raise _Unsupported
+        return self.root
+
+    def flush(self):
+        """Build the current run and put its keys into its mapping, in line order."""
+        run = self.run
+        m = self.run_map
+        built = [(idx, *self.build_group(op, idx)) for op, idx in run.items()]
+        run.clear()
+        if len(built) == 1 and not built[0][3]:
+            lines, keys, values, _ = built[0]
+        else:
+            first = min(b[0][0] for b in built)
+            span = max(b[0][-1] for b in built) - first + 1
+            keys, values = [_NOTHING] * span, [None] * span
+            for idx, ks, vs, bad in built:
+                for r in bad:               # lines that only looked the part: read properly
+                    line = _scan(self.src, idx[r])
+                    if line.last != line.line or line.kind != _KEY_LINE or line.value is None \
+                            or line.ind != self.stack[-1][0]:
+                        raise _Unsupported
+                    ks[r] = self.R[line.key[2]]
+                    vs[r], nodes = self.build(line.value)
+                    self.count += nodes + 1
+                for i, k, v in zip(idx, ks, vs):
+                    keys[i - first] = k
+                    values[i - first] = v
+            lines = [first + j for j, k in enumerate(keys) if k is not _NOTHING]
+            if len(lines) != span:
+                values = [v for k, v in zip(keys, values) if k is not _NOTHING]
+                keys = [k for k in keys if k is not _NOTHING]
+        before = len(m)
+        m.update(zip(keys, values))
+        if len(m) != before + len(keys):    # a repeated key
+            raise _Unsupported
+        m._k.lines.extend(lines)
+
+    def build_group(self, op, idx):
+        """Keys and values of the lines `idx`, all of shape `op`, as a run of the innermost
+        block mapping; and the rows that do not fit (to be read by `_scan`). Done a few
+        thousand lines at a time (the columns stay in the CPU's caches)."""
+        if len(idx) > _CHUNK:
+            keys, values, bad = [], [], []
+            for c in range(0, len(idx), _CHUNK):
+                k, v, b = self.build_group(op, idx[c:c + _CHUNK])
+                keys += k
+                values += v
+                bad += [c + r for r in b]
+            return keys, values, bad
+        ind, pre, vkind, build, nodes, npieces, t_cols, e_cols, key_plain, make = op
+        from operator import itemgetter, methodcaller
+
+        rows = itemgetter(*idx)(self.pieces) if len(idx) > 1 else (self.pieces[idx[0]],)
+        n = len(idx)
+        bad = set()
+        if not self.flagged.isdisjoint(idx):
+            bad.update(r for r, i in enumerate(idx) if i in self.flagged)
+        if max(map(len, rows)) > _MAX_KEY:
+            bad.update(r for r, x in enumerate(rows) if len(x) > _MAX_KEY)
+        flat = "\x01".join(rows).split("\x01")
+        if len(flat) != n * npieces:
+            raise _Unsupported
+        for j, expect in e_cols:
+            col = flat[j::npieces]
+            if col.count(expect) != n:
+                bad.update(r for r, x in enumerate(col) if x != expect)
+        cols = []
+        R = self.R
+        for j, strip, required in t_cols:
+            col = flat[j::npieces]
+            if strip:
+                col = list(map(str.strip, col))
+            if required and not all(col):
+                bad.update(r for r, x in enumerate(col) if not x)
+            cols.append(_resolve_column(col, R, required))
+        col = flat[0::npieces]
+        if not all(map(methodcaller("startswith", pre), col)):
+            raise _Unsupported              # not the indentation it seemed: not this mapping's
+        col = list(map(itemgetter(slice(ind, None)), col))
+        if not all(col):
+            raise _Unsupported
+        keys = _resolve_column(col, R, True)
+        codes = map((256).__mul__, idx)
+        src = self.src
+        try:
+            if not bad:
+                values = list(map(make, zip(*cols), codes, _repeat(src)))
+            else:
+                values = [None if r in bad else make(row, code, src)
+                          for r, (row, code) in enumerate(zip(zip(*cols), codes))]
+        except _Duplicate:
+            values = []
+            for r, (row, code) in enumerate(zip(zip(*cols), map((256).__mul__, idx))):
+                try:
+                    values.append(None if r in bad else make(row, code, src))
+                except _Duplicate:
+                    bad.add(r)
+                    values.append(None)
+        self.count += n * nodes
+        return keys, values, sorted(bad)
+
+    # -- block structure
+
+    def hot(self) -> int:
+        """The indentation of the innermost open block mapping, whose key lines may join a
+        run (-1: none, while a key waits for its value or a sequence is open)."""
+        st = self.stack
+        if st and not st[-1][3] and self.pending is None:
+            self.run_map = st[-1][1]
+            return st[-1][0]
+        return -1
+
+    def close_to(self, ind: int):
+        st = self.stack
+        while st and ind < st[-1][0]:
+            st.pop()
+
+    def settle_pending(self, ind: int, seq: bool):
+        """The line at `ind` follows a key with nothing after its ':'."""
+        pm, pk, pi = self.pending
+        self.pending = None
+        st = self.stack
+        parent_ind = st[-1][0]
+        if ind > parent_ind:
+            nested = True
+        elif seq and ind == parent_ind:     # a sequence may sit at its key's indentation
+            nested = True
+        else:
+            nested = False
+        if not nested:
+            pm[pk] = None
+            return None
+        if seq:
+            obj = LList()
+            obj._s, obj._i = self.src, []
+            st.append([ind, obj, None, True, ind == parent_ind])
+        else:
+            obj = LMap()
+            obj._s = self.src
+            obj._k, obj._v = _Block(self.src, ind), None
+            st.append([ind, obj, None, False, False])
+        pm[pk] = obj
+        self.count += 1
+        return obj
+
+    def place_key(self, ind: int, key, value, i: int):
+        st = self.stack
+        if self.root is None:
+            if ind != 0 or self.pending is not None:
+                raise _Unsupported
+            root = self.root = LMap()
+            root._s, root._m = self.src, _Mark(i, 0)
+            root._k, root._v = _Block(self.src, 0), None
+            st.append([0, root, None, False, False])
+            self.count += 1
+        elif self.pending is not None:
+            new = self.settle_pending(ind, False)
+            if new is not None:
+                new._m = _Mark(i, ind)
+        self.close_to(ind)
+        if st and st[-1][3] and st[-1][4] and st[-1][0] == ind:
+            st.pop()                        # a key ends a sequence at its key's indentation
+        if not st or st[-1][0] != ind or st[-1][3]:
+            raise _Unsupported
+        m = st[-1][1]
+        if key in m:
+            raise _Unsupported
+        if value is _NOTHING:
+            m[key] = None
+            self.pending = (m, key, i)
+        else:
+            m[key] = value
+        m._k.lines.append(i)
+
+    def place_item(self, ind: int, value, mark, i: int):
+        st = self.stack
+        if self.root is None:
+            raise _Unsupported
+        if self.pending is not None:
+            new = self.settle_pending(ind, True)
+            if new is not None:
+                new._m = _Mark(i, ind)
+        self.close_to(ind)
+        if not st or st[-1][0] != ind or not st[-1][3]:
+            raise _Unsupported
+        lst = st[-1][1]
+        lst.append(None if value is _NOTHING else value)
+        lst._i.append(mark)
+
+    def place_line(self, line):
+        """Place a line read by `_scan`."""
+        if line.kind == _BLANK_LINE:
+            return
+        value, nodes = (_NOTHING, 0) if line.value is None else self.build(line.value)
+        self.count += nodes
+        if line.kind == _KEY_LINE:
+            self.count += 1
+            key = self.R[line.key[2]]
+            self.place_key(line.ind, key, value, line.line)
+        else:
+            self.place_item(line.ind, value, line.value_mark, line.line)
+
+    def build(self, tree):
+        """A value from a `_scan` tree, with its positions; and its number of nodes."""
+        kind, mark, body = tree
+        if kind == "s":
+            return self.R[body], 1
+        src = self.src
+        if kind == "m":
+            obj = LMap()
+            obj._s, obj._m, obj._k, obj._v = src, mark, {}, {}
+            nodes = 1
+            for kt, vt in body:
+                key = self.R[kt[2]]
+                if key in obj:
+                    raise _Unsupported
+                value, n = self.build(vt)
+                obj[key] = value
+                obj._k[key] = kt[1]
+                obj._v[key] = vt[1]
+                nodes += n + 1
+            return obj, nodes
+        obj = LList()
+        obj._s, obj._m, obj._i = src, mark, []
+        nodes = 1
+        for vt in body:
+            value, n = self.build(vt)
+            obj.append(value)
+            obj._i.append(vt[1])
+            nodes += n
+        return obj, nodes
+
+    def finish(self):
+        if self.pending is not None:
+            pm, pk, _ = self.pending
+            pm[pk] = None
+            self.pending = None
+
+
+_CHUNK = 4096
+_NOT_A_NAME = re.compile("[-+.0-9~]")          # what a number, or ~, starts with
+_WORD_SET = frozenset(w for w in _WORDS if w)   # null, true, false and their spellings
+
+
+def _resolve_column(col: list, R: _Scalars, required: bool) -> list:
+    """The values of a column of scalar texts. A column of names (nothing that starts like
+    a number, no null/true/false) is its own value, with no look-up at all."""
+    if required and not _NOT_A_NAME.search("".join(map(_first, col))) \
+            and _WORD_SET.isdisjoint(col):
+        return col
+    return list(map(R.__getitem__, col))
+
+
+def _first_char_getter():
+    from operator import itemgetter
+
+    return itemgetter(slice(0, 1))
+
+
+_first = _first_char_getter()
+
+
+def _repeat(x):
+    from itertools import repeat
+
+    return repeat(x)
+
+
+_NOTHING = object()       # a key with nothing after its ':' (yet)
+_BAD = object()           # a shape builder's pieces did not fit: read the line with _scan
+_ABSENT = object()        # no last item in a sequence whose shape allows one
+_BLANK = "blank"          # op: a shape of spaces (a blank line, or a lone scalar)
+_GENERIC = "generic"      # op: read the line with _scan
+_OPS: dict = {}           # shape -> op, shared by every document
+
+
+# ---------------------------------------------------------------- shapes
+
+def _compile(shape: str):
+    """The op of a line shape: `_BLANK`, `_GENERIC`, or for `KEY:`, `KEY: SCALAR` and
+    `KEY: FLOW-COLLECTION` lines a tuple (indent, its spaces, value kind 0/1/2, line
+    builder, nodes, then for the column builder: pieces per line, scalar columns
+    (piece, strip?, required?), columns that must be spaces (piece, expected), key plain?,
+    value maker)."""
+    if not shape.strip(" "):
+        return _BLANK
+    if len(_OPS) > 10_000:
+        _OPS.clear()
+    if len(shape) > _MAX_KEY:
+        return _GENERIC
+    body = shape.lstrip(" ")
+    ind = len(shape) - len(body)
+    if ind == 0 or body[0] not in ":\x02":  # top-level lines (`---`, `...`) and keys with spaces
+        return _GENERIC
+    # the shape's gaps (between delimiters) and delimiters; ': ' is '\x02', ', ' is '\x03'
+    gaps, delims = [""], []
+    for ch in shape[ind:]:
+        if ch == " ":
+            gaps[-1] += " "
+        elif ch in ":{}[],\x02\x03":
+            delims.append("," if ch == "\x03" else ch)
+            gaps.append("")
+        else:
+            return _GENERIC
+    pre = " " * ind
+    if delims[0] == ":":                    # `KEY:` and nothing more
+        return (ind, pre, 0, None, 1) if len(delims) == 1 and not gaps[1] else _GENERIC
+    if len(delims) == 1:                    # `KEY: SCALAR` (or `KEY: ` and nothing)
+        return (ind, pre, 1, None, 1)
+    if gaps[1] or delims[1] not in "{[":
+        return _GENERIC
+    c = _ShapeCompiler(gaps, delims)
+    try:
+        node, j = c.collection(1)
+        if j != len(delims) - 1:
+            return _GENERIC
+        c.empty(j + 1)          # nothing after the collection but spaces
+    except _Unsupported:
+        return _GENERIC
+    if c.ncoll > 255:
+        return _GENERIC
+    make = _maker(node, len(c.tokens) - 1)
+    build = _line_builder(make, c.tokens, c.optional, [gaps[j] for j in c.empties], c.empties)
+    t_cols = tuple((j, " " in gaps[j], n not in c.optional) for n, j in enumerate(c.tokens) if n)
+    e_cols = tuple((j, gaps[j]) for j in c.empties)
+    nodes = c.ncoll + len(c.tokens)         # optional items counted: never fewer
+    return (ind, pre, 2, build, nodes, len(delims) + 1, t_cols, e_cols, gaps[0] == "", make)
+
+
+class _ShapeCompiler:
+    """Recursive descent over a shape's delimiters. Piece j (the text between delimiter j-1
+    and delimiter j) is a scalar token (a non-empty name or number once its spaces are
+    stripped), or must be exactly the shape's gap (spaces only), or -- before the `]` of a
+    sequence, where `[a, b]` and `[a, ]` have one shape -- an item if it is not empty."""
+
+    def __init__(self, gaps, delims):
+        self.gaps, self.delims = gaps, delims
+        self.tokens = [0]           # piece indices of scalars, in order (piece 0: the key)
+        self.optional = []          # indices into tokens of the optional ones
+        self.empties = [1]          # piece indices that must equal their gap
+        self.ncoll = 0
+
+    def empty(self, j):
+        self.empties.append(j)
+
+    def token(self, j, optional=False):
+        self.tokens.append(j)
+        if optional:
+            self.optional.append(len(self.tokens) - 1)
+        return len(self.tokens) - 1
+
+    def collection(self, j):
+        """The collection opening at delimiter j: (node, index of its closing delimiter)."""
+        d = self.delims
+        k = self.ncoll
+        self.ncoll += 1
+        close = "}" if d[j] == "{" else "]"
+        items = []
+        j += 1                      # piece j follows the opener
+        while True:
+            if j >= len(d):
+                raise _Unsupported
+            nxt = d[j]
+            if nxt == close:        # empty collection, a trailing comma, or the last item
+                if close == "]":
+                    items.append(("opt", self.token(j, optional=True)))
+                else:
+                    self.empty(j)
+                return (("m" if close == "}" else "l"), k, items), j
+            if close == "}":
+                if nxt != "\x02":   # a key, then ': '
+                    raise _Unsupported
+                kt = self.token(j)
+                j += 1              # the value's piece follows the ': '
+            value, j = self.value(j)
+            items.append((kt, value) if close == "}" else value)
+            if j >= len(d):
+                raise _Unsupported
+            if d[j] == close:
+                return (("m" if close == "}" else "l"), k, items), j
+            if d[j] != ",":
+                raise _Unsupported
+            j += 1
+
+    def value(self, j):
+        """The value whose piece is j: (node, index of the delimiter after it)."""
+        d = self.delims
+        if j >= len(d):
+            raise _Unsupported
+        if d[j] in "{[":
+            self.empty(j)
+            node, j = self.collection(j)
+            j += 1
+            self.empty(j)           # nothing between the collection and what follows
+            return node, j
+        if d[j] not in ",}]":
+            raise _Unsupported
+        return self.token(j), j
+
+
+class _Duplicate(Exception):
+    """A flow mapping of a shape builder repeats a key."""
+
+
+def _getter(idx):
+    """itemgetter that always gives a tuple."""
+    from operator import itemgetter
+
+    if len(idx) > 1:
+        return itemgetter(*idx)
+    if len(idx) == 1:
+        j = idx[0]
+        return lambda seq: (seq[j],)
+    return lambda seq: ()
+
+
+def _maker(node, nvals):
+    """A function (scalars of a line, its line code, source) -> its value. The scalars are
+    the resolved tokens in order (the key left out, `nvals` of them); an optional last item
+    of a sequence is _ABSENT when it is not there."""
+
+    def split_last(items):
+        if items and isinstance(items[-1], tuple) and items[-1][0] == "opt":
+            return items[:-1], items[-1][1] - 1
+        return items, None
+
+    def flat_list(nd):
+        return not isinstance(nd, int) and nd[0] == "l" and all(
+            isinstance(v, int) or v[0] == "opt" for v in nd[2])
+
+    def compile_node(nd):
+        if isinstance(nd, int):
+            return nd - 1
+        kind, k, items = nd
+        if kind == "m":
+            n = len(items)
+            nested = [v for _, v in items if not isinstance(v, int)]
+            keys = _getter([kt - 1 for kt, _ in items])
+            if not nested:
+                values = _getter([v - 1 for _, v in items])
+
+                def make(row, code, src):
+                    m = LMap(zip(keys(row), values(row)))
+                    if len(m) != n:
+                        raise _Duplicate
+                    m._s = src
+                    m._m = code + k
+                    return m
+                return make
+            if len(nested) == 1 and flat_list(nested[0]):
+                # an element: scalars and one list of them (its nodes), in one call
+                _, kk, litems = nested[0]
+                litems, last = split_last(litems)
+                lget = _getter([j - 1 for j in litems])
+                values = _getter([v - 1 if isinstance(v, int) else nvals for _, v in items])
+
+                def make(row, code, src):
+                    lst = LList(lget(row))
+                    if last is not None and row[last] is not _ABSENT:
+                        lst.append(row[last])
+                    lst._s = src
+                    lst._m = code + kk
+                    ext = row + (lst,)
+                    m = LMap(zip(keys(ext), values(ext)))
+                    if len(m) != n:
+                        raise _Duplicate
+                    m._s = src
+                    m._m = code + k
+                    return m
+                return make
+            pairs = tuple((kt - 1, compile_node(v)) for kt, v in items)
+
+            def make(row, code, src):
+                m = LMap()
+                for ki, vi in pairs:
+                    m[row[ki]] = row[vi] if type(vi) is int else vi(row, code, src)
+                if len(m) != n:
+                    raise _Duplicate
+                m._s = src
+                m._m = code + k
+                return m
+            return make
+        items, last = split_last(items)
+        elems = tuple(compile_node(v) for v in items)
+        if all(isinstance(v, int) for v in elems):
+            getter = _getter(elems)
+
+            def make(row, code, src):
+                lst = LList(getter(row))
+                if last is not None and row[last] is not _ABSENT:
+                    lst.append(row[last])
+                lst._s = src
+                lst._m = code + k
+                return lst
+        else:
+            def make(row, code, src):
+                lst = LList([row[v] if type(v) is int else v(row, code, src) for v in elems])
+                if last is not None and row[last] is not _ABSENT:
+                    lst.append(row[last])
+                lst._s = src
+                lst._m = code + k
+                return lst
+        return make
+
+    return compile_node(node)
+
+
+def _line_builder(make, tokens, optional, gaps, empties):
+    """A function (pieces, scalars, source, line code) -> the value of one line, or _BAD if
+    its pieces do not fit the shape (a scalar where only spaces may be, or a missing one)."""
+    t_get = _getter(tokens[1:])
+    required = _getter([j - 1 for j in range(1, len(tokens)) if j not in optional])
+    e_get = _getter(empties)
+    expected = tuple(gaps)
+    strip = str.strip
+
+    def build(p, R, src, code):
+        if e_get(p) != expected:
+            return _BAD
+        st = tuple(map(strip, t_get(p)))
+        if not all(required(st)):
+            return _BAD
+        try:
+            return make(tuple(map(R.__getitem__, st)), code, src)
+        except _Duplicate:
+            return _BAD
+    return build
+
+
+# ---------------------------------------------------------------- one logical line
+
+_BLANK_LINE, _KEY_LINE, _DASH_LINE = 0, 1, 2
+
+
+class _Line:
+    """One logical line read by `_scan`: a blank or comment line, `KEY: [VALUE]` or
+    `- [VALUE]`, the value possibly a flow collection continued on the next lines.
+    Trees: ("s", mark, raw text), ("m", mark, [(key tree, value tree)]), ("l", mark, [trees])."""
+
+    __slots__ = ("kind", "ind", "line", "last", "key", "colon", "value")
+
+    def __init__(self, kind, ind, line):
+        self.kind, self.ind, self.line, self.last = kind, ind, line, line
+        self.key = self.colon = self.value = None
+
+    @property
+    def value_mark(self):
+        if self.value is not None:
+            return self.value[1]
+        if self.kind == _KEY_LINE:          # an empty value sits just after the ':'
+            return _Mark(self.line, self.colon + 1)
+        return _Mark(self.line, self.ind + 1)   # ... or just after the '-'
+
+    def collections(self) -> list:
+        """The flow collections of the value, in the order their openers appear."""
+        out, todo = [], [self.value] if self.value is not None else []
+        while todo:
+            t = todo.pop()
+            if t[0] == "s":
+                continue
+            out.append(t)
+            kids = [x for kv in t[2] for x in kv] if t[0] == "m" else t[2]
+            todo.extend(reversed(kids))
+        return out
+
+
+def _scan(src: _Source, i: int) -> _Line:
+    """Read the logical line that starts at line `i`; _Unsupported outside the subset."""
+    return _Scanner(src, i).line()
+
+
+class _Scanner:
+    def __init__(self, src: _Source, i: int):
+        self.src, self.li = src, i
+        self.s = src.line(i)
+        self.c = 0
+        if len(self.s) > _MAX_LINE:
+            raise _Unsupported
+
+    def line(self) -> _Line:
+        s = self.s
+        body = s.lstrip(" ")
+        ind = len(s) - len(body)
+        if not body or body[0] == "#":
+            return _Line(_BLANK_LINE, ind, self.li)
+        if ind == 0 and (s.startswith("---") or s.startswith("...")):
+            raise _Unsupported
+        self.ind = ind
+        self.c = ind
+        if body[0] == "-" and (len(body) == 1 or body[1] == " "):
+            out = _Line(_DASH_LINE, ind, self.li)
+            self.c = ind + 1
+        else:
+            out = _Line(_KEY_LINE, ind, self.li)
+            out.key = self.scalar(flow=True, key=True)
+            self.spaces()
+            if self.peek() != ":":
+                raise _Unsupported
+            out.colon = self.c
+            self.c += 1
+            if self.peek() not in ("", " "):
+                raise _Unsupported
+        skipped = self.spaces()
+        ch = self.peek()
+        if ch == "" or (ch == "#" and skipped):
+            return out
+        if ch in "{[":
+            out.value = self.collection()
+        else:
+            out.value = self.scalar(flow=False)
+        skipped = self.spaces()
+        ch = self.peek()
+        if not (ch == "" or (ch == "#" and skipped)):
+            raise _Unsupported
+        out.last = self.li
+        return out
+
+    # -- characters
+
+    def peek(self) -> str:
+        return self.s[self.c:self.c + 1]
+
+    def spaces(self) -> int:
+        s, c = self.s, self.c
+        while c < len(s) and s[c] == " ":
+            c += 1
+        n, self.c = c - self.c, c
+        return n
+
+    def gap(self):
+        """Spaces, comments and line breaks inside a flow collection."""
+        while True:
+            skipped = self.spaces()
+            ch = self.peek()
+            if ch == "#" and (skipped or self.c == 0):
+                ch = ""
+            if ch != "":
+                return
+            while True:                      # the collection goes on on the next line
+                self.li += 1
+                if self.li >= self.src.nlines:
+                    raise _Unsupported
+                self.s = self.src.line(self.li)
+                if len(self.s) > _MAX_LINE:
+                    raise _Unsupported
+                body = self.s.lstrip(" ")
+                self.c = len(self.s) - len(body)
+                if body and body[0] != "#":
+                    break
+            if self.c <= self.ind:
+                raise _Unsupported
+
+    def mark(self) -> _Mark:
+        return _Mark(self.li, self.c)
+
+    # -- nodes
+
+    def scalar(self, flow: bool, key: bool = False):
+        mark, s, c = self.mark(), self.s, self.c
+        if s[c:c + 1] in ("'", '"'):
+            m = _QUOTED.match(s, c)
+        else:
+            m = (_FLOW_PLAIN if flow else _BLOCK_PLAIN).match(s, c)
+        if m is None:
+            raise _Unsupported
+        raw = m.group()
+        if key and len(raw) > _MAX_KEY:
+            raise _Unsupported
+        self.c = m.end()
+        return ("s", mark, raw)
+
+    def collection(self):
+        mark = self.mark()
+        opener = self.peek()
+        close = "}" if opener == "{" else "]"
+        self.c += 1
+        items = []
+        while True:
+            self.gap()
+            ch = self.peek()
+            if ch == close:
+                self.c += 1
+                return ("m" if close == "}" else "l", mark, items)
+            if close == "}":
+                if ch in "{[,]}":
+                    raise _Unsupported
+                k = self.scalar(flow=True, key=True)
+                self.spaces()
+                if self.s[self.c:self.c + 2] != ": ":
+                    raise _Unsupported
+                self.c += 1
+                self.gap()
+                v = self.value()
+                items.append((k, v))
+            else:
+                v = self.value()
+                items.append(v)
+            if v[0] == "s":                  # a scalar ends on its own line
+                self.spaces()
+                if self.peek() in ("", "#"):
+                    raise _Unsupported
+            else:
+                self.gap()
+            ch = self.peek()
+            if ch == close:
+                self.c += 1
+                return ("m" if close == "}" else "l", mark, items)
+            if ch != ",":
+                raise _Unsupported
+            self.c += 1
+
+    def value(self):
+        ch = self.peek()
+        if ch in ("{", "["):
+            return self.collection()
+        if ch in (",", "]", "}", ":", "#", ""):
+            raise _Unsupported
+        return self.scalar(flow=True)
