@@ -86,7 +86,7 @@ class RadauMarch:
 
     def factors(self, h):
         """(γ/h·E + G, (α − iβ)/h·E + G) factored, cached by h (least recently used out
-        first; as many as about 250 MB of factors hold, at least 4)."""
+        first; as many as about 600 MB of factors hold, at least 4, at most 24)."""
         f = self.cache.pop(h, None)
         if f is not None:
             self.cache[h] = f            # most recently used last
@@ -94,12 +94,20 @@ class RadauMarch:
             from .stepper import Factored, cache_limit
 
             st = self.st
-            while len(self.cache) >= cache_limit(st.E.nnz + st.G.nnz, 3):
+            while len(self.cache) >= cache_limit(st.E.nnz + st.G.nnz, 3, 6e8):
                 self.cache.pop(next(iter(self.cache)))
-            real = Factored((st.E * (GAMMA / h) + st.G).tocsr(), st.perm, st.band)
-            cplx = Factored((st.E.astype(complex) * (MU / h) + st.G).tocsr(), st.perm, st.band)
+            real = Factored(st.pencil.combine(GAMMA / h, 1.0), st.perm, st.band)
+            cplx = Factored(st.pencil.combine(MU / h, 1.0), st.perm, st.band)
             f = self.cache[h] = (real, cplx)
         return f
+
+    def known(self, h, h_max):
+        """h, or a step size already factored (a rung of the ladder or an earlier landing
+        step) within rounding of it: landing steps differ in their last bits."""
+        for k in [self.st._ladder(h * (1 + 1e-9), h_max), *self.cache]:
+            if abs(k - h) <= 1e-9 * h:
+                return k
+        return h
 
     def step(self, x, t, h, lands, fine):
         """One step from (t, x): x(t+h), the error vector, and the probe-space stage values
@@ -168,15 +176,13 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
         first, fine, hold = True, True, 0
         while t < edge:
             h_try = min(h, edge - t)
-            if edge - t - h_try < 1e-9 * h_try:
-                h_try = edge - t
-                snap = st._ladder(h_try * (1 + 1e-9), h_max)   # a rung within rounding: reuse it
-                if abs(snap - h_try) <= 1e-9 * h_try:
-                    h_try = snap
+            landing = edge - t - h_try < 1e-9 * h_try
+            if landing:                 # this step ends on the breakpoint
+                h_try = rm.known(edge - t, h_max)
             if h_try <= 1e-13 * t_stop:
                 t = edge
                 break
-            lands = t + h_try >= edge and edge < t_stop
+            lands = landing and edge < t_stop
             x_new, err_v, P, Q = rm.step(x, t, h_try, lands, fine)
             e_probe = np.abs(st.Cx @ err_v)
             if has_d:
@@ -197,7 +203,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             if hold:
                 h, hold = min(h, h_try), hold - 1
             fine = first = False
-            t_new = t + h_try if t + h_try < edge else edge
+            t_new = edge if landing else t + h_try
             closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop   # a jump's sample waits
             hi = min(t_new + 1e-12 * t_stop, closing)
             g1 = gi

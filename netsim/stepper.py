@@ -32,10 +32,10 @@ STATE_GUARD = 30.0       # whole-state error may be this many times looser than 
 LOCAL = 0.03             # local error per step, as a fraction of the promised global error
 
 
-def cache_limit(nnz: int, words: int) -> int:
-    """How many factorizations to keep: about 250 MB of them, between 4 and 24 (`words`:
+def cache_limit(nnz: int, words: int, budget: float = 2.5e8) -> int:
+    """How many factorizations to keep: `budget` bytes of them, between 4 and 24 (`words`:
     8-byte words per stored matrix entry, fill included)."""
-    return max(4, min(24, int(2.5e8 // (8 * words * max(nnz, 1)))))
+    return max(4, min(24, int(budget // (8 * words * max(nnz, 1)))))
 
 
 def klu_available() -> bool:
@@ -54,6 +54,26 @@ def solver_name(band) -> str:
     if klu_available():
         return "KLU"
     return "banded LAPACK" if band else "SuperLU"
+
+
+class Pencil:
+    """a·E + b·G for many (a, b) on one sparsity pattern: the pattern and both matrices'
+    values on it are found once, so each new step size costs one vector operation before
+    its factorization (building the sum with scipy took 80 ms at 3×10⁵ unknowns)."""
+
+    def __init__(self, E, G):
+        P = (abs(E) + abs(G)).tocsc()
+        P.sort_indices()
+        P.sum_duplicates()
+        self.indptr, self.indices, self.shape = P.indptr.astype(np.int32), P.indices.astype(np.int32), P.shape
+        cols = np.repeat(np.arange(P.shape[1]), np.diff(P.indptr))
+        self.Ed = np.asarray(E.tocsr()[P.indices, cols]).ravel()
+        self.Gd = np.asarray(G.tocsr()[P.indices, cols]).ravel()
+
+    def combine(self, a, b) -> sp.csc_matrix:
+        data = a * self.Ed
+        data += b * self.Gd
+        return sp.csc_matrix((data, self.indices, self.indptr), shape=self.shape)
 
 
 class Factored:
@@ -115,7 +135,7 @@ class Factored:
         import PyKLU
 
         Ac = A.tocsc()
-        Ac.indices, Ac.indptr = Ac.indices.astype(np.int32), Ac.indptr.astype(np.int32)
+        Ac.indices, Ac.indptr = Ac.indices.astype(np.int32, copy=False), Ac.indptr.astype(np.int32, copy=False)
         k = PyKLU.Klu(Ac)
         b = np.linspace(1.0, 2.0, A.shape[0]) * (1 + 1j if np.iscomplexobj(Ac.data) else 1)
         with _quiet_stdout():
@@ -180,6 +200,7 @@ class Stepper:
         self.e_start = (system.e0[perm].copy() if system.e0 is not None
                         else self.E @ np.asarray(system.x0, float)[perm])
         self.perm = None
+        self.pencil = Pencil(self.E, self.G)
         self.inputs = Inputs(system.inputs)
         self.progress = progress
         self.cache: dict = {}
@@ -200,7 +221,7 @@ class Stepper:
         if f is None:
             while len(self.cache) >= cache_limit(self.E.nnz + self.G.nnz, 2):
                 self.cache.pop(next(iter(self.cache)))
-            f = self.cache[key] = Factored((self.E / h + theta * self.G).tocsr(), self.perm, self.band)
+            f = self.cache[key] = Factored(self.pencil.combine(1.0 / h, theta), self.perm, self.band)
         return f
 
     def explicit(self, h: float):
@@ -259,9 +280,7 @@ class Stepper:
         # probes and of every state
         peaks_x = np.zeros(self.E.shape[0])
         t_pilot = _time.perf_counter()
-        pilot = self._march(grid[:: max(1, grid.size // PILOT)], t_stop, None, None,
-                            fixed=max(h_out, t_stop / PILOT), peaks=peaks_x)
-        peak = np.abs(pilot).max(axis=1) if pilot.size else np.zeros(self.Cx.shape[0])
+        peak = self._pilot(t_stop, max(1, min(PILOT, int(round(t_stop / h_out)))), peaks_x)
         floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-300)
         ptol = rtol * np.maximum(peak, 0.0) + floor
         stol = self._state_tol(peaks_x, rtol)
@@ -277,6 +296,35 @@ class Stepper:
             out = self._march(grid, t_stop, LOCAL * ptol, rtol)
         self.timing["march_s"] = _time.perf_counter() - t_march
         return out
+
+    def _pilot(self, t_stop, steps, peaks):
+        """Each probe's peak (returned) and each state's (into `peaks`) from a coarse
+        fixed-step trapezoidal pass: no error control and no landing on breakpoints, as
+        only the scales matter; ẋ for derivative probes by backward differences."""
+        h = t_stop / steps
+        f, M = self.factor(h, 0.5), self.explicit(h)
+        x = self.restart(self.e_start.copy(), 0.0, 1e-7 * h)
+        xd = np.zeros_like(x)
+        pk = np.abs(self.probes(x, xd, 0.0))
+        waves = bool(self.inputs.waves)
+        bu = self.B @ self.u(0.0) if waves else None
+        for k in range(1, steps + 1):
+            t1 = min(k * h, t_stop)
+            rhs = M @ x
+            if waves:
+                bu_next = self.B @ self.u(t1)
+                rhs += 0.5 * (bu + bu_next)
+                bu = bu_next
+            x_new = f.solve(rhs)
+            if self.Cd.nnz:
+                xd = (x_new - x) / h
+            np.maximum(pk, np.abs(self.probes(x_new, xd, t1)), out=pk)
+            np.maximum(peaks, np.abs(x_new), out=peaks)
+            x = x_new
+            self.steps += 1
+        if not (np.all(np.isfinite(pk)) and np.all(np.isfinite(peaks))):
+            raise SimulationError("the solution is not finite (the network is unstable or the solver diverged)")
+        return pk
 
     def flush(self, x):
         """Set the states far below their scale to exact zeros, in place. Ahead of a wave
