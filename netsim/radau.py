@@ -173,7 +173,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             continue
         x = st.restart(ex if x is None else st.E @ x, t, eps)   # onto the constraints at t+
         h = h0 if h_prev is None else max(h0, st._ladder(h_prev / 4, h_max))
-        first, fine, hold = True, True, 0
+        fine, hold = True, 0
         while t < edge:
             h_try = min(h, edge - t)
             landing = edge - t - h_try < 1e-9 * h_try
@@ -202,7 +202,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             h = st._ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** (-1 / q)), h_max)
             if hold:
                 h, hold = min(h, h_try), hold - 1
-            fine = first = False
+            fine = False
             t_new = edge if landing else t + h_try
             closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop   # a jump's sample waits
             hi = min(t_new + 1e-12 * t_stop, closing)

@@ -203,20 +203,32 @@ class Integrator:
 SPARSE_MIN = 400   # unknowns above which `auto` prefers the sparse stepper (dense SVDs grow as n³)
 
 
+def index_one_cached(net) -> bool:
+    """topology.index_one(net), worked out once per network."""
+    from .topology import index_one
+
+    val = getattr(net, "_index_one", None)
+    if val is None:
+        val = index_one(net)
+        try:
+            net._index_one = val
+        except AttributeError:   # pragma: no cover - a frozen network
+            pass
+    return val
+
+
 def _sparse(net, system, method) -> bool:
     """Use the sparse stepper (radau5 or trapezoid)? Asked for, or `auto` on a large
     index-1 network."""
-    from .stepper import index_one
-
     if method in ("radau5", "trapezoid"):
-        if not index_one(net):
+        if not index_one_cached(net):
             from .errors import InputError
 
             raise InputError(f"method {method} needs an index-1 network: an across source meets"
                              " an A-kind element, or a through source a T-kind one", net.where(),
                              "use method auto")
         return True
-    return method == "auto" and system.n > SPARSE_MIN and index_one(net)
+    return method == "auto" and system.n > SPARSE_MIN and index_one_cached(net)
 
 
 def simulate_transient(net, tr, probes=None, progress=None):
@@ -230,12 +242,20 @@ def simulate_transient(net, tr, probes=None, progress=None):
     check(net)
     system = assemble(net, probes, tr.initial)
     grid = tr.grid()
-    if _sparse(net, system, tr.method):
+    sparse = _sparse(net, system, tr.method)
+    red = None
+    if not sparse:
+        red = reduce_system(system.E, system.G, system.B, system.names)
+        # between the exponential integrator's reach and the sparse threshold, an index-1
+        # network is also best served by radau5 (scipy's DOP853 on the reduced ODE missed
+        # rtol 1e-4 by 26x on a 100-mass chain, taking 12x as long)
+        sparse = (tr.method == "auto" and red.A.shape[0] > MAX_EXPO_STATES
+                  and index_one_cached(net))
+    if sparse:
         from .stepper import Stepper
 
         integ = Stepper(system, progress, "trapezoid" if tr.method == "trapezoid" else "radau")
     else:
-        red = reduce_system(system.E, system.G, system.B, system.names)
         integ = Integrator(system, red, tr.method, progress)
     values = integ.run(grid, tr.stop, tr.rtol, tr.atol)
     if not np.all(np.isfinite(values)):

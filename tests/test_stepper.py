@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import netsim
-from netsim.stepper import index_one
+from netsim.topology import index_one
 
 CASES = ["netlists/rail2dof_mech.yaml", "netlists/examples/quarter_car.yaml",
          "netlists/examples/rc_step.yaml", "netlists/examples/rlc_series.yaml",

@@ -1,6 +1,6 @@
 """netsim.topology: the union-find / scipy checks against the networkx ones they replace.
 
-References: `netsim.stepper.index_one` (networkx) for `topology.index_one`, and
+References: `tests/data/index_one_reference.py` (networkx) for `topology.index_one`, and
 tests/data/topology_reference.py (the networkx `check` before this one) for `check`: the same
 verdict, and for a singular network the same message, position and hint. Networks: the
 project's netlists, the two of test_stepper, and random ones -- small (union-find) and
@@ -17,13 +17,19 @@ import pytest
 
 import netsim
 from netsim import topology
-from netsim.stepper import index_one as index_one_nx
 
 REPO = Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location("topology_reference",
-                                               REPO / "tests" / "data" / "topology_reference.py")
-ref = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(ref)
+
+
+def _reference(name):
+    spec = importlib.util.spec_from_file_location(name, REPO / "tests" / "data" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+ref = _reference("topology_reference")
+index_one_nx = _reference("index_one_reference").index_one
 
 NETLISTS = sorted(glob.glob(str(REPO / "netlists" / "**" / "*.yaml"), recursive=True)
                   + glob.glob(str(REPO / "tests" / "others" / "*.yaml")))
