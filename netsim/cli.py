@@ -85,7 +85,7 @@ def cmd_run(args) -> int:
             prog.done()
         csv_path = res.to_csv(os.path.join(out_dir, f"{net.name}.csv"))
         entry = {"points": int(len(res.t)), "t_stop": float(an.stop), "probes": res.stats(),
-                 "csv": csv_path}
+                 "csv": csv_path, "method": res.method, "seconds": round(float(res.seconds), 4)}
         report["analyses"]["transient"] = entry
         if args.plot is not None:
             png = args.plot or os.path.join(out_dir, f"{net.name}.png")

@@ -155,3 +155,21 @@ def test_auto_picks_radau5_on_a_long_chain_and_keeps_each_probes_promise(rtol):
     for p in ref.probes:
         peak = np.abs(ref[p]).max()
         assert np.abs(res[p] - ref[p]).max() <= 3 * rtol * peak, p
+
+
+def test_run_json_says_which_method_ran(tmp_path, capsys):
+    """`netsim run --json` names the integrator (the issue's "say in --json which method ran")."""
+    import json
+
+    from netsim.cli import main
+
+    src = tmp_path / "rc.yaml"
+    text = "\n".join(["netsim: 1", "name: rc", "domain: electrical", "elements:",
+                      "  V1: {type: voltage_source, nodes: [in, 0], waveform: 1}",
+                      "  R1: {type: resistor, nodes: [in, out], R: 1 kohm}",
+                      "  C1: {type: capacitor, nodes: [out, 0], C: 1 uF}",
+                      "analyses:", "  transient: {stop: 5 ms, step: 10 us, method: radau5}"])
+    src.write_text(text)
+    assert main(["run", str(src), "--json", "--out", str(tmp_path)]) == 0
+    entry = json.loads(capsys.readouterr().out)["analyses"]["transient"]
+    assert entry["method"].startswith("radau5") and entry["seconds"] >= 0
