@@ -13,7 +13,7 @@ from .errors import InputError, Pos
 from .library import ElementType, domains, element_types, parts
 from .probes import GROUND, canonical_node
 from .values import Values, suggest
-from .yamlpos import LMap, load_file, load_text
+from .yamlpos import LList, LMap, load_file, load_text
 
 TOP_KEYS = ("netsim", "name", "title", "description", "domain", "parameters", "elements",
             "analyses", "probes", "analog_of", "map", "scale")
@@ -24,19 +24,28 @@ _SAFE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.+-]*$")
 MAX_PART_DEPTH = 16
 
 
-@dataclass
+@dataclass(slots=True)
 class Element:
     """One two-terminal element of the network, in SI, with the kind's coefficient p."""
 
     name: str
     etype: ElementType
     nodes: tuple            # (p, n), canonical names
-    pos: Pos
+    site: object            # its Pos; or the mapping that has it under `key` (pos when asked)
     value: float | None = None      # the parameter as given (e.g. k in N/m)
     waveform: object = None         # sources: what drives the source, before etype.derivative
     raw: dict = field(default_factory=dict)   # the YAML entry, for writers (dual)
     env: dict = field(default_factory=dict)   # the parameters its values were evaluated in
     in_part: bool = False                     # expanded from a part (raw refers to part parameters)
+    key: object = None
+
+    @property
+    def pos(self) -> Pos:
+        """Where the element is named in the netlist."""
+        site = self.site
+        if type(site) is not Pos:
+            site = self.site = site.where_key(self.key)
+        return site
 
     @property
     def kind(self) -> str:
@@ -143,9 +152,7 @@ def _build(doc, file, overrides, probe_override) -> Network:
     if not isinstance(elems, LMap) or not elems:
         raise InputError("'elements' must be a mapping of element name -> element", doc.where("elements"))
     net = Network(name, title, file, {}, [], {}, params, doc)
-    base_dir = net.base_dir
-    for el in _elements(elems, vals, {}, "", default_domain, base_dir, 0):
-        _add(net, el)
+    _add_elements(net, elems, vals, default_domain)
     net.probes = parse_probes(net, probe_override)
     net.analyses = parse_analyses(net)
     return net
@@ -197,61 +204,148 @@ def _parameters(doc: LMap, overrides: dict) -> dict:
     return env
 
 
+def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
+    """Add the netlist's elements to `net`, parts expanded, in order.
+
+    A plain element whose every entry is as expected is added directly (its position is
+    only looked up for a message); anything else takes the careful path, `_element`, which
+    reports the first mistake exactly where it is."""
+    base_dir = net.base_dir
+    fast = _fast_types(element_types(), default_domain)
+    seen: dict = {}                 # raw node -> (canonical name, its domain) once it has one
+    env = vals.env
+    elements = net.elements
+    for ename, spec in elems.items():
+        if type(ename) is str and type(spec) is LMap and ename not in elements:
+            tname = spec.get("type")
+            info = fast.get(tname) if type(tname) is str else None
+            raw = spec.get("nodes")
+            if info is not None and type(raw) is LList and info[1].issuperset(spec):
+                et, _, param, unit, known, grounded, domain = info
+                n = len(raw)
+                if n == 2:
+                    a, b = raw
+                elif n == 1 and grounded:
+                    a, b = raw[0], GROUND
+                else:
+                    a = b = None
+                ta, tb = type(a), type(b)   # names and integers only (not 1.0, true, lists)
+                if (ta is str or ta is int) and (tb is str or tb is int) and param in spec:
+                    v = spec[param]
+                    tv = type(v)
+                    value = known.get(v) if tv is float or tv is str or tv is int else None
+                    if value is None:
+                        value = vals.si_known(v, unit, positive=True)
+                        if value is not None and len(known) < 10_000:
+                            known[v] = value
+                    sa, sb = seen.get(a), seen.get(b)
+                    if sa is None or sa[1] != domain:
+                        sa = _node(net, seen, a, domain)
+                    if sb is None or sb[1] != domain:
+                        sb = _node(net, seen, b, domain)
+                    ca, cb = sa[0], sb[0]
+                    if value is not None and ca != cb and (not grounded or cb == GROUND) \
+                            and sa[1] == domain and sb[1] == domain:
+                        elements[ename] = Element(ename, et, (ca, cb), elems, value, None,
+                                                  spec, env, False, ename)
+                        continue
+        for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0):
+            _add(net, el)
+
+
+def _node(net: Network, seen: dict, raw, domain):
+    """(canonical name, domain) of a node of a plain element of `domain`: a node new to the
+    network is added with that domain, as `_add` would add it (ground has every domain)."""
+    c = canonical_node(raw)
+    if c == GROUND:
+        entry = (c, domain)
+    else:
+        d = net.node_domain.get(c)
+        if d is None:
+            net.node_domain[c] = d = domain
+            net.nodes.append(c)
+        entry = (c, d)
+    if entry[1] == domain:
+        seen[raw] = entry
+    return entry
+
+
 def _elements(elems: LMap, vals: Values, port_map: dict, prefix: str, default_domain,
               base_dir: str, depth: int):
     """Yield the Elements of an `elements:` mapping; parts are expanded in place."""
-    types = element_types()
     for ename, spec in elems.items():
-        pos = elems.where_key(ename)
-        if ename is None or isinstance(ename, (bool, float)):
-            raise InputError(f"element name {ename!r} is not a name", pos,
-                             "write a name such as M1 (quote it if it must read as a number)")
-        full = f"{prefix}{ename}"
-        if not isinstance(spec, LMap):
-            raise InputError(f"element {full}: expected a mapping such as"
-                             " {type: spring, nodes: [a, b], k: 400 N/m}", elems.where(ename))
-        etype_name = spec.get("type")
-        if etype_name is None:
-            raise InputError(f"element {full}: missing 'type'", spec.pos)
-        if not isinstance(etype_name, str):
-            raise InputError(f"element {full}: 'type' must be a name such as spring", spec.where("type"))
-        if etype_name == "part":
-            yield from _part(full, spec, vals, port_map, prefix, base_dir, depth)
-            continue
-        if etype_name not in types:
-            raise InputError(f"element {full}: unknown element type '{etype_name}'", spec.where("type"),
-                             suggest(etype_name, list(types) + ["part"]))
-        et = types[etype_name]
-        dom = spec.get("domain", default_domain)
-        if dom is not None and dom != et.domain:
-            if not isinstance(dom, str) or dom not in domains():
-                raise InputError(f"element {full}: unknown domain '{dom}'", spec.where("domain"),
-                                 suggest(dom, domains()))
-            where = spec.where("domain") if "domain" in spec else spec.where("type")
-            raise InputError(f"element {full}: '{etype_name}' is a {et.domain} element, not {dom}",
-                             where, f"add 'domain: {et.domain}' to the element" if "domain" not in spec else None)
-        allowed = {"type", "nodes", "domain"} | ({et.param} if et.param else {"waveform"})
-        for k in spec:
-            if k not in allowed:
-                raise InputError(f"element {full}: '{etype_name}' has no key '{k}'", spec.where_key(k),
-                                 suggest(k, allowed) or "keys: " + ", ".join(sorted(allowed)))
-        nodes = _nodes(full, spec, et, port_map, prefix)
-        el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
-        what = f"element {full}"
-        if et.param:
-            if et.param not in spec:
-                raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit})", spec.pos)
-            el.value = vals.si(spec[et.param], spec.where(et.param), f"{what} {et.param}", et.unit,
-                               positive=True)
-        else:
-            if "waveform" not in spec:
-                raise InputError(f"{what}: missing 'waveform' (a number or a mapping with 'shape:')",
-                                 spec.pos)
-            from .sources import build_waveform
+        yield from _element(ename, spec, elems, vals, port_map, prefix, default_domain,
+                            base_dir, depth)
 
-            el.waveform = build_waveform(spec["waveform"], spec.where("waveform"), vals, et.unit,
-                                         f"{what} waveform", base_dir)
-        yield el
+
+def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str,
+             default_domain, base_dir: str, depth: int):
+    """Yield the Element(s) of one entry of an `elements:` mapping (a part's, expanded)."""
+    types = element_types()
+    pos = elems.where_key(ename)
+    if ename is None or isinstance(ename, (bool, float)):
+        raise InputError(f"element name {ename!r} is not a name", pos,
+                         "write a name such as M1 (quote it if it must read as a number)")
+    full = f"{prefix}{ename}"
+    if not isinstance(spec, LMap):
+        raise InputError(f"element {full}: expected a mapping such as"
+                         " {type: spring, nodes: [a, b], k: 400 N/m}", elems.where(ename))
+    etype_name = spec.get("type")
+    if etype_name is None:
+        raise InputError(f"element {full}: missing 'type'", spec.pos)
+    if not isinstance(etype_name, str):
+        raise InputError(f"element {full}: 'type' must be a name such as spring", spec.where("type"))
+    if etype_name == "part":
+        yield from _part(full, spec, vals, port_map, prefix, base_dir, depth)
+        return
+    if etype_name not in types:
+        raise InputError(f"element {full}: unknown element type '{etype_name}'", spec.where("type"),
+                         suggest(etype_name, list(types) + ["part"]))
+    et = types[etype_name]
+    dom = spec.get("domain", default_domain)
+    if dom is not None and dom != et.domain:
+        if not isinstance(dom, str) or dom not in domains():
+            raise InputError(f"element {full}: unknown domain '{dom}'", spec.where("domain"),
+                             suggest(dom, domains()))
+        where = spec.where("domain") if "domain" in spec else spec.where("type")
+        raise InputError(f"element {full}: '{etype_name}' is a {et.domain} element, not {dom}",
+                         where, f"add 'domain: {et.domain}' to the element" if "domain" not in spec else None)
+    allowed = {"type", "nodes", "domain"} | ({et.param} if et.param else {"waveform"})
+    for k in spec:
+        if k not in allowed:
+            raise InputError(f"element {full}: '{etype_name}' has no key '{k}'", spec.where_key(k),
+                             suggest(k, allowed) or "keys: " + ", ".join(sorted(allowed)))
+    nodes = _nodes(full, spec, et, port_map, prefix)
+    el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
+    what = f"element {full}"
+    if et.param:
+        if et.param not in spec:
+            raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit})", spec.pos)
+        el.value = vals.si_known(spec[et.param], et.unit, positive=True)
+        if el.value is None:
+            el.value = vals.si(spec[et.param], spec.where(et.param), f"{what} {et.param}",
+                               et.unit, positive=True)
+    else:
+        if "waveform" not in spec:
+            raise InputError(f"{what}: missing 'waveform' (a number or a mapping with 'shape:')",
+                             spec.pos)
+        from .sources import build_waveform
+
+        el.waveform = build_waveform(spec["waveform"], spec.where("waveform"), vals, et.unit,
+                                     f"{what} waveform", base_dir)
+    yield el
+
+
+def _fast_types(types: dict, default_domain) -> dict:
+    """type name -> (ElementType, allowed keys, parameter, its unit) for the element types
+    that the fast path of `_elements` takes: passive ones of the default domain (or of any
+    domain, when there is no default)."""
+    out = {}
+    for name, et in types.items():
+        if et.param and (default_domain is None or default_domain == et.domain):
+            out[name] = (et, frozenset(("type", "nodes", et.param)), et.param, et.unit, {},
+                         et.grounded, et.domain)
+    return out
 
 
 def _nodes(full: str, spec: LMap, et: ElementType, port_map: dict, prefix: str) -> tuple:
@@ -360,15 +454,18 @@ def _culprit(exc, elems, blame, env):
 
 def _add(net: Network, el: Element):
     """Add an element, keeping one domain per node and unique names."""
-    if el.name in net.elements:
+    elements, node_domain = net.elements, net.node_domain
+    if el.name in elements:
         raise InputError(f"duplicate element name '{el.name}'", el.pos)
+    domain = el.etype.domain
     for n in el.nodes:
         if n == GROUND:
             continue
-        if n not in net.node_domain:
-            net.node_domain[n] = el.domain
+        d = node_domain.get(n)
+        if d is None:
+            node_domain[n] = domain
             net.nodes.append(n)
-        elif net.node_domain[n] != el.domain:
+        elif d != domain:
             other = next(e.name for e in net.elements.values() if n in e.nodes)
             raise InputError(
                 f"element {el.name}: node '{n}' is {net.node_domain[n]} (element {other}) but"

@@ -238,6 +238,30 @@ def to_si(q: Any, expected: str) -> float:
     return float(q.magnitude) * scale + offset if offset else float(q.magnitude) * scale
 
 
+_NUMBER_CONV: dict = {}
+
+
+def number_to_si(x, expected: str) -> float:
+    """`to_si` of a bare number (int or float), as the expression reader would give it,
+    without making a Quantity: a bare number is SI, so this is usually `float(x)`.
+    ValueError if it is not finite (the expression reader refuses it); OverflowError for an
+    int too large for a float, as `math.isfinite` raises."""
+    v = float(x)
+    if not math.isfinite(v):
+        raise ValueError("not a finite number")
+    conv = _NUMBER_CONV.get(expected)
+    if conv is None:
+        q = Quantity(1.0)
+        to_si(q, expected)                 # fills the conversion cache
+        conv = _SI_CACHE[(q._units, expected)]
+        if isinstance(conv, DimensionError):
+            raise ValueError("a bare number does not fit")
+        if len(_NUMBER_CONV) < 1000:
+            _NUMBER_CONV[expected] = conv
+    scale, offset = conv
+    return v * scale + offset if offset else v * scale
+
+
 def _kind(q: Any) -> tuple[Any, int]:
     """The dimensionality and radian power of `q`, for the frequency/angle readers."""
     return q.dimensionality, radian_power(q)

@@ -10,6 +10,8 @@ import math
 
 from .errors import InputError, Pos
 
+_INF = math.inf
+
 
 def suggest(word: str, choices) -> str | None:
     """A 'did you mean ...?' hint for a misspelt name, or None."""
@@ -41,6 +43,34 @@ class Values:
                 hint = "parameters must be defined above the place they are used"
             raise InputError(f"{what}: {msg}", pos, hint) from None
 
+    def si_known(self, raw, unit: str, positive: bool = False, nonnegative: bool = False):
+        """The SI magnitude of `raw` if it is quick to tell and passes the checks, else None
+        (then `si` says what is wrong, at its position): a value already evaluated here, or
+        a plain number (SI as it stands)."""
+        tr = type(raw)
+        if tr is not float and tr is not int and tr is not str:
+            return None
+        key = (raw, unit, positive, nonnegative)
+        try:
+            return self._checked[key]
+        except KeyError:
+            pass
+        except AttributeError:
+            self._checked = {}
+        if tr is str:
+            return None
+        from .units import number_to_si
+
+        try:
+            val = number_to_si(raw, unit)
+        except (OverflowError, ValueError):
+            return None
+        if val != val or val in (_INF, -_INF) or (positive and val <= 0) or (nonnegative and val < 0):
+            return None
+        if len(self._checked) < 100_000:
+            self._checked[key] = val
+        return val
+
     def si(self, raw, pos: Pos, what: str, unit: str, positive: bool = False,
            nonnegative: bool = False) -> float:
         """The SI magnitude of a raw value whose unit must fit `unit` (a bare number is SI)."""
@@ -60,6 +90,13 @@ class Values:
             if key is not None:
                 self._cache[key] = val
         check_number(val, pos, what, positive, nonnegative)
+        if key is not None:
+            try:
+                checked = self._checked
+            except AttributeError:
+                checked = self._checked = {}
+            if len(checked) < 100_000:
+                checked[key + (positive, nonnegative)] = val
         return val
 
 
