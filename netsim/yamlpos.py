@@ -25,6 +25,7 @@ import os
 import re
 from array import array
 from bisect import bisect_right
+from sys import intern as _intern
 from typing import NamedTuple
 
 import yaml
@@ -68,7 +69,7 @@ except ImportError:  # pragma: no cover - PyYAML built without libyaml
 
 _WORDS = {"": None, "~": None, "null": None, "Null": None, "NULL": None,
           "true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
-_NUMBER_START = frozenset("0123456789+-.")
+_NUMBER_START = frozenset("0123456789+-.")     # (and "~", a null, is in _WORDS)
 _PLAIN_CACHE: dict = {}
 
 
@@ -104,11 +105,15 @@ def _resolve_plain(text: str):
 
 
 class _Scalars(dict):
-    """Raw scalar text (quotes included for quoted ones) -> value, for one document."""
+    """Raw scalar text (quotes included for quoted ones) -> value, for one document. Short
+    names are interned: the keys of a million element mappings are then one "type" string,
+    the one netsim looks up."""
 
     def __missing__(self, raw):
         c = raw[:1]
         val = raw[1:-1] if c in ("'", '"') else _resolve_plain(raw)
+        if type(val) is str and len(val) <= 16:
+            val = _intern(val)
         self[raw] = val
         return val
 
@@ -152,7 +157,7 @@ class LMap(dict):
     __slots__ = ("_s", "_m", "_k", "_v")
 
     # _s: file name, or the _Source of the fast reader
-    # _m: own mark; or an int (line << 8 | n): the n-th flow collection of that logical line
+    # _m: own mark; or an int, a line: then _k = n, the n-th flow collection of that line
     # _k, _v: key -> mark and key -> value mark; or _k a _Block (a block mapping's key lines)
 
     @property
@@ -328,11 +333,9 @@ class _Block:
 
 def _resolve(obj):
     """Positions of a collection the fast reader built: re-read its logical line."""
-    code = obj._m
-    src = obj._s
-    line = _scan(src, code >> 8)
-    tree = line.collections()[code & 255]
-    _set_marks(obj, tree)
+    nth = obj._k if type(obj) is LMap else obj._i
+    line = _scan(obj._s, obj._m)
+    _set_marks(obj, line.collections()[nth])
 
 
 def _set_marks(obj, tree):
@@ -684,6 +687,7 @@ class _Reader:
         self.text = text
         self.R = _Scalars()
         self.R[""] = _ABSENT        # an optional last item of a sequence that is not there
+        self.memo: dict = {}        # (op, column) -> whether its scalars are mostly distinct
 
     def flagged_lines(self) -> set:
         """Lines with a character that the shapes cannot vouch for."""
@@ -691,8 +695,7 @@ class _Reader:
         hits = []
         if "-" in text or "*" in text:
             hits += [m.start() for m in _DASH_STAR.finditer(text)]
-        if text.count(":") != text.count(": ") + text.count(":\n") + text.endswith(":"):
-            hits += [m.start() for m in _COLON.finditer(text)]
+        hits += [m.start() for m in _COLON.finditer(text)]
         return {bisect_right(starts, h) - 1 for h in hits}
 
     # -- the main loop
@@ -715,27 +718,23 @@ class _Reader:
         self.run = {}            # op -> lines of the run
         run = self.run
         top_ind = -1             # indentation of the mapping that key lines may join a run of
-        last_op, last_group = _NOTHING, None    # (never an op)
+        hot: dict = {}           # indentation -> the shapes whose lines join a run there
         skip = 0
         for i, shape in enumerate(shapes):
             if i < skip:
                 continue
             op = ops.get(shape)
-            if op is last_op:               # most lines: the shape of the line before
-                last_group.append(i)
-                continue
             if op is None:
                 op = ops[shape] = _compile(shape)
             if type(op) is tuple:
                 ind = op[0]
-                if ind == top_ind and op[2] == 2 and op[8]:     # one more line of the run
-                    last_op = op
-                    last_group = run.get(op)
-                    if last_group is None:
-                        last_group = run[op] = []
-                    last_group.append(i)
+                if ind == top_ind and op[2] == 2 and op[8]:     # lines of the run
+                    shapes_here = hot.get(ind)
+                    if shapes_here is None:
+                        shapes_here = hot[ind] = set()
+                    shapes_here.add(shape)
+                    skip = self.extend_run(shapes, i, shapes_here)
                     continue
-                last_op = _NOTHING
                 p = pieces[i]
                 if i not in flagged and len(p) <= _MAX_KEY and p.startswith(op[1]) \
                         and p[ind] != " ":
@@ -749,7 +748,7 @@ class _Reader:
                     key = resolve(key)
                     value = _NOTHING
                     if vkind == 2:
-                        value = build(p, R, src, i << 8)
+                        value = build(p, R, src, i)
                     elif vkind == 1:
                         v = p[1].strip(" ")
                         if v:
@@ -762,7 +761,6 @@ class _Reader:
                         continue
             elif op is _BLANK and not pieces[i].strip(" "):
                 continue
-            last_op = _NOTHING
             if run:
                 self.flush()
             line = _scan(src, i)
@@ -777,6 +775,28 @@ class _Reader:
         if self.root is None:
             raise _Unsupported
         return self.root
+
+    def extend_run(self, shapes: list, i: int, hot: set) -> int:
+        """Add line i and the lines after it whose shapes are in `hot` to the run, a few
+        thousand lines at a time; the first line after them."""
+        from itertools import compress, takewhile
+
+        run, ops = self.run, _OPS
+        while True:
+            seg = list(takewhile(hot.__contains__, shapes[i:i + _CHUNK]))
+            j = i + len(seg)
+            kinds = set(seg)
+            for shape in kinds:
+                group = run.get(ops[shape])
+                if group is None:
+                    group = run[ops[shape]] = []
+                if len(kinds) == 1:
+                    group.extend(range(i, j))
+                else:
+                    group.extend(compress(range(i, j), map(shape.__eq__, seg)))
+            if len(seg) < _CHUNK:
+                return j
+            i = j
 
     def flush(self):
         """Build the current run and put its keys into its mapping, in line order."""
@@ -849,15 +869,15 @@ class _Reader:
                 col = list(map(str.strip, col))
             if required and not all(col):
                 bad.update(r for r, x in enumerate(col) if not x)
-            cols.append(_resolve_column(col, R, required))
+            cols.append(_resolve_column(col, R, self.memo, (op, j)))
         col = flat[0::npieces]
         if not all(map(methodcaller("startswith", pre), col)):
             raise _Unsupported              # not the indentation it seemed: not this mapping's
         col = list(map(itemgetter(slice(ind, None)), col))
         if not all(col):
             raise _Unsupported
-        keys = _resolve_column(col, R, True)
-        codes = map((256).__mul__, idx)
+        keys = _resolve_column(col, R, self.memo, (op, 0))
+        codes = idx
         src = self.src
         try:
             if not bad:
@@ -867,7 +887,7 @@ class _Reader:
                           for r, (row, code) in enumerate(zip(zip(*cols), codes))]
         except _Duplicate:
             values = []
-            for r, (row, code) in enumerate(zip(zip(*cols), map((256).__mul__, idx))):
+            for r, (row, code) in enumerate(zip(zip(*cols), idx)):
                 try:
                     values.append(None if r in bad else make(row, code, src))
                 except _Duplicate:
@@ -1014,17 +1034,27 @@ class _Reader:
             self.pending = None
 
 
-_CHUNK = 4096
-_NOT_A_NAME = re.compile("[-+.0-9~]")          # what a number, or ~, starts with
+_CHUNK = 2048
 _WORD_SET = frozenset(w for w in _WORDS if w)   # null, true, false and their spellings
 
 
-def _resolve_column(col: list, R: _Scalars, required: bool) -> list:
-    """The values of a column of scalar texts. A column of names (nothing that starts like
-    a number, no null/true/false) is its own value, with no look-up at all."""
-    if required and not _NOT_A_NAME.search("".join(map(_first, col))) \
-            and _WORD_SET.isdisjoint(col):
-        return col
+def _resolve_column(col: list, R: _Scalars, memo: dict, key) -> list:
+    """The values of a column of scalar texts, through the document's scalars (so that
+    equal texts share one object). A column of many different texts (node names) looks up
+    only what could be other than a name -- what starts like a number, null, true, false:
+    the rest are their own value. `memo[key]` remembers which kind the column was."""
+    if len(col) > 64:
+        many = memo.get(key)
+        if many is None:
+            many = memo[key] = 4 * len(set(col)) > len(col)
+        if many:
+            from itertools import compress
+
+            special = set(compress(col, map(_NUMBER_START.__contains__, map(_first, col))))
+            special.update(_WORD_SET.intersection(col))
+            for text in special:
+                R[text]
+            return list(map(R.get, col, col))
     return list(map(R.__getitem__, col))
 
 
@@ -1093,8 +1123,6 @@ def _compile(shape: str):
             return _GENERIC
         c.empty(j + 1)          # nothing after the collection but spaces
     except _Unsupported:
-        return _GENERIC
-    if c.ncoll > 255:
         return _GENERIC
     make = _maker(node, len(c.tokens) - 1)
     build = _line_builder(make, c.tokens, c.optional, [gaps[j] for j in c.empties], c.empties)
@@ -1192,7 +1220,7 @@ def _getter(idx):
 
 
 def _maker(node, nvals):
-    """A function (scalars of a line, its line code, source) -> its value. The scalars are
+    """A function (scalars of a line, its line, source) -> its value. The scalars are
     the resolved tokens in order (the key left out, `nvals` of them); an optional last item
     of a sequence is _ABSENT when it is not there."""
 
@@ -1221,11 +1249,39 @@ def _maker(node, nvals):
                     if len(m) != n:
                         raise _Duplicate
                     m._s = src
-                    m._m = code + k
+                    m._m = code
+                    m._k = k
+                    return m
+                return make
+            if len(nested) == 1 and flat_list(nested[0]) and n == 3:
+                # an element: three entries, one a list of scalars (its nodes): unrolled
+                _, kk, litems = nested[0]
+                litems, last = split_last(litems)
+                lget = _getter([j - 1 for j in litems])
+                (k0, v0), (k1, v1), (k2, v2) = [(kt - 1, v - 1 if isinstance(v, int) else nvals)
+                                                for kt, v in items]
+
+                def make(row, code, src):
+                    lst = LList(lget(row))
+                    if last is not None and row[last] is not _ABSENT:
+                        lst.append(row[last])
+                    lst._s = src
+                    lst._m = code
+                    lst._i = kk
+                    ext = row + (lst,)
+                    m = LMap()
+                    m[ext[k0]] = ext[v0]
+                    m[ext[k1]] = ext[v1]
+                    m[ext[k2]] = ext[v2]
+                    if len(m) != 3:
+                        raise _Duplicate
+                    m._s = src
+                    m._m = code
+                    m._k = k
                     return m
                 return make
             if len(nested) == 1 and flat_list(nested[0]):
-                # an element: scalars and one list of them (its nodes), in one call
+                # scalars and one list of them, in one call
                 _, kk, litems = nested[0]
                 litems, last = split_last(litems)
                 lget = _getter([j - 1 for j in litems])
@@ -1236,13 +1292,15 @@ def _maker(node, nvals):
                     if last is not None and row[last] is not _ABSENT:
                         lst.append(row[last])
                     lst._s = src
-                    lst._m = code + kk
+                    lst._m = code
+                    lst._i = kk
                     ext = row + (lst,)
                     m = LMap(zip(keys(ext), values(ext)))
                     if len(m) != n:
                         raise _Duplicate
                     m._s = src
-                    m._m = code + k
+                    m._m = code
+                    m._k = k
                     return m
                 return make
             pairs = tuple((kt - 1, compile_node(v)) for kt, v in items)
@@ -1254,7 +1312,8 @@ def _maker(node, nvals):
                 if len(m) != n:
                     raise _Duplicate
                 m._s = src
-                m._m = code + k
+                m._m = code
+                m._k = k
                 return m
             return make
         items, last = split_last(items)
@@ -1267,7 +1326,8 @@ def _maker(node, nvals):
                 if last is not None and row[last] is not _ABSENT:
                     lst.append(row[last])
                 lst._s = src
-                lst._m = code + k
+                lst._m = code
+                lst._i = k
                 return lst
         else:
             def make(row, code, src):
@@ -1275,7 +1335,8 @@ def _maker(node, nvals):
                 if last is not None and row[last] is not _ABSENT:
                     lst.append(row[last])
                 lst._s = src
-                lst._m = code + k
+                lst._m = code
+                lst._i = k
                 return lst
         return make
 
@@ -1283,7 +1344,7 @@ def _maker(node, nvals):
 
 
 def _line_builder(make, tokens, optional, gaps, empties):
-    """A function (pieces, scalars, source, line code) -> the value of one line, or _BAD if
+    """A function (pieces, scalars, source, line) -> the value of one line, or _BAD if
     its pieces do not fit the shape (a scalar where only spaces may be, or a missing one)."""
     t_get = _getter(tokens[1:])
     required = _getter([j - 1 for j in range(1, len(tokens)) if j not in optional])
