@@ -31,20 +31,19 @@ class Element:
     name: str
     etype: ElementType
     nodes: tuple            # (p, n), canonical names
-    site: object            # its Pos; or the mapping that has it under `key` (pos when asked)
+    site: object            # its Pos; or the mapping that has it under its name (pos when asked)
     value: float | None = None      # the parameter as given (e.g. k in N/m)
     waveform: object = None         # sources: what drives the source, before etype.derivative
     raw: dict = field(default_factory=dict)   # the YAML entry, for writers (dual)
     env: dict = field(default_factory=dict)   # the parameters its values were evaluated in
     in_part: bool = False                     # expanded from a part (raw refers to part parameters)
-    key: object = None
 
     @property
     def pos(self) -> Pos:
         """Where the element is named in the netlist."""
         site = self.site
         if type(site) is not Pos:
-            site = self.site = site.where_key(self.key)
+            site = self.site = site.where_key(self.name)
         return site
 
     @property
@@ -212,7 +211,6 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
     reports the first mistake exactly where it is."""
     base_dir = net.base_dir
     fast = _fast_types(element_types(), default_domain)
-    seen: dict = {}                 # raw node -> (canonical name, its domain) once it has one
     env = vals.env
     elements = net.elements
     for ename, spec in elems.items():
@@ -221,7 +219,7 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
             info = fast.get(tname) if type(tname) is str else None
             raw = spec.get("nodes")
             if info is not None and type(raw) is LList and info[1].issuperset(spec):
-                et, _, param, unit, known, grounded, domain = info
+                et, _, param, unit, known, grounded, domain, seen = info
                 n = len(raw)
                 if n == 2:
                     a, b = raw
@@ -238,36 +236,34 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
                         value = vals.si_known(v, unit, positive=True)
                         if value is not None and len(known) < 10_000:
                             known[v] = value
-                    sa, sb = seen.get(a), seen.get(b)
-                    if sa is None or sa[1] != domain:
-                        sa = _node(net, seen, a, domain)
-                    if sb is None or sb[1] != domain:
-                        sb = _node(net, seen, b, domain)
-                    ca, cb = sa[0], sb[0]
-                    if value is not None and ca != cb and (not grounded or cb == GROUND) \
-                            and sa[1] == domain and sb[1] == domain:
+                    ca, cb = seen.get(a), seen.get(b)
+                    if ca is None:
+                        ca = _node(net, seen, a, domain)
+                    if cb is None:
+                        cb = _node(net, seen, b, domain)
+                    if value is not None and ca != cb and ca is not None and cb is not None \
+                            and (not grounded or cb == GROUND):
                         elements[ename] = Element(ename, et, (ca, cb), elems, value, None,
-                                                  spec, env, False, ename)
+                                                  spec, env)
                         continue
         for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0):
             _add(net, el)
 
 
 def _node(net: Network, seen: dict, raw, domain):
-    """(canonical name, domain) of a node of a plain element of `domain`: a node new to the
-    network is added with that domain, as `_add` would add it (ground has every domain)."""
+    """The canonical name of a node of a plain element of `domain`, added to the network if
+    it is new, as `_add` would add it; None if it already has another domain. `seen`: the
+    raw names known to be nodes of this domain (ground is of every domain)."""
     c = canonical_node(raw)
-    if c == GROUND:
-        entry = (c, domain)
-    else:
+    if c != GROUND:
         d = net.node_domain.get(c)
         if d is None:
-            net.node_domain[c] = d = domain
+            net.node_domain[c] = domain
             net.nodes.append(c)
-        entry = (c, d)
-    if entry[1] == domain:
-        seen[raw] = entry
-    return entry
+        elif d != domain:
+            return None
+    seen[raw] = c
+    return c
 
 
 def _elements(elems: LMap, vals: Values, port_map: dict, prefix: str, default_domain,
@@ -337,14 +333,15 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
 
 
 def _fast_types(types: dict, default_domain) -> dict:
-    """type name -> (ElementType, allowed keys, parameter, its unit) for the element types
-    that the fast path of `_elements` takes: passive ones of the default domain (or of any
-    domain, when there is no default)."""
-    out = {}
+    """type name -> (ElementType, allowed keys, parameter, its unit, values known, grounded?,
+    domain, raw node names known to be of that domain) for the element types that the fast
+    path of `_add_elements` takes: passive ones of the default domain (or of any domain, when
+    there is no default)."""
+    out, seen = {}, {}
     for name, et in types.items():
         if et.param and (default_domain is None or default_domain == et.domain):
             out[name] = (et, frozenset(("type", "nodes", et.param)), et.param, et.unit, {},
-                         et.grounded, et.domain)
+                         et.grounded, et.domain, seen.setdefault(et.domain, {}))
     return out
 
 
