@@ -64,12 +64,29 @@ class DimensionError(ValueError):
         super().__init__(f"expected {self.expected}, given {self.given}")
 
 
+def _import_pint():
+    """pint, imported without its optional dask and xarray support: pint looks for them at
+    import, and with dask installed (the test and sweep extra) that alone cost 0.15-0.25 s
+    of every `netsim run`. netsim never gives pint dask or xarray arrays."""
+    import sys
+
+    blocked = [m for m in ("dask", "xarray") if m not in sys.modules]
+    for m in blocked:
+        sys.modules[m] = None            # makes `import dask` inside pint fail at once
+    try:
+        import pint
+    finally:
+        for m in blocked:
+            if sys.modules.get(m, 0) is None:
+                del sys.modules[m]
+    return pint
+
+
 def ureg() -> Any:
     """Return netsim's single `pint.UnitRegistry`, creating it on first use."""
     global _REGISTRY, _CONSTANT_SYMBOLS
     if _REGISTRY is None:
-        import pint
-
+        pint = _import_pint()
         try:  # pint's cache of parsed definitions: 0.03 s instead of 0.2 s at every start
             _REGISTRY = pint.UnitRegistry(cache_folder=":auto:")
         except Exception:  # an unwritable cache folder must not stop netsim
