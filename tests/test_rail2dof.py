@@ -115,7 +115,7 @@ def netsim_cmd():
 def test_rail2dof_cli_json_and_csv(tmp_path, result):
     """`netsim run netlists/rail2dof_mech.yaml --json --out DIR` (spec §4 Outputs): exit 0, stdout is one
     JSON object of exactly the shape {"netlist", "analyses": {"transient": {"points", "t_stop", "probes":
-    {P: {"unit", "rms", "min", "max", "mean"}}, "csv"}}}, probes in the netlist's order; DIR/NAME.csv has
+    {P: {"unit", "rms", "min", "max", "mean"}}, "csv"}}} plus netsim's "method" and "seconds", probes in the netlist's order; DIR/NAME.csv has
     the header `t [s],PROBE [unit],...` and one row per output time, equal to the API's samples (1e-15
     relative: repr round trip) and consistent with the JSON summary (1e-12 relative)."""
     out = tmp_path / "out"
@@ -127,7 +127,9 @@ def test_rail2dof_cli_json_and_csv(tmp_path, result):
     assert doc["netlist"] == "rail2dof_mech"
     assert set(doc["analyses"]) == {"transient"}
     tr = doc["analyses"]["transient"]
-    assert set(tr) == {"points", "t_stop", "probes", "csv"}
+    # the contract's keys, plus netsim's documented extension (docs/spec-notes.md)
+    assert set(tr) == {"points", "t_stop", "probes", "csv", "method", "seconds"}
+    assert tr["method"] == "exponential"
     assert tr["points"] == 6001 and isinstance(tr["points"], int)
     assert tr["t_stop"] == pytest.approx(6.0)
     assert list(tr["probes"]) == PROBES
