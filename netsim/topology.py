@@ -163,26 +163,34 @@ class _Graph:
         self.index = index = dict(zip(order, range(len(order))))
         self.els = els = list(net.elements.values())
         ends = list(chain.from_iterable(map(attrgetter("nodes"), els)))
-        if not index.keys() >= set(ends):               # nodes outside net.nodes
-            for n in ends:
-                if n not in index:
-                    index[n] = len(order)
-                    order.append(n)
-        etypes = list(map(attrgetter("etype"), els))
-        kind = {i: et.kind for i, et in dict(zip(map(id, etypes), etypes)).items()}
-        self.kinds = list(map(kind.__getitem__, map(id, etypes)))
         self.large = len(els) > LARGE
         if self.large:
             import numpy as np
 
-            self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
-                                    count=len(ends)).reshape(-1, 2)
-            code = {k: j for j, k in enumerate(sorted(set(kind.values())))}
-            self.kind_codes = code
-            self.kind_of = np.fromiter(map(code.__getitem__, self.kinds), dtype=np.int8,
-                                       count=len(els))
+            try:
+                self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
+                                        count=len(ends)).reshape(-1, 2)
+            except KeyError:                            # nodes outside net.nodes
+                self._more_nodes(ends)
+                self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
+                                        count=len(ends)).reshape(-1, 2)
+            kinds = list(map(attrgetter("etype.kind"), els))
+            self.kind_codes = code = {k: j for j, k in enumerate(sorted(set(kinds)))}
+            self.kind_of = np.fromiter(map(code.__getitem__, kinds), dtype=np.int8, count=len(els))
+            self.kinds = kinds
         else:
+            if not index.keys() >= set(ends):
+                self._more_nodes(ends)
+            self.kinds = list(map(attrgetter("etype.kind"), els))
             self.ends = list(zip(*[iter(map(index.__getitem__, ends))] * 2))
+
+    def _more_nodes(self, ends):
+        """Number the element nodes that `net.nodes` does not list, after it, in order."""
+        index, order = self.index, self.order
+        for n in ends:
+            if n not in index:
+                index[n] = len(order)
+                order.append(n)
 
     def mask(self, keep):
         """The elements whose kind `keep` accepts (a boolean array, for large networks)."""

@@ -657,6 +657,10 @@ _QUOTED = re.compile("\"[^\"\\\\]*\"|'[^']*'")
 
 def _fast(text: str, file: str):
     """The document, or _GIVE_UP if it is not in the subset (or not valid YAML)."""
+    if "\r" in text:               # CR LF line breaks: the same lines and columns as LF ones
+        text = text.replace("\r\n", "\n")
+        if "\r" in text:
+            return _GIVE_UP
     if text.isascii():
         if _BAD_ASCII.search(text):
             return _GIVE_UP
@@ -666,6 +670,13 @@ def _fast(text: str, file: str):
         return _Reader(text, file).read()
     except _Unsupported:
         return _GIVE_UP
+
+
+def _line_starts(text: str) -> array:
+    """Offset of each line's first character, and len(text) + 1 after the last line."""
+    from itertools import accumulate
+
+    return array("q", accumulate(map((1).__add__, map(len, text.split("\n"))), initial=0))
 
 
 class _Reader:
@@ -679,11 +690,7 @@ class _Reader:
     line; then the run's keys go into the mapping in line order."""
 
     def __init__(self, text: str, file: str):
-        from itertools import accumulate
-
-        lengths = map((1).__add__, map(len, text.split("\n")))
-        starts = array("q", accumulate(lengths, initial=0))
-        self.src = _Source(file, text, starts)
+        self.src = _Source(file, text, _line_starts(text))
         self.text = text
         self.R = _Scalars()
         self.R[""] = _ABSENT        # an optional last item of a sequence that is not there

@@ -144,7 +144,9 @@ CASES = [
 
 @pytest.mark.parametrize("path", FILES, ids=[str(Path(p).relative_to(REPO)) for p in FILES])
 def test_project_files(path):
-    same(Path(path).read_text(encoding="utf-8"))
+    text = Path(path).read_text(encoding="utf-8")
+    same(text)
+    same(text.replace("\n", "\r\n"))         # CR LF line breaks
 
 
 @pytest.mark.parametrize("i", range(len(CASES)))
@@ -232,7 +234,7 @@ SEEDS = [Path(p).read_text(encoding="utf-8") for p in FILES] + [_chain(4)] + CAS
 JUNK = ["&a", "*a", "{", "}", "[", "]", ":", "- ", "#", "'", '"', "!!str", "µ", "%", "|", ">",
         "<<: *a", "? ", ",", " ", "  ", "\n", "\t", "-", ": ", ", ", "x", "1", "~", "null", "..",
         "---", "...", "\\", "a: b", "{a: 1}", "[1, 2]", " #c", "'x'", '"y"', "@", "`", "0x1F",
-        ".inf", "1e-9", "  - z", "\n  ", "\n- ", "\n  k: v"]
+        ".inf", "1e-9", "  - z", "\n  ", "\n- ", "\n  k: v", "\r\n", "\r"]
 
 
 @settings(max_examples=300, deadline=None, database=None, derandomize=True,
