@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from .errors import InputError, Pos
 from .library import ElementType, domains, element_types, parts
-from .probes import GROUND, canonical_node
+from .probes import GROUND, GROUND_NAMES, canonical_node
 from .values import Values, suggest
 from .yamlpos import LList, LMap, load_file, load_text
 
@@ -254,7 +254,9 @@ def _node(net: Network, seen: dict, raw, domain):
     """The canonical name of a node of a plain element of `domain`, added to the network if
     it is new, as `_add` would add it; None if it already has another domain. `seen`: the
     raw names known to be nodes of this domain (ground is of every domain)."""
-    c = canonical_node(raw)
+    c = raw.strip() if type(raw) is str else canonical_node(raw)     # (as canonical_node)
+    if c in GROUND_NAMES:
+        c = GROUND
     if c != GROUND:
         d = net.node_domain.get(c)
         if d is None:

@@ -303,10 +303,11 @@ class _Block:
         self._index = None
 
     def line_of(self, owner: LMap, key):
+        """The line of `key` (None if absent, or if the mapping has changed since reading)."""
         index = self._index
         if type(index) is dict:
             return index.get(key)
-        if key not in owner:
+        if key not in owner or len(owner) != len(self.lines):
             return None
         if index is None or index < 8:      # a few look-ups: find the key where it is
             from operator import indexOf
