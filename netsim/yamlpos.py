@@ -10,11 +10,11 @@ Two readers give the same result:
 - a fast reader for the block-and-flow subset that netlists are written in (block
   mappings and sequences, one-line or continued flow collections, plain and simple quoted
   scalars, comments). It classifies each line by its *shape* (the line with every name and
-  number character deleted, computed for the whole text at once with `str.translate`), so
-  a netlist of a million elements costs a few dictionary look-ups per line. It keeps no
-  positions, only each collection's line: positions are worked out when asked for, by
-  re-reading that line. Anything outside the subset (and anything YAML would reject) makes
-  it give up, and then
+  number character deleted, for the whole text at once with `str.translate`); a run of
+  element lines is then built a column at a time with C-level operations, and one call
+  per element makes its mapping. It keeps no positions, only each collection's line:
+  positions are worked out when asked for, by re-reading that line. Anything outside the
+  subset (and anything YAML would reject) makes it give up, and then
 - the full reader: PyYAML's C parser, whose event stream is turned straight into
   LMap/LList (no node tree is composed), keeping the parser's marks. It reports every YAML
   error, duplicate key, alias bomb and oversized document at its position.
@@ -25,6 +25,8 @@ import os
 import re
 from array import array
 from bisect import bisect_right
+from itertools import repeat as _repeat
+from operator import itemgetter
 from sys import intern as _intern
 from typing import NamedTuple
 
@@ -43,9 +45,6 @@ _FLOAT = re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$")
 _INF = re.compile(r"^[-+]?\.(inf|Inf|INF)$")
 _NAN = re.compile(r"^\.(nan|NaN|NAN)$")
 
-_STR_TAG = "tag:yaml.org,2002:str"
-_DEFAULT_TAGS = {yaml.ScalarNode: _STR_TAG,
-                 yaml.SequenceNode: "tag:yaml.org,2002:seq", yaml.MappingNode: "tag:yaml.org,2002:map"}
 _PLAIN_TAGS = frozenset((
     "tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float",
     "tag:yaml.org,2002:bool", "tag:yaml.org,2002:null", "tag:yaml.org,2002:timestamp",
@@ -642,7 +641,7 @@ _DELETE = str.maketrans("", "", _DELETED)
 _SEPARATE = str.maketrans(":{}[],\x02\x03", "\x01" * 8)
 _BAD_CHAR = re.compile("[^\n -~\xa0-\u2027\u202a-\ud7ff\ue000-\ufefe\uff00-\ufffd\U00010000-\U0010ffff]")
 _BAD_ASCII = re.compile("[\x00-\x09\x0b-\x1f\x7f]")
-# a '-' that is not inside or at the start of a name, a '*' that starts one (an alias)
+# a '-' before a space, delimiter or line end; a '*' that starts a token (an alias)
 _DASH_STAR = re.compile(r"[-*](?:(?<=-)(?=[ ,\]}:#\n]|\Z)|(?<=\*)(?<![^ ,\[{:\n]\*))")
 _COLON = re.compile(r":(?=[^ \n])")
 _MAX_KEY = 1000         # YAML's simple keys end within 1024 characters
@@ -853,7 +852,7 @@ class _Reader:
                 bad += [c + r for r in b]
             return keys, values, bad
         ind, pre, vkind, build, nodes, npieces, t_cols, e_cols, key_plain, make = op
-        from operator import itemgetter, methodcaller
+        from operator import methodcaller
 
         rows = itemgetter(*idx)(self.pieces) if len(idx) > 1 else (self.pieces[idx[0]],)
         n = len(idx)
@@ -1066,19 +1065,9 @@ def _resolve_column(col: list, R: _Scalars, memo: dict, key) -> list:
     return list(map(R.__getitem__, col))
 
 
-def _first_char_getter():
-    from operator import itemgetter
-
-    return itemgetter(slice(0, 1))
+_first = itemgetter(slice(0, 1))           # a text's first character, or ''
 
 
-_first = _first_char_getter()
-
-
-def _repeat(x):
-    from itertools import repeat
-
-    return repeat(x)
 
 
 _NOTHING = object()       # a key with nothing after its ':' (yet)
@@ -1217,8 +1206,6 @@ class _Duplicate(Exception):
 
 def _getter(idx):
     """itemgetter that always gives a tuple."""
-    from operator import itemgetter
-
     if len(idx) > 1:
         return itemgetter(*idx)
     if len(idx) == 1:
