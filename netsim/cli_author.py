@@ -64,8 +64,20 @@ def cmd_draw(args) -> int:
 # ------------------------------------------------------------------ netsim check
 
 
+LIST_MAX = 40   # names listed per line of `netsim check`; longer lists end "... (N more)"
+GROUP_MAX = 20  # elements listed per kind
+
+
+def _some(names) -> str:
+    """The first LIST_MAX names, comma separated, and how many more there are."""
+    names = list(names)
+    more = len(names) - LIST_MAX
+    return ", ".join(names[:LIST_MAX]) + (f", ... ({more} more)" if more > 0 else "")
+
+
 def _elements_lines(net) -> list:
-    """The elements, grouped by kind then type, with their values."""
+    """The elements, grouped by kind then type, with their values (the first GROUP_MAX
+    of each kind: a 10⁵-element network is summarised, not listed)."""
     lines = []
     els = list(net.elements.values())
     wn = max(len(e.name) for e in els)
@@ -76,10 +88,12 @@ def _elements_lines(net) -> list:
         if not group:
             continue
         lines.append(f"  {KIND_TITLES[kind]} ({len(group)}):")
-        for e in group:
+        for e in group[:GROUP_MAX]:
             val = fmt(e.value, e.etype.unit) if e.etype.param else _wave_text(e)
             conn = f"{e.nodes[0]} -> {e.nodes[1]}"
             lines.append(f"    {e.name:<{wn}}  {e.etype.name:<{wt}}  {conn:<{wc}}  {val}")
+        if len(group) > GROUP_MAX:
+            lines.append(f"    ... ({len(group) - GROUP_MAX} more; `netsim check --json` lists them all)")
     return lines
 
 
@@ -103,27 +117,27 @@ def text(rep: Report) -> str:
         dom = domains()[d]
         L.append(f"domain {d}: across {dom.across['quantity']} {dom.across['symbol']} [{dom.across['unit']}],"
                  f" through {dom.through['quantity']} {dom.through['symbol']} [{dom.through['unit']}]")
-    L.append(f"nodes ({len(net.nodes)} + ground): {', '.join(net.nodes)}")
+    L.append(f"nodes ({len(net.nodes)} + ground): {_some(net.nodes)}")
     L.append(f"elements ({len(net.elements)}):")
     L += _elements_lines(net)
     st = rep.states
     ni = len(st["integrals"])
     L.append(f"states: order {st['order']}" + (f", plus {ni} integral{'s' if ni != 1 else ''} for"
                                               " x probes" if ni else "") + ":")
-    L.append(f"  across (A-kind):  {len(st['across'])}  " + ", ".join(s for s, _ in st["across"]))
-    L.append(f"  through (T-kind): {len(st['through'])}  " + ", ".join(s for s, _ in st["through"]))
+    L.append(f"  across (A-kind):  {len(st['across'])}  " + _some(s for s, _ in st["across"]))
+    L.append(f"  through (T-kind): {len(st['through'])}  " + _some(s for s, _ in st["through"]))
     if ni:
-        L.append(f"  integrals:        {ni}  " + ", ".join(st["integrals"]))
+        L.append(f"  integrals:        {ni}  " + _some(st["integrals"]))
     if st["fixed_across"]:
         L.append("  not states (fixed by across sources or other A-kind elements): "
-                 + ", ".join(n for _, n in st["fixed_across"]))
+                 + _some(n for _, n in st["fixed_across"]))
     if st["fixed_through"]:
         L.append("  not states (fixed by through sources or other T-kind elements in a cut-set): "
-                 + ", ".join(n for _, n in st["fixed_through"]))
+                 + _some(n for _, n in st["fixed_through"]))
     L += _analyses_lines(net)
-    L.append(f"probes ({len(net.probes)}): " + ", ".join(f"{p.text} [{p.unit}]" for p in net.probes))
+    L.append(f"probes ({len(net.probes)}): " + _some(f"{p.text} [{p.unit}]" for p in net.probes))
     if net.parameters:
-        L.append(f"parameters ({len(net.parameters)}): " + ", ".join(net.parameters))
+        L.append(f"parameters ({len(net.parameters)}): " + _some(net.parameters))
     return "\n".join(L)
 
 

@@ -325,3 +325,26 @@ def test_map_without_analog_of_warns():
       K: {type: spring, nodes: [a, 0], k: 1 N/m}
     """)
     assert any("'map' is used only with 'analog_of'" in x for x in w), w
+
+
+def test_check_summarises_a_large_network(tmp_path, capsys):
+    """`netsim check` on 300 masses lists the first few of each kind and says how many more
+    (a 10^5-element netlist printed over a megabyte); --json keeps them all."""
+    import json
+
+    from netsim.cli import main
+
+    lines = ["netsim: 1", "name: big", "domain: translational", "elements:",
+             "  F: {type: force_source, nodes: [ground, m1], waveform: 1}"]
+    for k in range(1, 301):
+        lines += [f"  K{k}: {{type: spring, nodes: [m{k}, m{k + 1}], k: 10}}",
+                  f"  M{k}: {{type: mass, nodes: [m{k}], m: 1}}"]
+    lines += ["  M301: {type: mass, nodes: [m301], m: 1}"]
+    path = tmp_path / "big.yaml"
+    path.write_text("\n".join(lines))
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "... (281 more; `netsim check --json` lists them all)" in out   # 301 masses
+    assert "... (261 more)" in out and len(out) < 20000                    # 301 nodes listed 40
+    assert main(["check", str(path), "--json"]) == 0
+    assert len(json.loads(capsys.readouterr().out)["elements"]) == 602
