@@ -524,8 +524,12 @@ def evaluate(value: Any, env: Mapping[str, Any] | None = None) -> Any:
     if isinstance(value, bool):
         raise ExprError(f"expected a number or an expression, got {value!r}", 0)
     if isinstance(value, (int, float)):
-        if not math.isfinite(value):
-            raise ExprError("the value is not a finite number", 0)
+        try:
+            ok = math.isfinite(value)
+        except OverflowError:          # an integer beyond the float range
+            ok = False
+        if not ok:
+            raise ExprError("the value is not a finite number (beyond ±1.8e308)", 0)
         return _u.Quantity(float(value))
     if isinstance(value, str):
         env = {} if env is None else env

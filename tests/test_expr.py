@@ -492,3 +492,18 @@ def test_subtract_message_and_quantity_passthrough():
     assert info.value.message == "cannot subtract s from m"
     q = U.Quantity(2.0, "m")
     assert evaluate(q) is q
+
+
+def test_an_integer_beyond_the_float_range_is_an_input_error(tmp_path):
+    """`k: 111...1` (400 digits) is a YAML integer Python holds exactly but no float can:
+    an input error at the value (it was an OverflowError and an internal error)."""
+    import netsim
+
+    big = "1" * 400
+    text = ("netsim: 1\nname: a\ndomain: translational\nelements:\n"
+            "  F: {type: force_source, nodes: [ground, m], waveform: 1}\n"
+            f"  K: {{type: spring, nodes: [m, ground], k: {big}}}\n"
+            "  M: {type: mass, nodes: [m], m: 1}\n")
+    with pytest.raises(netsim.InputError) as exc:
+        netsim.loads(text, "big.yaml")
+    assert exc.value.pos.line == 6 and "not a finite number" in str(exc.value)
