@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass, field
 
 from .errors import InputError, Pos
+from .topology import UnionFind
 
 SUSPICIOUS = 1000.0     # a value this many times away from its type's median is suspicious
 STIFF_RATIO = 1e4       # time scales spanning more than this make the system stiff
@@ -93,30 +94,6 @@ def where(net, el, key=None) -> Pos:
 # ------------------------------------------------------------------ states
 
 
-class _Union:
-    """A small union-find over node names."""
-
-    def __init__(self):
-        """An empty partition."""
-        self.parent = {}
-
-    def find(self, a):
-        """The representative of `a`'s class."""
-        self.parent.setdefault(a, a)
-        while self.parent[a] != a:
-            self.parent[a] = self.parent[self.parent[a]]
-            a = self.parent[a]
-        return a
-
-    def union(self, a, b) -> bool:
-        """Join the classes of `a` and `b`; False if they were one class already."""
-        ra, rb = self.find(a), self.find(b)
-        if ra == rb:
-            return False
-        self.parent[ra] = rb
-        return True
-
-
 def states(net) -> dict:
     """The state variables the network will have, by kind, with the dependent stores named.
 
@@ -126,7 +103,7 @@ def states(net) -> dict:
     through a massless node). Integrals are the x(...) the probes and initial values read.
     """
     els = list(net.elements.values())
-    ua = _Union()
+    ua = UnionFind()
     for el in els:
         if el.kind == "across_source":
             ua.union(*el.nodes)
@@ -139,7 +116,7 @@ def states(net) -> dict:
     from .library import domains
 
     sym = {d: dom.through["symbol"] for d, dom in domains().items()}
-    ut = _Union()
+    ut = UnionFind()
     for el in els:
         if el.kind in ("A", "D", "across_source"):
             ut.union(*el.nodes)

@@ -67,7 +67,7 @@ def _hint(net, nodes):
 
 def _across_loops(net):
     """Across sources in a loop (or in parallel) over-determine the across variables."""
-    uf = _UnionFind()
+    uf = UnionFind()
     for el in _of_kind(net, "across_source"):
         a, b = el.nodes
         if not uf.union(a, b):
@@ -101,7 +101,7 @@ def index_one(net) -> bool:
     The same answer as `netsim.stepper.index_one` (networkx), without building a graph."""
     g = _Graph(net)
     labels = g.labels(lambda kind: kind == "A")
-    uf = _UnionFind()
+    uf = UnionFind()
     for el in _of_kind(net, "across_source"):
         a, b = el.nodes
         if not uf.union(labels[g.index[a]], labels[g.index[b]]):
@@ -121,8 +121,8 @@ def _of_kind(net, kind):
     return compress(els, map(kind.__eq__, map(attrgetter("etype.kind"), els)))
 
 
-class _UnionFind:
-    """Disjoint sets over hashable items (created on first use)."""
+class UnionFind:
+    """Disjoint sets over hashable items (created on first use); check.states uses it too."""
 
     __slots__ = ("parent",)
 
@@ -214,7 +214,7 @@ class _Graph:
             adj = sp.coo_matrix((np.ones(len(ends), dtype=np.int32), (ends[:, 0], ends[:, 1])),
                                 shape=(n, n)).tocsr()
             return connected_components(adj, directed=False)[1]
-        uf = _UnionFind()
+        uf = UnionFind()
         for (a, b), kind in zip(self.ends, self.kinds):
             if keep(kind):
                 uf.union(a, b)
