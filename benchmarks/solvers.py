@@ -8,7 +8,7 @@ assembly (`netsim.load`, `netsim.assemble.assemble`), at h = the output step. Ti
 (medians of batches, in-process, one core busy):
 - SuperLU (scipy.sparse.linalg.splu, COLAMD column order): `lu.solve(b)`;
 - SuperLU on the RCM-reordered matrix with its natural order;
-- banded LAPACK after RCM as netsim does it: `netsim.stepper.Factored(...).solve(b)` (dgbtrs
+- banded LAPACK after RCM as netsim does it: `netsim.linsolve.Factored(...).solve(b)` (dgbtrs
   plus the permutation gather and scatter), and the bare `dgbtrs` call;
 - KLU (PyPI wheel `pyklu`, module PyKLU) when it is importable.
 netsim's per-step cost is its Stepper's run time (pilot march included) divided by the
@@ -163,7 +163,7 @@ def solve_costs(E, G, h, with_klu=True):
         from scipy.linalg import lapack
 
         t0 = time.perf_counter()
-        f = Factored(M[perm][:, perm].tocsr(), None, band)     # netsim permutes the unknowns once
+        f = Factored(M[perm][:, perm].tocsr(), band)     # netsim permutes the unknowns once
         tf = time.perf_counter() - t0
         kl, ku = band
         out[f"netsim Factored: {f.kind} after RCM (kl={kl}, ku={ku})"] = (

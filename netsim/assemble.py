@@ -112,7 +112,7 @@ def assemble(net, probes=None, initial=()) -> System:
         return node_ix.get(node) if node != GROUND else None
 
     els = list(net.elements.values())
-    kind = np.array([el.etype.kind for el in els] or [""], dtype=object)[: len(els)]
+    kind = np.array([el.etype.kind for el in els], dtype=object)
     ia = np.array([node_ix.get(el.nodes[0], -1) for el in els], dtype=np.int64)
     ib = np.array([node_ix.get(el.nodes[1], -1) for el in els], dtype=np.int64)
     pv = np.array([np.nan if el.value is None else el.p for el in els], dtype=float)

@@ -63,7 +63,7 @@ class Factored:
     LAPACK up to bandwidth MAX_BAND and SuperLU beyond (the choice and its measurements:
     benchmarks/README.md). The unknowns come already in reverse Cuthill–McKee order."""
 
-    def __init__(self, A: sp.csr_matrix, perm, band):
+    def __init__(self, A: sp.spmatrix, band):
         cplx = np.iscomplexobj(A.data)
         if band == (1, 1):
             self._tridiagonal(A, cplx)

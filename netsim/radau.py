@@ -91,13 +91,13 @@ class RadauMarch:
         if f is not None:
             self.cache[h] = f            # most recently used last
         else:
-            from .stepper import Factored, cache_limit
+            from .linsolve import Factored, cache_limit
 
             st = self.st
             while len(self.cache) >= cache_limit(st.E.nnz + st.G.nnz, 3, 6e8):
                 self.cache.pop(next(iter(self.cache)))
-            real = Factored(st.pencil.combine(GAMMA / h, 1.0), st.perm, st.band)
-            cplx = Factored(st.pencil.combine(MU / h, 1.0), st.perm, st.band)
+            real = Factored(st.pencil.combine(GAMMA / h, 1.0), st.band)
+            cplx = Factored(st.pencil.combine(MU / h, 1.0), st.band)
             f = self.cache[h] = (real, cplx)
         return f
 
@@ -152,9 +152,9 @@ class RadauMarch:
         return np.column_stack([cx, cx[:, None] + cw @ T.T])  # (m, 4)
 
 
-def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
-    """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid)).
-    `ftz`: subnormals are flushed by the processor, so the states need not be."""
+def march(st, grid, t_stop, ptol, stol):
+    """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid)),
+    each probe's local error within ptol, each state's within stol."""
     rm = st.radau = RadauMarch(st)                 # kept for inspection (benchmarks)
     inv_stol = 1.0 / stol
     out = np.empty((st.Cx.shape[0], grid.size))
@@ -167,7 +167,6 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
     h0 = st._ladder(h_max * 2.0 ** -START, h_max)
     h_prev = None
     tstart = _time.monotonic()
-    has_d = st.Cd.nnz > 0
     for edge in edges:
         if t >= edge:
             continue
@@ -185,7 +184,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             lands = landing and edge < t_stop
             x_new, err_v, P, Q = rm.step(x, t, h_try, lands, fine)
             e_probe = np.abs(st.Cx @ err_v)
-            if has_d:
+            if rm.has_d:
                 e_probe = e_probe + np.abs(st.Cd @ err_v) / h_try
             np.abs(err_v, out=err_v)
             err_v *= inv_stol
@@ -212,7 +211,7 @@ def march(st, grid, t_stop, ptol, stol, rtol, ftz=False):
             if g1 > gi:
                 _sample(st, out, grid, gi, g1, t, h_try, P, Q)
                 gi = g1
-            t, x = t_new, (x_new if ftz else st.flush(x_new))
+            t, x = t_new, (x_new if st.ftz else st.flush(x_new))   # the processor flushes, or we do
             h_prev = h_try
             st.steps += 1
             if st.progress and st.steps % 200 == 0 and _time.monotonic() - tstart > 1:
@@ -233,8 +232,4 @@ def _sample(st, out, grid, g0, g1, t, h, P, Q):
     vals = P @ L
     if Q is not None:
         vals = vals + (Q @ dL) / h
-    if st.inputs.waves:
-        vals = vals + st.Du @ st.inputs.at(tq, 0)
-        if st.Du1.nnz:
-            vals = vals + st.Du1 @ st.inputs.at(tq, 1)
-    out[:, g0:g1] = vals
+    out[:, g0:g1] = vals + st.feedthrough(tq)

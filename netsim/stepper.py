@@ -49,7 +49,6 @@ class Stepper:
         self.names = [system.names[i] for i in perm] if system.names else []
         self.e_start = (system.e0[perm].copy() if system.e0 is not None
                         else self.E @ np.asarray(system.x0, float)[perm])
-        self.perm = None
         self.pencil = Pencil(self.E, self.G)
         self.inputs = Inputs(system.inputs)
         self.progress = progress
@@ -71,7 +70,7 @@ class Stepper:
         if f is None:
             while len(self.cache) >= cache_limit(self.E.nnz + self.G.nnz, 2):
                 self.cache.pop(next(iter(self.cache)))
-            f = self.cache[key] = Factored(self.pencil.combine(1.0 / h, theta), self.perm, self.band)
+            f = self.cache[key] = Factored(self.pencil.combine(1.0 / h, theta), self.band)
         return f
 
     def explicit(self, h: float):
@@ -95,13 +94,17 @@ class Stepper:
             val = self._u_cache[key] = self.inputs.at(t, 0, left)
         return val
 
-    def probes(self, x, xd, t):
-        p = self.Cx @ x + self.Cd @ xd
-        if self.inputs.waves:
-            p = p + self.Du @ self.u(t)
-            if self.Du1.nnz:
-                p = p + self.Du1 @ self.inputs.at(t, 1)
+    def feedthrough(self, t):
+        """Du·u(t) + Du1·u̇(t), the sources' direct part of the probes (t a time or an array)."""
+        if not self.inputs.waves:
+            return 0.0
+        p = self.Du @ self.inputs.at(t, 0)
+        if self.Du1.nnz:
+            p = p + self.Du1 @ self.inputs.at(t, 1)
         return p
+
+    def probes(self, x, xd, t):
+        return self.Cx @ x + self.Cd @ xd + self.feedthrough(t)
 
     def be(self, ex, t, h, left=False):
         """One backward-Euler step from the stored quantities ex = E·x: returns x(t+h)
@@ -119,8 +122,7 @@ class Stepper:
         """Probe values on `grid`, each probe's error of the order of rtol × its peak."""
         from .fpenv import flush_subnormals
 
-        with flush_subnormals() as ftz:
-            self.ftz = ftz
+        with flush_subnormals() as self.ftz:
             return self._run(np.asarray(grid, float), t_stop, rtol, atol)
 
     def _run(self, grid, t_stop, rtol, atol):
@@ -141,7 +143,7 @@ class Stepper:
         if self.scheme == "radau":
             from .radau import LOCAL as RLOCAL, march
 
-            out = march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol, rtol, self.ftz)
+            out = march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol)
         else:  # local error per step kept well below the promise, about the global error
             out = self._march(grid, t_stop, LOCAL * ptol, rtol)
         self.timing["march_s"] = _time.perf_counter() - t_march
@@ -197,24 +199,23 @@ class Stepper:
             scale[sel] = np.maximum(peaks[sel], 1e-3 * g)
         return rtol * scale
 
-    def _march(self, grid, t_stop, ptol, rtol, fixed=None, peaks=None):
+    def _march(self, grid, t_stop, ptol, rtol):
         """Step over [0, t_stop]; record probes at `grid` by Hermite interpolation."""
         n = self.E.shape[0]
         out = np.empty((self.Cx.shape[0], grid.size))
         edges = [b for b in self.inputs.breakpoints(t_stop)] + [t_stop]
-        h_max = fixed or max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
+        h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
         ex = self.e_start.copy()
         eps = 1e-7 * h_max
         x, xd, t, gi = None, np.zeros(n), 0.0, 0
-        h0 = fixed or self._ladder(h_max * min(2.0 ** -10, math.sqrt(rtol or 1e-6) / 4), h_max)
+        h0 = self._ladder(h_max * min(2.0 ** -10, math.sqrt(rtol) / 4), h_max)
         tstart = _time.monotonic()
         for edge in edges:
             if t >= edge:
                 continue
             # restart: keep the stored quantities E·x, let the algebraic unknowns follow u(t+)
             # (a backward-Euler step of negligible length eps onto the constraints)
-            x = self.restart(ex if x is None else self.E @ x, t, eps)
-            x_restart = x                    # samples at t wait for ẋ(t+) from the first step
+            x = self.restart(ex if x is None else self.E @ x, t, eps)   # samples at t wait for ẋ(t+)
             h = h0
             hist = []                        # (t, x) since the last restart, for the error estimate
             restart = True
@@ -233,19 +234,18 @@ class Stepper:
                     rhs += 0.5 * (self.B @ (self.u(t) + self.u(t + h_try, lands)))
                 x_new = self.factor(h_try, 0.5).solve(rhs)
                 if hist:   # ẋ from the quadratic through the last three points (second order)
-                    (tp, xp), h1, h2 = hist[-1], t - hist[-1][0], h_try
+                    (_, xp), h1, h2 = hist[-1], t - hist[-1][0], h_try
                     xd_new = ((x_new - x) * (2 * h2 + h1) / (h2 * (h1 + h2))
                               - (x - xp) * h2 / (h1 * (h1 + h2)))
                 else:
                     xd_new = (x_new - x) / h_try
-                if ptol is not None:
-                    err = (self._error(hist[-2:] + [(t, x), (t + h_try, x_new)], h_try, ptol, rtol)
-                           if not restart and len(hist) >= 2 else 0.1)
-                    if err > 1.0 and h_try > 1e-12 * t_stop:
-                        self.rejected += 1
-                        h = self._ladder(h_try * max(0.2, 0.9 * err ** (-1 / 3)), h_max)
-                        continue
-                    h = self._ladder(h_try * min(2.0, 0.9 * max(err, 1e-6) ** (-1 / 3)), h_max)
+                err = (self._error(hist[-2:] + [(t, x), (t + h_try, x_new)], h_try, ptol, rtol)
+                       if not restart and len(hist) >= 2 else 0.1)
+                if err > 1.0 and h_try > 1e-12 * t_stop:
+                    self.rejected += 1
+                    h = self._ladder(h_try * max(0.2, 0.9 * err ** (-1 / 3)), h_max)
+                    continue
+                h = self._ladder(h_try * min(2.0, 0.9 * max(err, 1e-6) ** (-1 / 3)), h_max)
                 t_new = t + h_try if t + h_try < edge else edge
                 closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop  # a jump's sample waits
                 if restart:          # record nothing yet: ẋ at the restart needs one more step
@@ -271,8 +271,6 @@ class Stepper:
                 if len(hist) > 3:
                     hist.pop(0)
                 t, x, xd = t_new, self.flush(x_new), xd_new
-                if peaks is not None:
-                    np.maximum(peaks, np.abs(x), out=peaks)
                 restart = False
                 self.steps += 1
                 if self.progress and self.steps % 500 == 0 and _time.monotonic() - tstart > 1:
@@ -331,8 +329,4 @@ class Stepper:
         p = h00 * pa + h10 * h * pda + h01 * pb + h11 * h * pdb
         if self.Cd.nnz:
             p = p + ((g00 * qa + g01 * qb) / h + g10 * qda + g11 * qdb if h > 0 else qdb)
-        if self.inputs.waves:
-            p = p + self.Du @ self.inputs.at(tq, 0)
-            if self.Du1.nnz:
-                p = p + self.Du1 @ self.inputs.at(tq, 1)
-        return p
+        return p + self.feedthrough(tq)

@@ -203,32 +203,20 @@ class Integrator:
 SPARSE_MIN = 400   # unknowns above which `auto` prefers the sparse stepper (dense SVDs grow as n³)
 
 
-def index_one_cached(net) -> bool:
-    """topology.index_one(net), worked out once per network."""
-    from .topology import index_one
-
-    val = getattr(net, "_index_one", None)
-    if val is None:
-        val = index_one(net)
-        try:
-            net._index_one = val
-        except AttributeError:   # pragma: no cover - a frozen network
-            pass
-    return val
-
-
 def _sparse(net, system, method) -> bool:
     """Use the sparse stepper (radau5 or trapezoid)? Asked for, or `auto` on a large
     index-1 network."""
+    from .topology import index_one
+
     if method in ("radau5", "trapezoid"):
-        if not index_one_cached(net):
+        if not index_one(net):
             from .errors import InputError
 
             raise InputError(f"method {method} needs an index-1 network: an across source meets"
                              " an A-kind element, or a through source a T-kind one", net.where(),
                              "use method auto")
         return True
-    return method == "auto" and system.n > SPARSE_MIN and index_one_cached(net)
+    return method == "auto" and system.n > SPARSE_MIN and index_one(net)
 
 
 def simulate_transient(net, tr, probes=None, progress=None):
@@ -236,7 +224,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
     from .assemble import assemble
     from .reduce import reduce_system
     from .results import TransientResult
-    from .topology import check
+    from .topology import check, index_one
 
     t0 = _time.perf_counter()
     check(net)
@@ -249,8 +237,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
         # between the exponential integrator's reach and the sparse threshold, an index-1
         # network is also best served by radau5 (scipy's DOP853 on the reduced ODE missed
         # rtol 1e-4 by 26x on a 100-mass chain, taking 12x as long)
-        sparse = (tr.method == "auto" and red.A.shape[0] > MAX_EXPO_STATES
-                  and index_one_cached(net))
+        sparse = tr.method == "auto" and red.A.shape[0] > MAX_EXPO_STATES and index_one(net)
     if sparse:
         from .stepper import Stepper
 

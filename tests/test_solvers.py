@@ -32,7 +32,7 @@ def test_each_solver_matches_spsolve(kind, kl, cplx, monkeypatch):
         monkeypatch.setattr("netsim.linsolve.klu_available", lambda: False)
     A = _banded(500, kl or 3, cplx)
     band = (kl, kl) if kl else None
-    f = Factored(A, None, band)
+    f = Factored(A, band)
     assert f.kind == kind
     b = np.linspace(-1, 1, 500) * (1 - 0.5j if cplx else 1)
     x = f.solve(b)
@@ -49,6 +49,6 @@ def test_a_singular_matrix_is_a_simulation_error_and_prints_nothing(klu, monkeyp
     A = _banded(50, 2, False).tolil()
     A[10, :] = 0.0                       # a zero row
     with pytest.raises(SimulationError, match="singular"):
-        Factored(A.tocsr(), None, (2, 2))
+        Factored(A.tocsr(), (2, 2))
     out, err = capfd.readouterr()
     assert out == "" and err == ""
