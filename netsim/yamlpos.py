@@ -146,18 +146,11 @@ def _file_of(s) -> str:
     return s if isinstance(s, str) else s.file
 
 
-class LMap(dict):
-    """A mapping that knows its own position and those of its keys and values.
+class _Located:
+    """What LMap and LList share: the file, the own mark (worked out on first use when the
+    fast reader kept only a line) and the position; pickled state restored slot by slot."""
 
-    Positions are kept as the parser's marks, or (from the fast reader) as the line of the
-    mapping, and turned into `Pos` only when asked for.
-    """
-
-    __slots__ = ("_s", "_m", "_k", "_v")
-
-    # _s: file name, or the _Source of the fast reader
-    # _m: own mark; or an int, a line: then _k = n, the n-th flow collection of that line
-    # _k, _v: key -> mark and key -> value mark; or _k a _Block (a block mapping's key lines)
+    __slots__ = ()
 
     @property
     def file(self) -> str:
@@ -177,17 +170,35 @@ class LMap(dict):
             m = self._m
         return m
 
-    def _pos(self, mark) -> Pos:
-        if mark is None:
-            return self.pos
-        return Pos(self.file, mark.line + 1, mark.column + 1)
-
     @property
     def pos(self) -> Pos:
         m = self.mark
         return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
 
-    @pos.setter
+    def __setstate__(self, state):
+        for k, v in state.items():
+            setattr(self, k, v)
+
+
+class LMap(_Located, dict):
+    """A mapping that knows its own position and those of its keys and values.
+
+    Positions are kept as the parser's marks, or (from the fast reader) as the line of the
+    mapping, and turned into `Pos` only when asked for.
+    """
+
+    __slots__ = ("_s", "_m", "_k", "_v")
+
+    # _s: file name, or the _Source of the fast reader
+    # _m: own mark; or an int, a line: then _k = n, the n-th flow collection of that line
+    # _k, _v: key -> mark and key -> value mark; or _k a _Block (a block mapping's key lines)
+
+    def _pos(self, mark) -> Pos:
+        if mark is None:
+            return self.pos
+        return Pos(self.file, mark.line + 1, mark.column + 1)
+
+    @_Located.pos.setter
     def pos(self, value: Pos):
         self._s = value.file
         self._m = _Mark(value.line - 1, value.col - 1)
@@ -226,38 +237,11 @@ class LMap(dict):
         state = {s: getattr(self, s) for s in self.__slots__ if hasattr(self, s)}
         return (LMap, (), state, None, iter(self.items()))
 
-    def __setstate__(self, state):
-        for k, v in state.items():
-            setattr(self, k, v)
 
-
-class LList(list):
+class LList(_Located, list):
     """A sequence that knows its own position and those of its items."""
 
     __slots__ = ("_s", "_m", "_i")
-
-    @property
-    def file(self) -> str:
-        try:
-            return _file_of(self._s)
-        except AttributeError:
-            return "<string>"
-
-    @property
-    def mark(self):
-        try:
-            m = self._m
-        except AttributeError:
-            return None
-        if type(m) is int:
-            _resolve(self)
-            m = self._m
-        return m
-
-    @property
-    def pos(self) -> Pos:
-        m = self.mark
-        return Pos(self.file, m.line + 1, m.column + 1) if m is not None else Pos(self.file, 1, 1)
 
     def _items(self) -> list:
         if self.mark is None:
@@ -283,10 +267,6 @@ class LList(list):
         self._items()
         state = {s: getattr(self, s) for s in self.__slots__ if hasattr(self, s)}
         return (LList, (), state, iter(self))
-
-    def __setstate__(self, state):
-        for k, v in state.items():
-            setattr(self, k, v)
 
 
 class _Block:
