@@ -11,19 +11,18 @@ is a no-op (the stepper also flushes negligible states itself, which covers most
 from __future__ import annotations
 
 import contextlib
+import functools
 import platform
 import struct
 import sys
 
 _FTZ_DAZ = 0x8040     # MXCSR bits 15 (flush to zero) and 6 (denormals are zero)
 _MXCSR_OFFSET = 28    # glibc's x86-64 fenv_t: x87 part (28 bytes), then __mxcsr
-_LIBM = []
 
 
+@functools.cache
 def _libm():
     """glibc's libm through ctypes, or None where the trick does not apply."""
-    if _LIBM:
-        return _LIBM[0]
     lib = None
     if sys.platform.startswith("linux") and platform.machine() in ("x86_64", "AMD64"):
         try:
@@ -34,7 +33,6 @@ def _libm():
             lib.fegetenv, lib.fesetenv  # noqa: B018 - both must exist
         except (OSError, AttributeError):
             lib = None
-    _LIBM.append(lib)
     return lib
 
 

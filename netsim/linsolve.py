@@ -5,6 +5,8 @@ factorizations to keep. The choice of solver and its measurements: benchmarks/RE
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -19,8 +21,10 @@ def cache_limit(nnz: int, words: int, budget: float = 2.5e8) -> int:
     return max(4, min(24, int(budget // (8 * words * max(nnz, 1)))))
 
 
+@functools.cache
 def klu_available() -> bool:
-    """True when KLU (the PyPI wheel `pyklu`) can be imported."""
+    """True when KLU (the PyPI wheel `pyklu`) can be imported (asked once: every
+    factorization asks, and a failed import searches the path again each time)."""
     try:
         import PyKLU  # noqa: F401
     except ImportError:
