@@ -210,8 +210,21 @@ def consistent_start(red: Reduced, x_user: np.ndarray, u_derivs, e_user=None) ->
 
 
 def jump(red: Reduced, du) -> np.ndarray:
-    """Change of y across a breakpoint: Σ_{k≥1} B_k·Δu⁽ᵏ⁻¹⁾ (the impulses the ODE integrates)."""
+    """Change of y across a breakpoint where u⁽ʲ⁾ jumps by du[j] (j may be negative: the jump
+    of an antiderivative, so u itself carries a Dirac impulse there).
+
+    u⁽ᵏ⁾ then holds Σ_m Δu⁽ᵏ⁻¹⁻ᵐ⁾·δ⁽ᵐ⁾, and ẏ = A·y + b·δ⁽ᵐ⁾ moves the regular part of y by
+    Aᵐ·b (substitute z = y − b·δ⁽ᵐ⁻¹⁾ − … − Aᵐ⁻¹b·δ), so Δy = Σ_k Σ_m Aᵐ·B_k·Δu⁽ᵏ⁻¹⁻ᵐ⁾.
+    (`du` may also be a list, indexed from order 0.)"""
+    if not isinstance(du, dict):
+        du = dict(enumerate(du))
     out = np.zeros(red.A.shape[0])
-    for k in range(1, len(red.Bk)):
-        out += red.Bk[k] @ du[k - 1]
+    for k, Bk in enumerate(red.Bk):
+        v = np.zeros(red.A.shape[0])
+        for m in range(k - 1 - min(du, default=0), -1, -1):   # Horner in A over m
+            v = red.A @ v
+            d = du.get(k - 1 - m)
+            if d is not None:
+                v = v + Bk @ d
+        out += v
     return out

@@ -34,6 +34,24 @@ class Inputs:
         return np.array([np.broadcast_to(w(t, order, left), t.shape) for w in self.waves],
                         dtype=float).reshape(len(self.waves), t.size)
 
+    def impulses(self, t, depth=2):
+        """Jumps at t of the inputs' antiderivatives, orders -1 .. -depth: (depth, nu).
+
+        An input that is a waveform's derivative (a displacement source's velocity) carries a
+        Dirac impulse Δw·δ where the waveform itself jumps by Δw; others carry none."""
+        from .waveforms import Derived
+
+        out = np.zeros((depth, len(self.waves)))
+        for j, w in enumerate(self.waves):
+            if isinstance(w, Derived):
+                for d in range(depth):
+                    out[d, j] = w.antijump(float(t), -1 - d)
+        return out
+
+    def has_impulses(self, t_stop) -> bool:
+        """Does any input carry a Dirac impulse (or its derivative) inside (0, t_stop)?"""
+        return any(np.any(self.impulses(b)) for b in self.breakpoints(t_stop))
+
     def breakpoints(self, t_stop):
         pts = sorted({b for w in self.waves for b in w.breakpoints(t_stop) if 0 < b < t_stop})
         out = []
@@ -109,13 +127,17 @@ class Integrator:
             yield i, a, b, (grid >= a) & ((grid <= b) if last else (grid < b))
 
     def across_jump(self, y, t):
-        """y just after the breakpoint t: Σ_k B_k·Δu⁽ᵏ⁻¹⁾, the impulses the ODE integrates."""
+        """y just after the breakpoint t: the regular part of the response to the impulses
+        the inputs carry there (reduce.jump)."""
         from .reduce import jump
 
         K = len(self.red.Bk)
-        if K < 2:
+        du = {k: self.inputs.at(t, k) - self.inputs.at(t, k, left=True) for k in range(K - 1)}
+        for d, row in enumerate(self.inputs.impulses(t)):
+            if np.any(row):
+                du[-1 - d] = row
+        if not du:
             return y
-        du = [self.inputs.at(t, k) - self.inputs.at(t, k, left=True) for k in range(K - 1)]
         return y + jump(self.red, du)
 
     def start_state(self):
@@ -164,6 +186,8 @@ class Integrator:
         """A loose run that measures the peak of every state and probe."""
         grid = np.linspace(0.0, t_stop, 401)
         guess = np.abs(y0).max(initial=0.0)
+        for b in self.inputs.breakpoints(t_stop)[:64]:   # the kicks the inputs give (impulses)
+            guess = max(guess, np.abs(self.across_jump(np.zeros_like(y0), b)).max(initial=0.0))
         bmax = 0.0
         for tt in np.linspace(0, t_stop, 64):
             bmax = max(bmax, np.abs(self.rhs(tt, np.zeros_like(y0))).max(initial=0.0))
@@ -203,20 +227,25 @@ class Integrator:
 SPARSE_MIN = 400   # unknowns above which `auto` prefers the sparse stepper (dense SVDs grow as n³)
 
 
-def _sparse(net, system, method) -> bool:
+def _sparse(net, system, method, t_stop) -> bool:
     """Use the sparse stepper (radau5 or trapezoid)? Asked for, or `auto` on a large
-    index-1 network."""
+    index-1 network. Not where an input carries a Dirac impulse (a displacement that jumps):
+    only the reduced ODE applies those exactly (reduce.jump)."""
+    from .errors import InputError
     from .topology import index_one
 
     if method in ("radau5", "trapezoid"):
         if not index_one(net):
-            from .errors import InputError
-
             raise InputError(f"method {method} needs an index-1 network: an across source meets"
                              " an A-kind element, or a through source a T-kind one", net.where(),
                              "use method auto")
+        if Inputs(system.inputs).has_impulses(t_stop):
+            raise InputError(f"method {method} cannot apply the impulse of a source whose"
+                             " waveform jumps while its derivative drives the network (a"
+                             " displacement step)", net.where(), "use method auto")
         return True
-    return method == "auto" and system.n > SPARSE_MIN and index_one(net)
+    return (method == "auto" and system.n > SPARSE_MIN and index_one(net)
+            and not Inputs(system.inputs).has_impulses(t_stop))
 
 
 def simulate_transient(net, tr, probes=None, progress=None):
@@ -230,14 +259,15 @@ def simulate_transient(net, tr, probes=None, progress=None):
     check(net)
     system = assemble(net, probes, tr.initial)
     grid = tr.grid()
-    sparse = _sparse(net, system, tr.method)
+    sparse = _sparse(net, system, tr.method, tr.stop)
     red = None
     if not sparse:
         red = reduce_system(system.E, system.G, system.B, system.names)
         # between the exponential integrator's reach and the sparse threshold, an index-1
         # network is also best served by radau5 (scipy's DOP853 on the reduced ODE missed
         # rtol 1e-4 by 26x on a 100-mass chain, taking 12x as long)
-        sparse = tr.method == "auto" and red.A.shape[0] > MAX_EXPO_STATES and index_one(net)
+        sparse = (tr.method == "auto" and red.A.shape[0] > MAX_EXPO_STATES and index_one(net)
+                  and not Inputs(system.inputs).has_impulses(tr.stop))
     if sparse:
         from .stepper import Stepper
 

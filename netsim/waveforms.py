@@ -478,6 +478,16 @@ class Derived(Waveform):
     def breakpoints(self, t_stop):
         return self.base.breakpoints(t_stop)
 
+    def antijump(self, t: float, order: int) -> float:
+        """Jump at t of the order-th antiderivative (order < 0) of this derivative: for a
+        displacement source's velocity (order -1) the displacement's own jump Δw, the
+        strength of the Dirac impulse the velocity carries there."""
+        k = order + self.derivative
+        if k < 0:
+            inner = self.base.antijump(t, k) if isinstance(self.base, Derived) else 0.0
+            return self.gain * inner
+        return self.gain * float(self.base(t, k) - self.base(t, k, left=True))
+
 
 SHAPES = {"constant": Constant, "step": Step, "sine": Sine, "pulse": Pulse, "pwl": PWL,
           "table": Table, "crank_slider": CrankSlider}
