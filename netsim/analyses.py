@@ -43,13 +43,53 @@ class Transient:
     pos: Pos | None = None
 
     def grid(self):
-        """Output times: start, start+step, ... and stop itself."""
-        import numpy as np
+        """Output times: start, start+step, ... and stop itself, each the float nearest to the
+        exact decimal start + i·step (so 10 us steps give 0.006, not 0.005999999999999999)."""
+        return output_grid(self.start, self.step, self.stop)
 
-        n = int(math.floor((self.stop - self.start) / self.step * (1 + 1e-12) + 1e-9))
-        t = self.start + self.step * np.arange(n + 1)
-        t = t[t < self.stop - 1e-12 * max(1.0, abs(self.stop))]
-        return np.append(t, self.stop)
+
+def _decimal(x: float):
+    """x as an integer over a power of ten from its shortest repr (15 significant digits, so
+    a unit conversion's last-bit noise, 9.999999999999999e-06, reads as the 1e-05 meant)."""
+    from fractions import Fraction
+
+    f = Fraction(f"{x:.15g}")
+    return f.numerator, f.denominator
+
+
+def output_grid(start: float, step: float, stop: float):
+    """start + i·step for i = 0, 1, ... while before stop (by more than 1e-9 of a step, the
+    grid's own rounding), then stop; times computed as exact decimals, correctly rounded."""
+    import numpy as np
+
+    span = (stop - start) / step
+    n = int(math.floor(span * (1 + 1e-15)))
+    i = np.arange(n + 1, dtype=np.int64 if n < 2**62 else float)
+    (s_num, s_den), (h_num, h_den) = _decimal(start), _decimal(step)
+    den = math.lcm(s_den, h_den)
+    big = abs(s_num * (den // s_den)) + abs(h_num * (den // h_den)) * n
+    if den <= 10**22 and big < 2**53:   # (S + i·P)/D: exact integers, one correctly rounded division
+        t = (s_num * (den // s_den) + i * (h_num * (den // h_den))) / float(den)
+    else:
+        t = start + step * i.astype(float)
+    t = t[t < stop - 1e-9 * step]
+    return np.append(t, stop)
+
+
+def snap(grid, points, ulps: float = 4.0):
+    """The grid with every time within a few ulps of a breakpoint set exactly to it, so a
+    sample on a jump is right-continuous whatever the rounding of either."""
+    import numpy as np
+
+    grid = np.array(grid, float)
+    if not len(points) or not grid.size:
+        return grid
+    pts = np.sort(np.asarray(points, float))
+    j = np.searchsorted(pts, grid)
+    for jj in (np.clip(j - 1, 0, len(pts) - 1), np.clip(j, 0, len(pts) - 1)):
+        near = np.abs(grid - pts[jj]) <= ulps * np.spacing(np.maximum(np.abs(grid), np.abs(pts[jj])))
+        grid[near] = pts[jj][near]
+    return grid
 
 
 @dataclass
@@ -157,6 +197,9 @@ def _transient(net, spec, pos) -> Transient:
         raise InputError(f"transient: start ({start:g} s) must be before stop ({stop:g} s)", w("start"))
     step = (vals.si(spec["step"], w("step"), "transient step", "s", positive=True)
             if "step" in spec else (stop - start) / 1000)
+    if not step > 0 or not math.isfinite((stop - start) / step):
+        raise InputError(f"transient: a run of {stop - start:g} s is too short to divide into"
+                         " output steps", w("stop"), "give the times in a unit that suits them")
     if (stop - start) / step > MAX_POINTS:
         raise InputError(f"transient: {(stop - start) / step:.3g} output points is too many"
                          f" (at most {MAX_POINTS})", w("step"), "use a larger step")
@@ -192,6 +235,9 @@ def _check_initial(net, pr: Probe, pos: Pos):
             raise InputError(f"initial {ref.text}: a difference can be set only as v(a,b) across"
                              f" a {_a_names(net)} between a and b", pos)
         return
+    if not ref.element and ref.targets == (GROUND,):
+        raise InputError(f"initial {ref.text}: ground is the reference (across 0, displacement 0)"
+                         " and has no state", pos, "set the node the element is on instead")
     if ref.element and ref.letter == "x":
         return   # the integral of a through variable (charge, impulse) starts at this value
     if ref.letter == "a":

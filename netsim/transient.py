@@ -56,7 +56,7 @@ class Inputs:
         pts = sorted({b for w in self.waves for b in w.breakpoints(t_stop) if 0 < b < t_stop})
         out = []
         for b in pts:  # merge points closer than rounding
-            if not out or b - out[-1] > 1e-12 * max(1.0, t_stop):
+            if not out or b - out[-1] > 1e-13 * t_stop:
                 out.append(b)
         return out
 
@@ -250,6 +250,7 @@ def _sparse(net, system, method, t_stop) -> bool:
 
 def simulate_transient(net, tr, probes=None, progress=None):
     """Run one transient analysis of a network; returns a results.TransientResult."""
+    from .analyses import snap
     from .assemble import assemble
     from .reduce import reduce_system
     from .results import TransientResult
@@ -259,6 +260,9 @@ def simulate_transient(net, tr, probes=None, progress=None):
     check(net)
     system = assemble(net, probes, tr.initial)
     grid = tr.grid()
+    # a sample within ulps of a breakpoint is evaluated just after it (right-continuity),
+    # while its time keeps its exact decimal value
+    at = snap(grid, Inputs(system.inputs).breakpoints(tr.stop))
     sparse = _sparse(net, system, tr.method, tr.stop)
     red = None
     if not sparse:
@@ -274,7 +278,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
         integ = Stepper(system, progress, "trapezoid" if tr.method == "trapezoid" else "radau")
     else:
         integ = Integrator(system, red, tr.method, progress)
-    values = integ.run(grid, tr.stop, tr.rtol, tr.atol)
+    values = integ.run(at, tr.stop, tr.rtol, tr.atol)
     if not np.all(np.isfinite(values)):
         raise SimulationError("the solution is not finite (the network is unstable or the solver diverged)")
     probes = system.probes

@@ -104,3 +104,57 @@ def test_a_jump_at_zero_is_the_starting_position():
 def test_sparse_methods_refuse_an_impulse_they_cannot_apply(method):
     with pytest.raises(InputError, match="impulse"):
         netsim.simulate(netsim.loads(_base_step(STEPS["step"], True, method)))
+
+
+SQUARE = """netsim: 1
+name: square
+domain: electrical
+elements:
+  V: {type: voltage_source, nodes: [in, ground],
+      waveform: {shape: pulse, low: 0 V, high: 1 V, delay: 0.7 ms, width: 0.3 ms, period: 0.6 ms}}
+  R: {type: resistor, nodes: [in, out], R: 1 kohm}
+  C: {type: capacitor, nodes: [out, ground], C: 100 nF}
+analyses:
+  transient: {stop: 10 ms, step: 10 us}
+probes: [v(in), v(out)]
+"""
+
+
+def test_output_times_are_exact_decimals_and_samples_on_jumps_are_after_them():
+    """Issue 11.5: times such as 0.005999999999999999 and samples on a jump showing the value
+    before it. Reference: the decimal times i·10 µs and the pulse's own right-continuous value."""
+    res = netsim.simulate(netsim.loads(SQUARE))
+    assert len(res.t) == 1001
+    assert [float(t) for t in res.t] == [float(f"{i}e-5") for i in range(1001)]
+    # corners: rises at 0.7 + 0.6 k ms, falls at 1.0 + 0.6 k ms (value after: high, low)
+    for k in range(15):
+        for at, after in ((0.7 + 0.6 * k, 1.0), (1.0 + 0.6 * k, 0.0)):
+            i = np.nonzero(np.abs(res.t - at * 1e-3) < 1e-12)[0]
+            if i.size:
+                assert res["v(in)"][i[0]] == after, (at, k)
+
+
+@pytest.mark.parametrize("stop, step, n", [("100 ps", "0.1 ps", 1001), ("1e-300 s", "1e-303 s", 1001),
+                                           ("1 s", "0.3 s", 5)])
+def test_samples_near_stop_are_kept_at_any_time_scale(stop, step, n):
+    """Hardening 2: an absolute 1e-12 s comparison dropped samples of short runs."""
+    text = SQUARE.replace("transient: {stop: 10 ms, step: 10 us}",
+                          f"transient: {{stop: {stop}, step: {step}}}")
+    tr = netsim.loads(text).analyses["transient"]
+    t = tr.grid()
+    assert len(t) == n and t[-1] == tr.stop and np.all(np.diff(t) > 0)
+
+
+def test_a_run_too_short_to_divide_is_an_input_error():
+    """Hardening 13: stop: 5e-324 s divided by zero."""
+    with pytest.raises(InputError, match="too short"):
+        netsim.loads(SQUARE.replace("{stop: 10 ms, step: 10 us}", "{stop: 5e-324 s}"))
+
+
+@pytest.mark.parametrize("key", ["v(ground)", "x(ground)", "v(0)", "v(gnd)", "x(gnd)"])
+def test_ground_has_no_initial_state(key):
+    """Issue 11.11 and hardening 3: ground is the reference; an initial value on it was taken
+    (x(ground) moved the spring's rest point) or raised a KeyError."""
+    text = _base_step("0", True).replace("method: auto", f"method: auto, initial: {{{key}: 1}}")
+    with pytest.raises(InputError, match="ground is the reference"):
+        netsim.loads(text)
