@@ -303,6 +303,53 @@ def source_at_start(net) -> list:
     return out
 
 
+def impulses(net) -> list:
+    """Across sources whose waveform jumps while its derivative drives the node (a displacement
+    step): the network takes an impulse there, as the textbook base-step response."""
+    from .library import domains
+    from .waveforms import Derived
+
+    tr = net.analyses.get("transient")
+    stop = tr.stop if tr is not None else None
+    out = []
+    for src in net.elements.values():
+        d = src.etype.derivative if src.waveform is not None else 0
+        if src.kind != "across_source" or not d or stop is None:
+            continue
+        wave = Derived(src.waveform, derivative=d)
+        for b in src.waveform.breakpoints(stop)[:1000]:
+            dw = wave.antijump(b, -1) if 0 < b < stop else 0.0
+            if dw:
+                unit = domains()[src.domain].across["unit"].split("/")[0]
+                out.append(Note(where(net, src, "waveform"),
+                                f"{src.name} jumps by {dw:.4g} {unit} at t = {b:.6g} s: springs on its"
+                                " node deflect at once and dampers pass an impulse (b times the jump)"))
+                break
+    return out
+
+
+MIN_POINTS, MANY_POINTS = 20, 1_000_000
+
+
+def run_size(net) -> list:
+    """Too few output points to see anything, or very many (memory, CSV)."""
+    tr = net.analyses.get("transient")
+    if tr is None:
+        return []
+    points = int((tr.stop - tr.start) / tr.step) + 2
+    probes = max(len(net.probes), 1)
+    pos = tr.pos or net.where()
+    if points < MIN_POINTS:
+        return [Note(pos, f"only {points} output points from {tr.start:g} to {tr.stop:g} s: curves"
+                          " and RMS values will be coarse", f"a step of {tr.stop / 200:.3g} s gives 200")]
+    if points > MANY_POINTS:
+        mem = points * (probes + 1) * 8 * 3
+        csv = points * (probes + 1) * 22
+        return [Note(pos, f"{points:.3g} output points × {probes} probes: about {mem / 2**20:,.0f} MiB"
+                          f" of memory and a {csv / 2**20:,.0f} MiB CSV", "a larger step keeps it small")]
+    return []
+
+
 def analog_keys(net) -> list:
     """Validate `analog_of`, `map` and `scale` as `netsim compare` reads them; warn if unused."""
     import os
@@ -392,7 +439,7 @@ def explain(net) -> Report:
     frequency_analyses(net)
     rep = Report(net, states(net))
     for fn in (unused_parameters, node_warnings, suspicious_values, stiffness, source_at_start,
-               analog_keys):
+               impulses, run_size, analog_keys):
         rep.warnings += fn(net)
     try:
         check(net)
