@@ -249,6 +249,13 @@ def _main(argv) -> int:
     except BrokenPipeError:
         return EXIT_OK
     except Exception as exc:  # never a traceback for the user; NETSIM_DEBUG=1 shows it
+        from .errors import missing_dependency
+
+        missing = missing_dependency(exc) if isinstance(exc, ImportError) else None
+        if missing is not None:   # an optional dependency not installed: say which extra
+            for line in missing.lines():
+                print(line, file=sys.stderr)
+            return missing.exit_code
         if os.environ.get("NETSIM_DEBUG"):
             raise
         print(f"netsim: internal error: {type(exc).__name__}: {exc}"

@@ -58,3 +58,42 @@ class SimulationError(NetsimError):
     """The simulation itself failed: a singular network or a solver failure (exit 3)."""
 
     exit_code = 3
+
+
+class MissingDependency(InputError):
+    """An optional (or broken core) dependency is not installed: exit 2, naming the pip extra."""
+
+
+# the top-level module -> (pip extra, what needs it); pyproject.toml's optional-dependencies
+EXTRAS = {
+    "sympy": ("symbolic", "symbolic transfer functions (netsim tf --symbolic)"),
+    "mpmath": ("symbolic", "symbolic transfer functions (netsim tf --symbolic)"),
+    "dask": ("dask", "sweeps on Dask (netsim sweep --dask/--scheduler)"),
+    "distributed": ("dask", "sweeps on Dask (netsim sweep --dask/--scheduler)"),
+    "pyarrow": ("parquet", "the Parquet copy of sweep results"),
+}
+# modules of the core dependencies -> their distribution names
+CORE = {"numpy": "numpy", "scipy": "scipy", "networkx": "networkx", "yaml": "pyyaml",
+        "pint": "pint", "matplotlib": "matplotlib"}
+
+
+def missing_dependency(exc: ImportError) -> MissingDependency | None:
+    """The user's message for an ImportError of a module netsim knows, else None.
+
+    `exc.name` is the module that failed (set by the import system, also for
+    ``sys.modules[name] = None``); only the top-level package counts."""
+    name = getattr(exc, "name", None)
+    if not name:
+        import re
+
+        m = re.search(r"module named '([^']+)'", str(exc))
+        name = m.group(1) if m else ""
+    top = name.split(".")[0]
+    if top in EXTRAS:
+        extra, needs = EXTRAS[top]
+        return MissingDependency(f"{needs} need {top}, which is not installed or cannot be imported",
+                                 None, f"pip install 'netsim[{extra}]'")
+    if top in CORE:
+        return MissingDependency(f"netsim needs {top}, which is not installed or cannot be imported",
+                                 None, f"pip install {CORE[top]}, or reinstall netsim")
+    return None

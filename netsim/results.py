@@ -2,11 +2,20 @@
 from __future__ import annotations
 
 import csv
+import errno
+import functools
+import hashlib
 import os
-import tempfile
+import re
+import secrets
+import socket
+import stat
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .errors import InputError
 
 
 @dataclass
@@ -89,18 +98,196 @@ class TransientResult:
         return atomic_write(path, write)
 
 
-def atomic_write(path, writer, mode="w") -> str:
-    """Call writer(fh) on a temporary file beside `path`, then rename it: never a partial file."""
-    path = os.fspath(path)
-    d = os.path.dirname(os.path.abspath(path))
-    os.makedirs(d, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".netsim-", suffix=".tmp", dir=d)
+# ------------------------------------------------------------------ writing files
+#
+# Every file netsim writes (CSV, PNG, JSON, the dual netlist, the schema) goes through
+# `atomic_write`: checked first (`check_writable`), written to a hidden temporary beside
+# it, then renamed into place, so a failed run never leaves a partial file. The temporary
+# is `.netsim-HOST-PID-RANDOM.tmp`: a writer killed with SIGKILL leaves it behind, and the
+# next write in that folder removes it once its process is gone (`clean_stale`).
+
+TMP_PREFIX = ".netsim-"
+STALE_SECONDS = 3600    # a temporary whose owner cannot be asked is stale after this long
+_TMP_NEW = re.compile(r"\.netsim-([0-9a-f]{6})-(\d+)-[0-9a-f]{8}\.tmp")
+_TMP_OLD = re.compile(r"\.netsim-[a-z0-9_]{8}\.tmp")     # tempfile.mkstemp's, before the pid
+_WRITE_ERRNOS = {errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT,
+                 errno.ENAMETOOLONG, errno.ENOTDIR, errno.EISDIR, errno.EEXIST, errno.ENOENT,
+                 errno.ELOOP, errno.EFBIG, errno.EBUSY, errno.ETXTBSY}
+
+
+@functools.cache
+def _host_tag() -> str:
+    """Six hex digits of this machine's name: a pid is only meaningful on its own host."""
+    return hashlib.sha1(socket.gethostname().encode("utf-8", "replace")).hexdigest()[:6]
+
+
+def temp_name(pid: int | None = None) -> str:
+    """The name of a new temporary of process `pid` (default: this one)."""
+    return f"{TMP_PREFIX}{_host_tag()}-{os.getpid() if pid is None else pid}-{secrets.token_hex(4)}.tmp"
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
     try:
-        with os.fdopen(fd, mode, **({"newline": ""} if "b" not in mode else {})) as fh:
-            writer(fh)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OSError):   # another user's process: it exists
+        return True
+    return True
+
+
+def clean_stale(folder) -> list:
+    """Remove the temporaries of netsim writers that died in `folder`; returns their names.
+
+    Stale: of this host and its process is gone; or of another host, or of an older
+    netsim that did not put its pid in the name, and untouched for STALE_SECONDS. The
+    temporary of a writer still running (another netsim, a sweep's workers) is kept."""
+    removed = []
+    try:
+        entries = [e for e in os.scandir(folder) if e.name.startswith(TMP_PREFIX)]
+    except OSError:
+        return removed
+    now = time.time()
+    for e in entries:
+        m = _TMP_NEW.fullmatch(e.name)
+        if m is None and not _TMP_OLD.fullmatch(e.name):
+            continue
+        try:
+            if not e.is_file(follow_symlinks=False):
+                continue
+            if m is not None and m.group(1) == _host_tag():
+                stale = not _alive(int(m.group(2)))
+            else:
+                stale = now - e.stat(follow_symlinks=False).st_mtime > STALE_SECONDS
+            if stale:
+                os.unlink(e.path)
+                removed.append(e.name)
+        except OSError:      # removed meanwhile by another netsim, or not ours to remove
+            continue
+    return removed
+
+
+def _name_max(folder: str) -> int:
+    try:
+        return os.pathconf(folder or ".", "PC_NAME_MAX")
+    except (OSError, ValueError, AttributeError):
+        return 255
+
+
+def _cannot(path: str, reason: str, what: str | None, hint: str | None = None) -> InputError:
+    return InputError(f"cannot write {what + ' to ' if what else ''}'{path}': {reason}", None, hint)
+
+
+def check_writable(path, folder: bool = False, what: str | None = None) -> str:
+    """Raise InputError unless `path` can be written: a file (or, with `folder`, a folder)
+    whose missing parent folders can be created. Nothing is created. The message names
+    the path as the user wrote it and the reason: a part of it is a file, the file is a
+    folder, permission denied, a name too long for the file system."""
+    p = os.fspath(path)
+    if not p:
+        raise _cannot(p, "the path is empty", what)
+    if folder:
+        if os.path.lexists(p) and not os.path.isdir(p):
+            raise _cannot(p, f"'{p}' is a file, not a folder", what)
+        head, missing = p, []
+    else:
+        if os.path.isdir(p):
+            raise _cannot(p, f"'{p}' is a folder", what, "give the name of a file in it")
+        head, missing = os.path.dirname(p), [os.path.basename(p)]
+    while head and not os.path.isdir(head):       # up to the nearest folder that exists
+        if os.path.lexists(head):
+            raise _cannot(p, f"'{head}' is a file, not a folder", what)
+        parent = os.path.dirname(head)
+        missing.append(os.path.basename(head))
+        if parent == head:
+            break
+        head = parent
+    base = head or "."
+    limit = _name_max(base)
+    for part in missing:
+        n = len(os.fsencode(part))
+        if n > limit:
+            shown = part if len(part) <= 40 else f"{part[:24]}...{part[-12:]}"
+            raise _cannot(p, f"the name '{shown}' is too long ({n} bytes; the file system"
+                          f" allows {limit})", what)
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise _cannot(p, f"permission denied: cannot create files in '{base}'", what)
+    return p
+
+
+_REASONS = {errno.EACCES: "permission denied", errno.EPERM: "permission denied",
+            errno.EROFS: "the file system is read-only", errno.ENOSPC: "no space left on the device",
+            errno.EDQUOT: "disk quota exceeded", errno.EFBIG: "the file is too large",
+            errno.ENAMETOOLONG: "a name in it is too long", errno.EISDIR: "it is a folder",
+            errno.ENOTDIR: "a part of it is a file, not a folder", errno.ENOENT: "its folder vanished",
+            errno.ELOOP: "too many symbolic links", errno.EBUSY: "the file is busy",
+            errno.ETXTBSY: "the file is busy", errno.EEXIST: "a file is in the way"}
+_WRITE_FULL = {errno.ENOSPC, errno.EDQUOT, errno.EFBIG}   # also when met inside the writer
+
+
+def _write_error(path: str, exc: OSError, what: str | None) -> InputError:
+    """An OSError met while writing, as an input error naming the path and the reason."""
+    reason = _REASONS.get(exc.errno, exc.strerror or str(exc))
+    if exc.errno in (errno.EACCES, errno.EPERM) and exc.filename is not None \
+            and os.path.basename(os.fspath(exc.filename)).startswith(TMP_PREFIX):
+        reason = f"permission denied: cannot create files in '{os.path.dirname(path) or '.'}'"
+    return _cannot(path, reason, what)
+
+
+def atomic_write(path, writer, mode="w", what: str | None = None) -> str:
+    """Call writer(fh) on a temporary file beside `path`, then rename it: never a partial file.
+
+    A new file gets the mode the umask gives (0644 under umask 022); a file rewritten keeps
+    its mode. A path that cannot be written is an InputError naming it and the reason
+    (`what`, e.g. "results", is said before it)."""
+    path = os.fspath(path)
+    check_writable(path, what=what)
+    d = os.path.dirname(os.path.abspath(path))
+    tmp = None
+    try:
+        try:
+            os.makedirs(d, exist_ok=True)
+            clean_stale(d)
+            fd, tmp = _create_temp(d)
+            try:
+                keep = stat.S_IMODE(os.stat(path).st_mode)
+            except OSError:
+                keep = None
+            if keep is not None and hasattr(os, "fchmod"):
+                os.fchmod(fd, keep)
+            fh = os.fdopen(fd, mode, **({"newline": ""} if "b" not in mode else {}))
+        except OSError as exc:
+            raise _write_error(path, exc, what) from None
+        try:
+            with fh:
+                writer(fh)
+        except OSError as exc:
+            if exc.errno in _WRITE_FULL:
+                raise _write_error(path, exc, what) from None
+            raise
+        try:
+            os.replace(tmp, path)
+        except OSError as exc:
+            raise _write_error(path, exc, what) from None
+        tmp = None
+    finally:
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
     return path
+
+
+def _create_temp(folder: str):
+    """A new temporary in `folder`, opened for writing, mode 0666 less the umask."""
+    flags = os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_BINARY", 0)
+    for _ in range(100):
+        tmp = os.path.join(folder, temp_name())
+        try:
+            return os.open(tmp, flags, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", folder)
