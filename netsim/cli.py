@@ -37,6 +37,47 @@ def overrides(pairs) -> dict:
     return out
 
 
+def resolve_name(name: str, root: str = ".") -> str:
+    """A netlist's path, or its name: `NAME.yaml` in netlists/, else in the current folder
+    (so names work in the project's root and inside netlists/), else the single
+    `*_NAME.yaml` of those two folders; several matches are an input error listing them."""
+    import glob
+
+    from .errors import InputError
+
+    if os.path.isfile(name):
+        return name
+    folders = [os.path.join(root, "netlists"), root]
+    for folder in folders:
+        direct = os.path.normpath(os.path.join(folder, f"{name}.yaml"))
+        if os.path.isfile(direct):
+            return direct
+    found: dict = {}
+    for folder in folders:
+        for path in sorted(glob.glob(os.path.join(folder, f"*_{glob.escape(name)}.yaml"))):
+            found.setdefault(os.path.realpath(path), os.path.normpath(path))
+    if len(found) == 1:
+        return next(iter(found.values()))
+    if found:
+        raise InputError(f"'{name}' matches several netlists: {', '.join(sorted(found.values()))}",
+                         None, "give the file's path")
+    shown = [os.path.normpath(f) for f in folders]
+    tried = [os.path.join(f, pat) if f != "." else "./" + pat
+             for pat in (f"{name}.yaml", f"*_{name}.yaml") for f in shown]
+    raise InputError(f"no netlist '{name}': not a file, nor {', '.join(tried[:-1])} or {tried[-1]}")
+
+
+def check_outputs(net, out_dir: str, plot: str | None) -> None:
+    """Before a run: the results folder, an explicit --plot PNG and the file names derived
+    from the netlist's name can all be written (else an input error, and nothing is run)."""
+    from .results import check_name, check_writable
+
+    check_writable(out_dir, folder=True, what="results")
+    check_name(net, out_dir)
+    if plot:
+        check_writable(plot, what="the plot")
+
+
 class Progress:
     """A one-line progress indication on stderr, for runs longer than ~2 s on a terminal."""
 
@@ -68,6 +109,7 @@ def cmd_run(args) -> int:
         raise InputError("the netlist has no analyses to run", net.where(),
                          "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
     out_dir = args.out
+    check_outputs(net, out_dir, args.plot or None)   # before simulating: fail at once, write nothing
     report = {"netlist": net.name, "analyses": {}}
     for kind, an in net.analyses.items():
         if kind != "transient":   # ac, transfer_function, modes
@@ -106,14 +148,24 @@ def cmd_run(args) -> int:
 def cmd_compare(args) -> int:
     """Simulate two netlists side by side; exit 0 when every pair is within --tol, else 1."""
     import netsim
-    from .compare import compare, plot_comparison, resolve_name
+    from .compare import compare, plot_comparison
 
     if args.b.lower().endswith(".csv"):   # a netlist against measured data
         from .measure import compare_measured
 
+        args.a = resolve_name(args.a)
         return compare_measured(args)
     net_a = netsim.load(resolve_name(args.a))
     net_b = netsim.load(resolve_name(args.b))
+    if args.plot is not None:
+        from .results import check_writable
+
+        if args.plot:
+            check_writable(args.plot, what="the plot")
+        else:
+            check_writable(args.out, folder=True, what="results")
+            check_writable(os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png"),
+                           what="the plot")
     prog = Progress(1.0, False)
     cmp = compare(net_a, net_b, tol=args.tol, progress=prog)
     for p in cmp.unpaired:
@@ -136,10 +188,14 @@ def cmd_compare(args) -> int:
 def cmd_dual(args) -> int:
     """Write the analog netlist of the other domain (stdout, or -o FILE)."""
     import netsim
-    from .dual import build, write
-    from .results import atomic_write
+    from .dual import build, dual_name, write
+    from .results import atomic_write, check_name, check_writable
 
-    net = netsim.load(args.netlist)
+    net = netsim.load(args.netlist, overrides=overrides(args.set))
+    check_name(net, os.path.dirname(args.output or "") or ".",
+               len(dual_name(net.name, args.analogy, args.scale)) - len(net.name))
+    if args.output:
+        check_writable(args.output, what="the netlist")
     d = build(net, args.analogy, args.scale)
     text = write(d, args.output)
     netsim.loads(text, file=args.output or "<dual>")   # what we write must load
@@ -147,7 +203,7 @@ def cmd_dual(args) -> int:
         print(f"netsim: warning: probe {p} has no single {args.analogy} counterpart; left out",
               file=sys.stderr)
     if args.output:
-        atomic_write(args.output, lambda fh: fh.write(text))
+        atomic_write(args.output, lambda fh: fh.write(text), what="the netlist")
         print(f"wrote {args.output}: {len(d.elements)} elements, {d.analogy} analog of {net.name}"
               f" at scale {args.scale:g}", file=sys.stderr)
     else:
@@ -184,7 +240,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.set_defaults(func=cmd_run)
 
     c = sub.add_parser("compare", help="simulate two netlists side by side and report their correspondence")
-    c.add_argument("a", metavar="A", help="netlist path or name (netlists/NAME.yaml or netlists/*_NAME.yaml)")
+    c.add_argument("a", metavar="A", help="netlist path or name (NAME.yaml or *_NAME.yaml, in netlists/ or here)")
     c.add_argument("b", metavar="B", help="netlist path or name")
     c.add_argument("--tol", type=_positive_float, default=1e-6, help="relative tolerance (default 1e-6)")
     c.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
@@ -204,6 +260,8 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
                    help="impedance scale S of the analogy (default 1; the paper uses 100)")
     d.add_argument("-o", "--output", metavar="OUT.yaml", help="write here (default: stdout)")
+    d.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a parameter (the generated netlist carries the value)")
     d.set_defaults(func=cmd_dual)
     import importlib
     import importlib.util

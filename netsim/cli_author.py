@@ -42,7 +42,7 @@ def cmd_schema(args) -> int:
     if args.output:
         from .results import atomic_write
 
-        atomic_write(args.output, lambda fh: fh.write(text))
+        atomic_write(args.output, lambda fh: fh.write(text), what="the schema")
         print(f"wrote {args.output}", file=sys.stderr)
     else:
         sys.stdout.write(text)
@@ -54,7 +54,14 @@ def cmd_draw(args) -> int:
     import netsim
     from .draw import draw_file
 
+    from .results import check_name, check_writable
+
     net = netsim.load(args.netlist)
+    if args.output:
+        check_writable(args.output, what="the drawing")
+    else:
+        check_writable(args.out, folder=True, what="the drawing")
+        check_name(net, args.out)
     png = args.output or os.path.join(args.out, f"{net.name}_network.png")
     path, names = draw_file(net, png, with_source=not args.single)
     print(f"wrote {path}: {' | '.join(names)}")
@@ -181,7 +188,10 @@ def cmd_check(args) -> int:
 
     from .cli import overrides as _overrides
 
+    from .results import check_name
+
     net = netsim.load(args.netlist, overrides=_overrides(args.set))
+    check_name(net)   # `run` could not name its results after it
     rep = explain(net)
     if getattr(args, "json", False):
         print(json.dumps(as_dict(rep), indent=2))

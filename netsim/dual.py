@@ -258,13 +258,21 @@ def write(d: Dual, out_path: str | None) -> str:
     if d.faces:
         L.append("# Nodes are the meshes of the source network:")
         L += [f"#   {n}: inside {', '.join(v)}" for n, v in d.faces.items()]
-    L += ["netsim: 1", f"name: {src.name}_{d.analogy}",
+    L += ["netsim: 1", f"name: {dual_name(src.name, d.analogy, S)}",
           f"title: {json.dumps(f'{src.title} — {d.analogy} analog', ensure_ascii=False)}",
           f"domain: {other}", f"analog_of: {json.dumps(rel)}"]
     params = src.doc.get("parameters") or {}
     if params:
-        L.append(f"parameters:                 # as in {src.name}")
-        L += [f"  {k}: {_flow(v)}" for k, v in params.items()]
+        changed = overridden(src)
+        L.append(f"parameters:                 # as in {src.name}"
+                 + (" (with the overrides it was loaded with)" if changed else ""))
+        for k, v in params.items():
+            if k in changed:
+                was = " ".join(_flow(v).split())
+                L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
+                         f"   # overridden (the netlist has {was})")
+            else:
+                L.append(f"  {k}: {_flow(v)}")
     L.append("elements:")
     ptypes = element_types()
     for de in d.elements:
@@ -303,6 +311,73 @@ def write(d: Dual, out_path: str | None) -> str:
     L.append("probes:")
     L += [f"  - {json.dumps(v)}" for v in d.probe_map.values()]
     return "\n".join(L) + "\n"
+
+
+def dual_name(name: str, analogy: str, scale: float) -> str:
+    """The generated netlist's name: NAME_ANALOGY, and _sS when the scale is not the default 1
+    (so the duals at two scales write two results): `rail2dof_mech_mobility_s100`."""
+    if scale == 1:
+        return f"{name}_{analogy}"
+    short = f"{scale:g}"
+    return f"{name}_{analogy}_s{short if float(short) == scale else repr(float(scale))}"
+
+
+def overridden(net) -> dict:
+    """The parameters whose value is not what the netlist's text gives, because the network
+    was loaded with overrides (`--set`, `load(..., overrides=...)`): name -> text of the value.
+
+    The network keeps the values, not the overrides: each parameter's text is evaluated again
+    over the loaded values of the parameters above it, and compared with its loaded value."""
+    from .values import Values
+
+    raw = net.doc.get("parameters") or {}
+    env, out = {}, {}
+    for k in raw:
+        have = net.parameters.get(k)
+        if have is None:
+            continue
+        try:
+            again = Values(env).quantity(raw[k], net.where(), f"parameter {k}")
+            same = again.units == have.units and again.magnitude == have.magnitude
+        except Exception:   # the netlist's own text need not even be valid when overridden
+            same = False
+        env[k] = have
+        if not same:
+            out[k] = quantity_text(have, net.parameters)
+    return out
+
+
+def quantity_text(q, env=None) -> str:
+    """Text that reads back as exactly the Quantity `q` (`45.0 N·s·m^-1`), short where it can be.
+
+    Units are joined by `·`, so no parameter name in `env` can capture a part of them."""
+    from .expr import evaluate
+    from .units import ureg
+
+    mag = q.magnitude
+    num = repr(mag) if isinstance(mag, int) else repr(float(mag))
+    items = list(q._units.items())
+    if not items:
+        return num
+    reg = ureg()
+
+    def text(symbols: bool) -> str:
+        parts = []
+        for unit, power in items:
+            u = reg.get_symbol(unit) if symbols else unit
+            parts.append(u if power == 1 else f"{u}^{power:g}")
+        return f"{num} {'·'.join(parts)}"
+
+    for symbols in (True, False):
+        t = text(symbols)
+        try:
+            back = evaluate(t, dict(env or {}))
+        except Exception:
+            continue
+        if back.units == q.units and back.magnitude == mag:
+            return t
+    base = q.to_base_units()                  # e.g. an offset unit (°C): SI, as exact as it gets
+    return quantity_text(base, env) if base.units != q.units else text(False)
 
 
 def _initial(d: Dual, src) -> dict:

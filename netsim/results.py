@@ -176,6 +176,41 @@ def _name_max(folder: str) -> int:
         return 255
 
 
+# what netsim appends to a netlist's name to name its output files (the longest counts)
+OUTPUT_SUFFIXES = (".csv", ".png", "_tf.png", "_ac.csv", "_ac.png", "_network.png", "_fit.png",
+                   "_sweep.csv", "_sweep.json", "_sweep.png", "_sweep.parquet")
+
+
+def _existing_folder(folder) -> str:
+    """`folder`, or its nearest ancestor that exists (where the file system's limits are asked)."""
+    head = os.path.abspath(os.fspath(folder) or ".")
+    while not os.path.isdir(head) and os.path.dirname(head) != head:
+        head = os.path.dirname(head)
+    return head
+
+
+def check_name(net, folder="results", longer_by: int = 0) -> None:
+    """An InputError at the netlist's `name:` when the files named after it (NAME.csv ...
+    NAME_sweep.parquet, in `folder`) would be longer than the file system allows.
+
+    A name is what the user finds the results by, so it is not shortened behind their back:
+    it is a mistake in the netlist, reported where it is. `longer_by`: bytes a name derived
+    from this one adds (a dual's `_mobility_s100`)."""
+    limit = _name_max(_existing_folder(folder))
+    longest = max(len(s) for s in OUTPUT_SUFFIXES)
+    n = len(os.fsencode(net.name)) + longer_by
+    if n + longest <= limit:
+        return
+    doc = getattr(net, "doc", None)
+    pos = doc.where("name") if doc is not None and "name" in doc else net.where()
+    shown = net.name if len(net.name) <= 40 else f"{net.name[:24]}...{net.name[-12:]}"
+    what = "the name" + (" of what is derived from it" if longer_by else "")
+    raise InputError(f"name '{shown}' is too long for the file names of its results: {what} is"
+                     f" {n} bytes, and with '{max(OUTPUT_SUFFIXES, key=len)}' it would pass the file"
+                     f" system's limit of {limit}", pos,
+                     f"use at most {limit - longest - longer_by} characters")
+
+
 def _cannot(path: str, reason: str, what: str | None, hint: str | None = None) -> InputError:
     return InputError(f"cannot write {what + ' to ' if what else ''}'{path}': {reason}", None, hint)
 
@@ -257,7 +292,7 @@ def atomic_write(path, writer, mode="w", what: str | None = None) -> str:
                 keep = None
             if keep is not None and hasattr(os, "fchmod"):
                 os.fchmod(fd, keep)
-            fh = os.fdopen(fd, mode, **({"newline": ""} if "b" not in mode else {}))
+            fh = os.fdopen(fd, mode, **({"newline": "", "encoding": "utf-8"} if "b" not in mode else {}))
         except OSError as exc:
             raise _write_error(path, exc, what) from None
         try:
