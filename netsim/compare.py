@@ -263,23 +263,28 @@ def compare(net_a, net_b, tol: float = 1e-6, progress=None) -> Comparison:
 
 def plot_comparison(cmp: Comparison, path, title: str = "") -> str:
     """The paper's Fig. 7: each pair overlaid (A solid, B dashed), the difference beneath."""
-    from .plotting import _pyplot, save
+    from .plotting import _pyplot, image_format, save, si_axis, wrap
 
+    image_format(path)   # refuse a bad suffix before drawing
     plt = _pyplot()
     n = len(cmp.pairs)
-    fig, axes = plt.subplots(2 * n, 1, sharex=True, figsize=(8, 0.8 + 2.4 * n), squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1] * n})
+    width = 8.0
+    fig, axes = plt.subplots(2 * n, 1, sharex=True, figsize=(width, 0.8 + 2.4 * n), squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 1] * n}, layout="constrained")
     for i, (p, a, b, u) in enumerate(zip(cmp.pairs, cmp.a_values, cmp.b_values, cmp.units)):
         top, bot = axes[2 * i, 0], axes[2 * i + 1, 0]
         top.plot(cmp.t, a, "-", lw=1.6, label=f"{cmp.a_name}: {p.a}")
         top.plot(cmp.t, b, "--", lw=1.4, label=f"{cmp.b_name}: {p.b}" + (f" × {p.factor:g}" if p.factor != 1 else ""))
-        top.set_ylabel(f"{p.a} [{u}]")
+        top.set_ylabel(p.a)
+        si_axis(top.yaxis, u)
         top.legend(loc="upper right", fontsize=7)
         top.grid(True, alpha=0.3)
         bot.plot(cmp.t, a - b, "-", lw=1.0, color="tab:red")
         bot.set_ylabel("A − B", fontsize=8)
+        si_axis(bot.yaxis, u)
+        bot.tick_params(axis="y", labelsize=7)
         bot.grid(True, alpha=0.3)
-    axes[-1, 0].set_xlabel("t [s]")
-    fig.suptitle(title or f"{cmp.a_name} vs {cmp.b_name}", fontsize=10)
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.5 / (0.8 + 2.4 * n)))
+    axes[-1, 0].set_xlabel("t")
+    si_axis(axes[-1, 0].xaxis, "s")
+    fig.suptitle(wrap(title or f"{cmp.a_name} vs {cmp.b_name}", 10, width - 0.4), fontsize=10)
     return save(fig, path)
