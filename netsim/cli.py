@@ -38,32 +38,36 @@ def overrides(pairs) -> dict:
 
 
 def resolve_name(name: str, root: str = ".") -> str:
-    """A netlist's path, or its name: `NAME.yaml` in netlists/, else in the current folder
-    (so names work in the project's root and inside netlists/), else the single
-    `*_NAME.yaml` of those two folders; several matches are an input error listing them."""
+    """A netlist's path, or its name, looked for in netlists/ as the contract says
+    (`netlists/NAME.yaml`, else the single `netlists/*_NAME.yaml`), and when netlists/ has
+    no answer, the same in the current folder (`./NAME.yaml`, else the single
+    `./*_NAME.yaml`), so names work inside netlists/ too. Several matches in a folder are
+    an input error listing them; netlists/ answering first keeps the contract's results
+    in the project's root whatever lies beside it (the tutorial's `rail_elec.yaml`)."""
     import glob
 
     from .errors import InputError
 
     if os.path.isfile(name):
         return name
-    folders = [os.path.join(root, "netlists"), root]
+    folders = [os.path.normpath(os.path.join(root, "netlists")), os.path.normpath(root)]
+    seen = set()
     for folder in folders:
+        if os.path.realpath(folder) in seen:     # root/netlists may be root itself
+            continue
+        seen.add(os.path.realpath(folder))
         direct = os.path.normpath(os.path.join(folder, f"{name}.yaml"))
         if os.path.isfile(direct):
             return direct
-    found: dict = {}
-    for folder in folders:
-        for path in sorted(glob.glob(os.path.join(folder, f"*_{glob.escape(name)}.yaml"))):
-            found.setdefault(os.path.realpath(path), os.path.normpath(path))
-    if len(found) == 1:
-        return next(iter(found.values()))
-    if found:
-        raise InputError(f"'{name}' matches several netlists: {', '.join(sorted(found.values()))}",
-                         None, "give the file's path")
-    shown = [os.path.normpath(f) for f in folders]
+        found = sorted(os.path.normpath(p) for p in glob.glob(os.path.join(folder, f"*_{glob.escape(name)}.yaml"))
+                       if os.path.isfile(p))
+        if len(found) == 1:
+            return found[0]
+        if found:
+            raise InputError(f"'{name}' matches several netlists: {', '.join(found)}", None,
+                             "give the file's path")
     tried = [os.path.join(f, pat) if f != "." else "./" + pat
-             for pat in (f"{name}.yaml", f"*_{name}.yaml") for f in shown]
+             for f in folders for pat in (f"{name}.yaml", f"*_{name}.yaml")]
     raise InputError(f"no netlist '{name}': not a file, nor {', '.join(tried[:-1])} or {tried[-1]}")
 
 

@@ -4,11 +4,8 @@ from __future__ import annotations
 import csv
 import errno
 import functools
-import hashlib
 import os
 import re
-import secrets
-import socket
 import stat
 import time
 from dataclasses import dataclass, field
@@ -110,24 +107,25 @@ TMP_PREFIX = ".netsim-"
 STALE_SECONDS = 3600    # a temporary whose owner cannot be asked is stale after this long
 _TMP_NEW = re.compile(r"\.netsim-([0-9a-f]{6})-(\d+)-[0-9a-f]{8}\.tmp")
 _TMP_OLD = re.compile(r"\.netsim-[a-z0-9_]{8}\.tmp")     # tempfile.mkstemp's, before the pid
-_WRITE_ERRNOS = {errno.EACCES, errno.EPERM, errno.EROFS, errno.ENOSPC, errno.EDQUOT,
-                 errno.ENAMETOOLONG, errno.ENOTDIR, errno.EISDIR, errno.EEXIST, errno.ENOENT,
-                 errno.ELOOP, errno.EFBIG, errno.EBUSY, errno.ETXTBSY}
-
-
 @functools.cache
 def _host_tag() -> str:
     """Six hex digits of this machine's name: a pid is only meaningful on its own host."""
+    import hashlib
+    import socket
+
     return hashlib.sha1(socket.gethostname().encode("utf-8", "replace")).hexdigest()[:6]
 
 
 def temp_name(pid: int | None = None) -> str:
     """The name of a new temporary of process `pid` (default: this one)."""
+    import secrets
+
     return f"{TMP_PREFIX}{_host_tag()}-{os.getpid() if pid is None else pid}-{secrets.token_hex(4)}.tmp"
 
 
 def _alive(pid: int) -> bool:
-    if pid == os.getpid():
+    """Whether process `pid` of this host exists (signal 0 asks without sending anything)."""
+    if pid == os.getpid() or os.name == "nt":   # on Windows os.kill would end the process
         return True
     try:
         os.kill(pid, 0)
@@ -224,14 +222,14 @@ def check_writable(path, folder: bool = False, what: str | None = None) -> str:
     if not p:
         raise _cannot(p, "the path is empty", what)
     if folder:
-        if os.path.lexists(p) and not os.path.isdir(p):
-            raise _cannot(p, f"'{p}' is a file, not a folder", what)
         head, missing = p, []
     else:
         if os.path.isdir(p):
             raise _cannot(p, f"'{p}' is a folder", what, "give the name of a file in it")
         head, missing = os.path.dirname(p), [os.path.basename(p)]
     while head and not os.path.isdir(head):       # up to the nearest folder that exists
+        if os.path.islink(head) and not os.path.exists(head):
+            raise _cannot(p, f"'{head}' is a link to nothing ({os.readlink(head)})", what)
         if os.path.lexists(head):
             raise _cannot(p, f"'{head}' is a file, not a folder", what)
         parent = os.path.dirname(head)

@@ -391,25 +391,43 @@ def test_names_resolve_in_the_netlists_folder_itself(capsys, monkeypatch, tmp_pa
     capsys.readouterr()
 
 
-def test_name_resolution_ambiguity_across_folders(tmp_path, capsys, monkeypatch):
-    """Item 16: ./NAME.yaml is found; matches in ./ and netlists/ together are listed when several."""
+def test_name_resolution_in_the_current_folder(tmp_path, capsys, monkeypatch):
+    """Item 16: ./NAME.yaml and ./*_NAME.yaml are found when netlists/ has no answer; several
+    matches in one folder are an input error listing them."""
     from netsim.cli import resolve_name
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "netlists").mkdir()
     (tmp_path / "solo.yaml").write_text(SMALL.format(name="solo"))
-    (tmp_path / "a_x.yaml").write_text(SMALL.format(name="a_x"))
-    (tmp_path / "netlists" / "b_x.yaml").write_text(SMALL.format(name="b_x"))
+    (tmp_path / "one_y.yaml").write_text(SMALL.format(name="one_y"))
+    for n in ("a_x", "c_x"):
+        (tmp_path / f"{n}.yaml").write_text(SMALL.format(name=n))
     assert resolve_name("solo") == "solo.yaml"
+    assert resolve_name("y") == "one_y.yaml"
     with pytest.raises(InputError) as info:
         resolve_name("x")
-    assert "a_x.yaml" in info.value.message and "b_x.yaml" in info.value.message
+    assert "a_x.yaml" in info.value.message and "c_x.yaml" in info.value.message
     assert main(["compare", "x", "solo"]) == 2
     err = _err(capsys)
-    assert "a_x.yaml" in err and "b_x.yaml" in err
+    assert err.startswith("netsim: error: 'x' matches several") and "a_x.yaml" in err and "c_x.yaml" in err
     assert main(["compare", "nothing", "solo"]) == 2
     err = _err(capsys)
     assert "netsim: error: no netlist 'nothing'" in err and "./nothing.yaml" in err
+
+
+def test_netlists_folder_answers_before_the_current_folder(tmp_path, monkeypatch):
+    """Item 16: in the project's root the contract's netlists/ wins, so the tutorial's
+    ./rail_elec.yaml beside netlists/rail2dof_elec.yaml does not make `elec` ambiguous."""
+    from netsim.cli import resolve_name
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "netlists").mkdir()
+    (tmp_path / "netlists" / "rail2dof_elec.yaml").write_text(SMALL.format(name="e1"))
+    (tmp_path / "rail_elec.yaml").write_text(SMALL.format(name="e2"))
+    (tmp_path / "elec.yaml").write_text(SMALL.format(name="e3"))
+    assert resolve_name("elec") == os.path.join("netlists", "rail2dof_elec.yaml")
+    (tmp_path / "netlists" / "elec.yaml").write_text(SMALL.format(name="e4"))
+    assert resolve_name("elec") == os.path.join("netlists", "elec.yaml")
 
 
 # ------------------------------------------------------------------ H14: a name too long
