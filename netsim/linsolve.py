@@ -69,7 +69,7 @@ class Factored:
 
     def __init__(self, A: sp.spmatrix, band):
         cplx = np.iscomplexobj(A.data)
-        if band == (1, 1):
+        if band == (1, 1) and A.shape[0] >= 3:   # scipy's ?gttrf wrapper rejects n = 2
             self._tridiagonal(A, cplx)
         elif klu_available():
             self._klu(A)

@@ -64,6 +64,42 @@ def _rank(s, ref):
     return int(np.sum(s > RANK_TOL * max(ref, 1e-300)))
 
 
+def _balance(M, iters=16):
+    """Row and column scalings (powers of two) that bring every nonzero row and column of |M|
+    to a largest entry near 1: M's own, whatever the other matrix of the pencil."""
+    A = np.abs(M)
+    n, m = A.shape
+    dr, dc = np.ones(n), np.ones(m)
+    for _ in range(iters):
+        S = A * dr[:, None] * dc[None, :]
+        r = np.sqrt(S.max(axis=1, initial=0.0))
+        c = np.sqrt(S.max(axis=0, initial=0.0))
+        r[r == 0] = 1.0
+        c[c == 0] = 1.0
+        dr /= r
+        dc /= c
+    return 2.0 ** np.round(np.log2(dr)), 2.0 ** np.round(np.log2(dc))
+
+
+def _rank_svd(M):
+    """SVD of M after balancing M alone, P·M·Q = U·S·Vᵀ, and its rank r.
+
+    A rank decision relative to one norm of the whole pencil dropped a 1 pF capacitor beside
+    a 1 mH inductor (E's singular values 1e-3 and 1e-12 against G's 1). Balancing M by itself
+    makes the decision invariant to the element values (diagonal scalings keep the rank), so
+    only true cancellation (a capacitor loop, a floating capacitor's common mode) reads as 0.
+    Returns (P, Q, U, s, Vt, r); the left null rows of M are (U[:, r:]ᵀ·P) and its right null
+    columns (Q·V[:, r:]).
+    """
+    P, Q = _balance(M)
+    Mb = M * P[:, None] * Q[None, :]
+    if Mb.size == 0:
+        k = min(M.shape)
+        return P, Q, np.eye(M.shape[0]), np.zeros(k), np.eye(M.shape[1]), 0
+    U, sv, Vt = la.svd(Mb)
+    return P, Q, U, sv, Vt, _rank(sv, sv.max(initial=0.0))
+
+
 def _pad(mats, count, shape):
     return list(mats) + [np.zeros(shape) for _ in range(count - len(mats))]
 
@@ -79,22 +115,22 @@ def reduce_system(E, G, B, names=None) -> Reduced:
     G = G * dr[:, None] * dc[None, :]
     E0 = E.copy()
     Bs = [B * dr[:, None]]
-    scale = max(np.abs(E).max(initial=0), np.abs(G).max(initial=0), 1e-300)
     H_rows, H_k = [], []
     for _ in range(n + 2):
-        U, s, _vt = la.svd(E) if n else (np.eye(0), np.zeros(0), None)
-        r = _rank(s, scale)
-        Ut = U.T
-        E1 = (Ut @ E)[:r]
-        G1, G2 = np.vsplit(Ut @ G, [r])
-        B1 = [(Ut @ b)[:r] for b in Bs]
-        B2 = [(Ut @ b)[r:] for b in Bs]
-        zero = np.abs(G2).max(axis=1, initial=0) <= RANK_TOL * scale if n - r else np.zeros(0, bool)
+        # row-compress E by a nonsingular W (E balanced on its own): W·E = [E1; 0]
+        P, _q, U, _s, _vt, r = _rank_svd(E) if n else (None, None, np.eye(0), None, None, 0)
+        W = U.T * P[None, :] if n else U
+        E1 = (W @ E)[:r]
+        G1, G2 = np.vsplit(W @ G, [r])
+        B1 = [(W @ b)[:r] for b in Bs]
+        B2 = [(W @ b)[r:] for b in Bs]
+        # an algebraic row whose terms cancel to rounding (relative to the terms themselves)
+        size = (np.abs(W[r:]) @ np.abs(G)).max(axis=1, initial=0) if n - r else np.zeros(0)
+        zero = np.abs(G2).max(axis=1, initial=0) <= RANK_TOL * np.maximum(size, 1e-300)
         if zero.any():
-            raise SimulationError(_singular_message(Ut[r:][zero], names))
+            raise SimulationError(_singular_message(W[r:][zero], names))
         M = np.vstack([E1, G2])
-        sm = la.svdvals(M) if n else np.zeros(0)
-        if _rank(sm, scale) == n:
+        if n == 0 or _rank_svd(M)[5] == n:
             break
         # index > 1: keep the algebraic rows as hidden constraints and differentiate them
         H_rows.append(G2)
@@ -110,8 +146,11 @@ def reduce_system(E, G, B, names=None) -> Reduced:
 
     K = len(Bs)
     # column-compress E1 = [E11 0]·Vᵀ, then eliminate the algebraic coordinates y2
-    _u, _s, Vt = la.svd(E1) if r else (None, None, np.eye(n))
-    V = Vt.T
+    if r:
+        _p, Qc, _u, _s, Vt, _r = _rank_svd(E1)
+        V = Qc[:, None] * Vt.T          # nonsingular: E1·V = [E11 0]
+    else:
+        V = np.eye(n)
     V1, V2 = V[:, :r], V[:, r:]
     E11 = E1 @ V1
     G11, G12 = G1 @ V1, G1 @ V2

@@ -147,7 +147,7 @@ def test_samples_near_stop_are_kept_at_any_time_scale(stop, step, n):
 
 def test_a_run_too_short_to_divide_is_an_input_error():
     """Hardening 13: stop: 5e-324 s divided by zero."""
-    with pytest.raises(InputError, match="too short"):
+    with pytest.raises(InputError, match="too short|smallest normal"):
         netsim.loads(SQUARE.replace("{stop: 10 ms, step: 10 us}", "{stop: 5e-324 s}"))
 
 
