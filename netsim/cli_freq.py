@@ -12,10 +12,12 @@ import math
 import os
 
 from .errors import InputError, Pos
+from .responses import plot_bode
 
 CLI = Pos("<command line>")
-AC_KEYS = ("start", "stop", "points", "input", "outputs")
-TF_KEYS = ("input", "output")
+AC_KEYS = ("start", "stop", "points", "input", "outputs", "input_as")
+TF_KEYS = ("input", "output", "input_as")
+INPUT_AS = ("drive", "waveform")
 DEFAULT_PER_DECADE = 50
 MAX_AC_POINTS = 1_000_000
 
@@ -27,15 +29,16 @@ def register(sub) -> None:
     t.add_argument("--input", metavar="SRC", help="the input source (default: the only source)")
     t.add_argument("--output", metavar="PROBE", help="the output probe, e.g. v(body)"
                    " (default: the netlist's transfer_function output, else its first probe)")
-    t.add_argument("--input-as", choices=("drive", "waveform"), default="drive",
-                   help="drive: the input is what the source imposes (a displacement_source's"
-                   " velocity); waveform: the source's own waveform quantity (its displacement)")
+    t.add_argument("--input-as", choices=INPUT_AS, default=None,
+                   help="drive (default): the input is what the source imposes (a"
+                   " displacement_source's velocity); waveform: the source's own waveform quantity"
+                   " (its displacement); in a netlist: input_as: waveform (tf and ac)")
     t.add_argument("--symbolic", action="store_true",
                    help="also give G(s) in the netlist's parameter names (sympy)")
     t.add_argument("--json", action="store_true",
                    help="print the transfer_function JSON object {num, den, poles, zeros}")
     t.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
-                   help="write a Bode plot (default DIR/NAME.png)")
+                   help="write a Bode plot (default DIR/NAME_tf.png, as netsim run names it)")
     t.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
     t.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
     t.set_defaults(func=cmd_tf)
@@ -57,11 +60,12 @@ def cmd_tf(args) -> int:
         inp, pos = _name(spec, "input", "transfer_function"), _where(spec, "input", an.pos)
     if out is None and spec.get("output") is not None:
         out, pos = spec["output"], _where(spec, "output", an.pos)
-    tf = transfer_function(net, inp, out, input_as=args.input_as, pos=pos)
-    sym = _symbolic(net, tf, args.input_as) if args.symbolic else None
+    how = args.input_as or _input_as(spec, "transfer_function", an.pos if an else CLI)
+    tf = transfer_function(net, inp, out, input_as=how, pos=pos)
+    sym = _symbolic(net, tf, how) if args.symbolic else None
     png = None
     if args.plot is not None:
-        png = args.plot or os.path.join(args.out, f"{net.name}.png")
+        png = args.plot or os.path.join(args.out, f"{net.name}_tf.png")
         plot_tf(tf, net, png)
     if args.json:
         d = tf.to_dict()
@@ -85,9 +89,12 @@ def _symbolic(net, tf, input_as):
 # ------------------------------------------------------------------ reports
 
 def _c(z, digits=5) -> str:
-    if z.imag == 0:
-        return f"{z.real:.{digits}g}"
-    return f"{z.real:.{digits}g} {'+' if z.imag > 0 else '-'} {abs(z.imag):.{digits}g}j"
+    """``a ± bj`` text of a root; a part below 1e-9·|z| (rounding) is 0 and never ``-0``."""
+    z = complex(z)
+    re, im = (0.0 if abs(x) <= 1e-9 * abs(z) else x + 0.0 for x in (z.real, z.imag))
+    if im == 0:
+        return f"{re:.{digits}g}"
+    return f"{re:.{digits}g} {'+' if im > 0 else '-'} {abs(im):.{digits}g}j"
 
 
 def _roots_text(roots) -> str:
@@ -102,6 +109,11 @@ def _roots_text(roots) -> str:
     return ", ".join(items) or "none"
 
 
+def _gain(g) -> str:
+    """``5.0252 (14.02 dB)``, or ``∞ (an undamped mode)``."""
+    return "∞ (an undamped mode: no damping limits it)" if g == math.inf else f"{g:.5g} ({_db(g)})"
+
+
 def _db(g) -> str:
     if not g:
         return "-inf dB"
@@ -112,18 +124,21 @@ def _db(g) -> str:
 
 def modes_table(mode_list) -> list:
     """Lines describing each mode: pole, f_n, ζ, time constant and what kind of mode it is."""
-    lines = [f"    {'pole [1/s]':<24}{'f_n [Hz]':>11}{'zeta':>9}{'tau [s]':>12}  kind"]
+    rows = [("pole [1/s]", "f_n [Hz]", "zeta", "tau [s]", "kind")]
     for m in mode_list:
-        pole = _c(m.pole).replace(" + ", " ± ")
         zeta = "-" if m.damping_ratio is None else f"{m.damping_ratio:.4g}"
-        tau = "-" if m.time_constant is None else f"{m.time_constant:.5g}"
+        tau = ("-" if m.time_constant is None else "∞" if m.time_constant == math.inf
+               else f"{m.time_constant:.5g}")
         kind = {"overdamped": "real pole: overdamped, no oscillation",
                 "oscillating": f"oscillating, f_d = {m.damped_frequency_hz:.5g} Hz",
+                "undamped": "undamped: oscillates forever (no damping), ζ = 0",
                 "rigid": "pole at s = 0: rigid-body motion / integrator, no restoring force",
                 "unstable": "UNSTABLE (right half-plane)"}[m.kind]
         mult = f" (×{m.multiplicity})" if m.multiplicity > 1 else ""
-        lines.append(f"    {pole + mult:<24}{m.frequency_hz:>11.5g}{zeta:>9}{tau:>12}  {kind}")
-    return lines
+        rows.append((_c(m.pole).replace(" + ", " ± ") + mult, f"{m.frequency_hz:.5g}", zeta, tau, kind))
+    w = [max(len(r[i]) for r in rows) for i in range(4)]
+    return ["    " + "  ".join([r[0].ljust(w[0])] + [r[i].rjust(w[i]) for i in (1, 2, 3)] + [r[4]])
+            for r in rows]
 
 
 def _mode_summary(mode_list, stage_list) -> list:
@@ -162,7 +177,7 @@ def tf_report(net, tf, sym=None) -> str:
     if not tf.is_zero and tf.is_proper:
         peaks = resonances(tf, frequency_range(tf, [f for _, f in exc]))
         for f, g in peaks:
-            lines.append(f"  resonance: {f:.5g} Hz, |G| = {g:.5g} ({_db(g)})")
+            lines.append(f"  resonance: {f:.5g} Hz, |G| = {_gain(g)}")
         if not peaks:
             lines.append("  resonance: none (|G| has no peak)")
     for label, f in exc:
@@ -217,36 +232,6 @@ def _notes(tf, src) -> list:
 
 # ------------------------------------------------------------------ plots
 
-def plot_bode(path, title, f, curves, marks=()) -> str:
-    """Magnitude (dB) and phase (deg) against log frequency; one line per (label, H)."""
-    import numpy as np
-
-    from .plotting import _pyplot, save
-
-    plt = _pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
-    for label, H in curves:
-        mag = np.abs(H)
-        with np.errstate(divide="ignore"):
-            a1.semilogx(f, np.where(mag > 0, 20 * np.log10(np.where(mag > 0, mag, 1)), np.nan), label=label)
-        a2.semilogx(f, np.degrees(np.unwrap(np.angle(H))), label=label)
-    for label, fm in marks:
-        for ax in (a1, a2):
-            ax.axvline(fm, color="0.5", ls="--", lw=0.8)
-        a1.annotate(f"{label} ({fm:.4g} Hz)", (fm, 0.97), xycoords=("data", "axes fraction"),
-                    xytext=(2, 0), textcoords="offset points", fontsize=7, ha="left", va="top",
-                    rotation=90, color="0.35")
-    a1.set_ylabel("|G| [dB]")
-    a2.set_ylabel("phase [deg]")
-    a2.set_xlabel("f [Hz]")
-    for ax in (a1, a2):
-        ax.grid(True, which="both", alpha=0.3)
-    a1.legend(fontsize=8)
-    fig.suptitle(title)
-    fig.tight_layout()
-    return save(fig, path)
-
-
 def plot_tf(tf, net, path) -> str:
     """The Bode plot of one transfer function, excitation frequencies and resonances marked."""
     import numpy as np
@@ -258,8 +243,10 @@ def plot_tf(tf, net, path) -> str:
     f = np.geomspace(lo, hi, 801)
     marks = [(lab, fe) for lab, fe in exc]
     if tf.is_proper and not tf.is_zero:
-        marks += [(f"peak {g:.4g}", fr) for fr, g in resonances(tf, (lo, hi))]
-    return plot_bode(path, f"{net.title}: {tf.describe()}", f, [(tf.output, tf.freqresp(f))], marks)
+        marks += [("peak ∞" if g == math.inf else f"peak {g:.4g}", fr)
+                  for fr, g in resonances(tf, (lo, hi))]
+    return plot_bode(path, f"{net.title}: {tf.describe()}", f,
+                     [(tf.output, tf.unit, tf.freqresp(f))], marks)
 
 
 # ------------------------------------------------------------------ netsim run
@@ -276,6 +263,16 @@ def _fields(spec, allowed, kind):
             where = spec.where_key(k) if hasattr(spec, "where_key") else None
             raise InputError(f"{kind}: unknown field '{k}'", where, suggest(k, allowed) or
                              ("it takes no fields" if not allowed else "fields: " + ", ".join(allowed)))
+
+
+def _input_as(spec, kind, pos) -> str:
+    """The `input_as` field: "drive" (default) or "waveform", as `netsim tf --input-as`."""
+    v = spec.get("input_as", "drive")
+    if v not in INPUT_AS:
+        raise InputError(f"{kind} input_as: expected drive or waveform, got {v!r}",
+                         _where(spec, "input_as", pos), "drive: what the source imposes (a"
+                         " displacement source's velocity); waveform: its own waveform quantity")
+    return v
 
 
 def _name(spec, key, kind):
@@ -305,7 +302,8 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json):
         where = _where(spec, "output" if "output" in spec else "input", pos)
         from .freq import transfer_function
 
-        tf = transfer_function(net, inp, spec.get("output"), pos=where)
+        tf = transfer_function(net, inp, spec.get("output"), input_as=_input_as(spec, kind, pos),
+                               pos=where)
         text = tf_report(net, tf)
         if plot is not None:
             text += f"\nwrote {plot_tf(tf, net, _png(net, out_dir, plot, 'tf'))}"
@@ -329,19 +327,21 @@ def _modes(net):
 
 
 def _points(raw, where) -> tuple:
-    """`points`: a whole number per decade (SPICE's ``.ac dec N``), or ``"N total"``."""
+    """`points`: (N, total?): a whole number per decade, as SPICE's ``.ac dec N`` (``points: 20``,
+    ``"20 per decade"``), or ``"N total"`` frequencies in all, log-spaced."""
     text = str(raw).strip().lower()
     total = text.endswith("total")
     body = text[:-5].strip() if total else text.replace("per decade", "").replace("/decade", "").strip()
     if isinstance(raw, bool) or not body.isdigit() or int(body) < (2 if total else 1):
-        raise InputError(f"ac points: expected a whole number per decade (points: 50) or a total"
-                         f" (points: 500 total), got {raw!r}", where)
+        raise InputError(f"ac points: expected a whole number of frequencies per decade (points: 20,"
+                         f" SPICE's .ac dec 20) or a total (points: 200 total), got {raw!r}", where)
     return int(body), total
 
 
 def _ac_grid(net, spec, pos, src):
-    """The sweep's frequencies (Hz): start, stop (default: a decade beyond the network's modes
-    and the source's excitation) and points."""
+    """(frequencies in Hz, points per decade or None for a total): start, stop (default: a
+    decade beyond the network's modes and the source's excitation; start == stop is one
+    frequency) and points."""
     import numpy as np
 
     from .freq import excitation_frequencies, frequency_range, modes
@@ -362,17 +362,19 @@ def _ac_grid(net, spec, pos, src):
     if len(fr) < 2:
         lo, hi = frequency_range([m.pole for m in modes(net)],
                                  [f for _, f in excitation_frequencies(src)])
-        fr.setdefault("start", lo)
-        fr.setdefault("stop", hi)
-    if fr["stop"] <= fr["start"]:
-        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be above start ({fr['start']:g} Hz)",
-                         _where(spec, "stop", pos))
+        fr.setdefault("start", min(lo, fr.get("stop", lo)))
+        fr.setdefault("stop", max(hi, fr["start"]))
+    if fr["stop"] < fr["start"]:
+        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
+                         _where(spec, "stop", pos), "start == stop is a single frequency")
     n, total = _points(spec.get("points", DEFAULT_PER_DECADE), _where(spec, "points", pos))
+    if fr["stop"] == fr["start"]:
+        return np.array([fr["start"]]), None if total else n
     count = n if total else max(2, int(math.ceil(math.log10(fr["stop"] / fr["start"]) * n - 1e-9)) + 1)
     if count > MAX_AC_POINTS:
         raise InputError(f"ac: {count} frequencies is too many (at most {MAX_AC_POINTS})",
                          _where(spec, "points", pos))
-    return np.geomspace(fr["start"], fr["stop"], count)
+    return np.geomspace(fr["start"], fr["stop"], count), None if total else n
 
 
 def write_ac_csv(path, f, probes, units, H) -> str:
@@ -399,15 +401,17 @@ def write_ac_csv(path, f, probes, units, H) -> str:
 
 
 def _ac(net, spec, pos, out_dir, plot):
+    """The ac analysis: sweep, CSV, summary (largest |G| refined as tf's resonances), plot."""
     import numpy as np
 
     from .analyses import resolve_probe
-    from .freq import _drive_label, excitation_frequencies, frequency_response, pick_source
-    from .freq import ratio_unit
+    from .freq import _drive_label, excitation_frequencies, modes, pick_source, ratio_unit
+    from .responses import Sweep, band_max, undamped_hz
 
     _fields(spec, AC_KEYS, "ac")
+    how = _input_as(spec, "ac", pos)
     inp = _name(spec, "input", "ac") if spec.get("input") is not None else None
-    src, _j = pick_source(net, inp, _where(spec, "input", pos))
+    src, j = pick_source(net, inp, _where(spec, "input", pos))
     raw = spec.get("outputs")
     if raw is None:
         probes = list(net.probes)
@@ -415,30 +419,36 @@ def _ac(net, spec, pos, out_dir, plot):
         items = raw if isinstance(raw, list) else [raw]
         probes = [resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos")
                                 else _where(spec, "outputs", pos)) for i, p in enumerate(items)]
-    f = _ac_grid(net, spec, pos, src)
-    H, probes, src = frequency_response(net, f, src.name, probes)
+    f, per_decade = _ac_grid(net, spec, pos, src)
+    sweep = Sweep(net, j, probes, how, src.etype.derivative)
+    H = sweep(f)
     drive, unit_in = _drive_label(net, src)
+    if how == "waveform" and src.etype.derivative:
+        drive, unit_in = src.name, src.etype.unit
     units = [ratio_unit(p.unit, unit_in) for p in probes]
     csv_path = write_ac_csv(os.path.join(out_dir, f"{net.name}_ac.csv"), f, probes, units, H)
     exc = excitation_frequencies(src)
-    He = frequency_response(net, [fe for _, fe in exc], src.name, probes)[0] if exc else None
+    He = sweep([fe for _, fe in exc]) if exc else None
+    axis = undamped_hz(m.pole for m in modes(net))
     mag = np.abs(H)
     outs = {}
-    lines = [f"{net.title}: ac {f[0]:.4g} .. {f[-1]:.4g} Hz, {len(f)} points, input {src.name}"
-             f" ({drive}, {unit_in})"]
+    band = (f"at {f[0]:.5g} Hz, a single frequency" if len(f) == 1 else f"{f[0]:.4g} .. {f[-1]:.4g}"
+            f" Hz, {len(f)} points ({f'{per_decade} per decade' if per_decade else 'total'})")
+    lines = [f"{net.title}: ac {band}, input {src.name} ({drive}, {unit_in})"]
     for k, p in enumerate(probes):
-        i = int(np.argmax(np.where(np.isfinite(mag[k]), mag[k], -1)))
-        e = outs[p.text] = {"unit": units[k], "max_gain": float(mag[k, i]), "max_at_hz": float(f[i])}
-        txt = f"  {p.text} [{units[k]}]: max |G| = {mag[k, i]:.5g} at {f[i]:.5g} Hz"
-        for j, (lab, fe) in enumerate(exc):
-            e.setdefault("excitation", []).append({"label": lab, "hz": fe, "gain": float(abs(He[k, j]))})
-            txt += f"; {lab} {fe:.5g} Hz: {abs(He[k, j]):.5g}"
+        fk, gk = band_max(lambda x, k=k: float(np.abs(sweep(x)[k, 0])), f, mag[k], axis)
+        e = outs[p.text] = {"unit": units[k], "max_gain": gk if math.isfinite(gk) else None,
+                            "max_at_hz": float(fk)}
+        txt = f"  {p.text} [{units[k]}]: max |G| = {'∞' if gk == math.inf else f'{gk:.5g}'} at {fk:.5g} Hz"
+        for i, (lab, fe) in enumerate(exc):
+            e.setdefault("excitation", []).append({"label": lab, "hz": fe, "gain": float(abs(He[k, i]))})
+            txt += f"; {lab} {fe:.5g} Hz: {abs(He[k, i]):.5g}"
         lines.append(txt)
-    d = {"points": len(f), "f_start": float(f[0]), "f_stop": float(f[-1]), "input": src.name,
-         "outputs": outs, "csv": csv_path}
+    d = {"points": len(f), "points_per_decade": per_decade, "f_start": float(f[0]),
+         "f_stop": float(f[-1]), "input": src.name, "input_as": how, "outputs": outs, "csv": csv_path}
     wrote = f"wrote {csv_path}"
     if plot is not None:
         d["png"] = plot_bode(_png(net, out_dir, plot, "ac"), f"{net.title}: ac, input {src.name}",
-                             f, [(p.text, H[k]) for k, p in enumerate(probes)], exc)
+                             f, [(p.text, units[k], H[k]) for k, p in enumerate(probes)], exc)
         wrote += f" and {d['png']}"
     return d, "\n".join(lines + [wrote])

@@ -43,9 +43,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InputError, Pos, SimulationError
+from .modes import CANCEL_TOL, ZERO_TOL, Mode, _eigs, _reduced, group_modes, modes, on_axis, stages
+from .responses import (excitation_frequencies, frequency_range, frequency_response,
+                        resonances)
 
-ZERO_TOL = 1e-10        # |pole| below this × the fastest pole: the pole is at 0
-CANCEL_TOL = 1e-6       # |p − z| below this × |p|: the pair cancels
+__all__ = ["TransferFunction", "transfer_function", "pick_source", "sources", "ratio_unit",
+           "poly_text", "Mode", "group_modes", "modes", "stages", "frequency_response",
+           "excitation_frequencies", "frequency_range", "resonances", "ZERO_TOL", "CANCEL_TOL"]
 TRIM = 1e4 * np.finfo(float).eps   # rounding allowance per coefficient, relative
 BALANCE_TOL = 1e-12     # a term below this × the largest one at the pole scale is rounding
 
@@ -205,8 +209,10 @@ class TransferFunction:
 
 def _sort(roots):
     """Roots by real part, then imaginary; a double real root that rounding split into a
-    conjugate pair with |Im| < 1e-7·|r| (a change far below rounding in the polynomial) is real."""
+    conjugate pair with |Im| < 1e-7·|r| (a change far below rounding in the polynomial) is real,
+    and a real part below AXIS_TOL·|r| is 0 (`on_axis`)."""
     roots = np.where(np.abs(roots.imag) <= 1e-7 * np.abs(roots), roots.real + 0j, roots)
+    roots = on_axis(roots) + 0.0
     return np.array(sorted(roots, key=lambda r: (r.real, r.imag)), complex)
 
 
@@ -275,19 +281,6 @@ def _drive_label(net, src):
         p, n = src.nodes
         return (f"v({p})" if n == "ground" else f"v({p},{n})"), dom.probe_unit("v")
     return f"f({src.name})", dom.probe_unit("f")
-
-
-def _reduced(net, probes):
-    """Topology check, assembly with `probes`, exact reduction, probe map."""
-    from .assemble import assemble
-    from .reduce import reduce_system
-    from .topology import check
-    from .transient import ProbeMap
-
-    check(net)
-    system = assemble(net, probes)
-    red = reduce_system(system.E, system.G, system.B, system.names)
-    return system, red, ProbeMap(system, red)
 
 
 def _resolve(net, output, pos, src=None):
@@ -415,7 +408,7 @@ def _inverse_poles(system, j, scale):
     except SimulationError:
         return None
     z = np.linalg.eigvals(A) if A.size else np.zeros(0, complex)
-    return np.where(np.abs(z) <= ZERO_TOL * max(scale, np.abs(z).max(initial=0.0)), 0.0, z)
+    return on_axis(np.where(np.abs(z) <= ZERO_TOL * max(scale, np.abs(z).max(initial=0.0)), 0.0, z), A)
 
 
 def _accuracy(direct, num, poles, zeros, band, w):
@@ -461,15 +454,6 @@ def _det_numerator(A, bks, c, pks, lam, raw, norm, den, w):
     return num[nz[0]:] if nz.size else np.zeros(1)
 
 
-def _eigs(A):
-    """Eigenvalues of A with those within ZERO_TOL of the largest (or of ‖A‖) put at exactly 0;
-    also the raw eigenvalues and ‖A‖∞."""
-    raw = np.linalg.eigvals(A) if A.size else np.zeros(0, complex)
-    norm = np.abs(A).sum(axis=1).max(initial=0.0)
-    lam = np.where(np.abs(raw) <= ZERO_TOL * max(np.abs(raw).max(initial=0.0), norm), 0.0, raw)
-    return lam, raw, norm
-
-
 def _cancel(num, den, poles, zeros):
     """Remove pole-zero pairs closer than CANCEL_TOL (relative); rebuild the polynomials."""
     if not np.any(num):
@@ -490,170 +474,3 @@ def _cancel(num, den, poles, zeros):
         num = k * np.real(np.poly(zeros)) if zeros else np.array([k])
         den = np.real(np.poly(poles)) if poles else np.ones(1)
     return num, den, np.array(poles, complex), np.array(zeros, complex), gone
-
-
-def frequency_response(net, f_hz, input=None, outputs=None, *, input_as: str = "drive",
-                       pos: Pos | None = None):
-    """G(j2πf) of several probes by direct solves of (sE + G)·x = b (no polynomials, exact to
-    rounding at any order; what the ac analysis writes).
-
-    Returns
-    -------
-    H : ndarray, complex, shape (len(outputs), len(f_hz))
-    probes : list of Probe
-    src : Element
-    """
-    from .analyses import resolve_probe
-
-    src, j = pick_source(net, input, pos)
-    if outputs is None:
-        probes = list(net.probes)
-    else:
-        probes = [p if hasattr(p, "ref") else resolve_probe(net, p, pos or Pos("<command line>"))
-                  for p in outputs]
-    from .assemble import assemble
-    from .reduce import _ruiz
-    from .topology import check
-
-    check(net)
-    sy = assemble(net, probes)
-    E, G = sy.E.toarray(), sy.G.toarray()
-    dr, dc = _ruiz(E, G)
-    b = sy.B.toarray()[:, j] * dr
-    Cx, Cd = sy.Cx.toarray(), sy.Cd.toarray()
-    D0 = sy.Du.toarray()[:, j]
-    D1 = sy.Du1.toarray()[:, j] if getattr(sy, "Du1", None) is not None else np.zeros(len(probes))
-    f = np.asarray(f_hz, float)
-    H = np.zeros((len(probes), f.size), complex)
-    for i, fi in enumerate(f):
-        s = 2j * np.pi * fi
-        try:
-            x = np.linalg.solve((s * E + G) * dr[:, None] * dc[None, :], b) * dc if len(b) else b
-            H[:, i] = (Cx + s * Cd) @ x + D0 + s * D1
-        except np.linalg.LinAlgError:   # exactly on an undamped pole
-            H[:, i] = np.inf
-    d = src.etype.derivative
-    if input_as == "waveform" and d:
-        H = H * (2j * np.pi * f) ** d
-    return H, probes, src
-
-
-# ------------------------------------------------------------------ modes, stages, resonances
-
-@dataclass
-class Mode:
-    """One natural mode: a real pole or a conjugate pair (its Im ≥ 0 member), SI units.
-
-    `damping_ratio` is −Re p/|p| (1 for a stable real pole, as in MATLAB's ``damp``; None at 0);
-    `time_constant` −1/Re p is the mode's decay time (None for a pole at 0 or an unstable one);
-    `kind` is 'overdamped' (a real pole), 'oscillating', 'rigid' (pole at 0) or 'unstable'.
-    """
-
-    pole: complex
-    multiplicity: int = 1
-
-    def __post_init__(self):
-        p = self.pole = complex(self.pole)
-        self.natural_frequency = abs(p)                       # rad/s
-        self.frequency_hz = abs(p) / (2 * math.pi)
-        self.damped_frequency_hz = abs(p.imag) / (2 * math.pi)
-        self.damping_ratio = -p.real / abs(p) if p != 0 else None
-        self.time_constant = -1.0 / p.real if p.real < 0 else None
-        self.kind = ("rigid" if p == 0 else "unstable" if p.real >= 0
-                     else "oscillating" if p.imag else "overdamped")
-
-    def to_dict(self) -> dict:
-        return {"pole": [self.pole.real + 0.0, self.pole.imag + 0.0], "kind": self.kind,
-                "multiplicity": self.multiplicity, "natural_frequency_rad_s": self.natural_frequency,
-                "natural_frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio,
-                "damped_frequency_hz": self.damped_frequency_hz, "time_constant_s": self.time_constant}
-
-
-def group_modes(poles) -> list:
-    """Modes from poles: conjugate pairs once, repeated poles counted, slowest first."""
-    out: list[Mode] = []
-    for p in sorted((complex(p) for p in poles if p.imag >= 0), key=lambda p: (abs(p), p.imag)):
-        if out and abs(out[-1].pole - p) <= CANCEL_TOL * max(abs(p), 1e-300):
-            out[-1].multiplicity += 1
-        else:
-            out.append(Mode(p))
-    return out
-
-
-def modes(net) -> list:
-    """The natural modes of a network (every source at rest), slowest first."""
-    return group_modes(_eigs(_reduced(net, [])[1].A)[0])
-
-
-def stages(net) -> list:
-    """Each mass (A-kind element) on its own spring ∥ damper (T ∥ D) stage: ζ = b / (2√(k·m)).
-
-    The estimate treats the rest of the network as rigid; a stage is given to the mass at the
-    end of the T ∥ D pair farther from ground (the carried mass). Returns dicts with the
-    element names and ``damping_ratio``, ``natural_frequency_hz``.
-    """
-    import networkx as nx
-
-    from .topology import graph
-
-    g = graph(net, skip_kinds=("A",))
-    dist = nx.single_source_shortest_path_length(g, "ground")
-    els = list(net.elements.values())
-    mass_at = {e.nodes[0]: e for e in els if e.kind == "A" and e.nodes[1] == "ground"}
-    out = []
-    for t in (e for e in els if e.kind == "T"):
-        for d in (e for e in els if e.kind == "D" and set(e.nodes) == set(t.nodes)):
-            ends = sorted(t.nodes, key=lambda n: -dist.get(n, math.inf) if n != "ground" else 1)
-            m = next((mass_at[n] for n in ends if n in mass_at), None)
-            if m is None:
-                continue
-            zeta = (1.0 / d.p) / (2.0 * math.sqrt(m.p / t.p))
-            out.append({"mass": m.name, "spring": t.name, "damper": d.name, "damping_ratio": zeta,
-                        "natural_frequency_hz": 1.0 / math.sqrt(m.p * t.p) / (2 * math.pi)})
-    return out
-
-
-def excitation_frequencies(src) -> list:
-    """(label, Hz) of a periodic source waveform: fundamental and harmonics worth reporting."""
-    from . import waveforms as wf
-
-    w = src.waveform
-    while isinstance(w, wf.Derived):
-        w = w.base
-    if isinstance(w, wf.CrankSlider) and w.speed > 0:
-        f = w.speed / (2 * math.pi)
-        return [(f"crank {60 * f:.6g} rpm", f), ("2nd harmonic", 2 * f)]
-    if isinstance(w, wf.Sine) and w.frequency > 0:
-        return [("sine", w.frequency)]
-    if isinstance(w, wf.Pulse) and math.isfinite(w.period) and w.period > 0:
-        return [("pulse", 1 / w.period), ("3rd harmonic", 3 / w.period)]
-    return []
-
-
-def frequency_range(tf_or_roots, extra=()) -> tuple:
-    """(f_lo, f_hi) in Hz spanning the poles, zeros and `extra` frequencies by a decade or more."""
-    roots = (np.concatenate([tf_or_roots.poles, tf_or_roots.zeros])
-             if isinstance(tf_or_roots, TransferFunction) else np.asarray(tf_or_roots, complex))
-    fs = [abs(r) / (2 * math.pi) for r in roots if r != 0] + [f for f in extra if f > 0]
-    if not fs:
-        return 0.01, 100.0
-    lo, hi = 10 ** math.floor(math.log10(min(fs)) - 1), 10 ** math.ceil(math.log10(max(fs)) + 1)
-    return lo, hi
-
-
-def resonances(tf: TransferFunction, f_range=None) -> list:
-    """Peaks of |G(j2πf)|: [(f_hz, gain)], local maxima refined to ~1e-9 relative in f."""
-    if tf.is_zero:
-        return []
-    from scipy.optimize import minimize_scalar
-
-    lo, hi = f_range or frequency_range(tf)
-    lf = np.linspace(math.log10(lo), math.log10(hi), 4001)
-    mag = np.abs(tf.freqresp(10 ** lf))
-    out = []
-    for i in range(1, len(lf) - 1):
-        if np.isfinite(mag[i]) and mag[i] > mag[i - 1] and mag[i] >= mag[i + 1]:
-            res = minimize_scalar(lambda x: -abs(tf.freqresp(10 ** x)), bounds=(lf[i - 1], lf[i + 1]),
-                                  method="bounded", options={"xatol": 1e-11})
-            out.append((float(10 ** res.x), float(-res.fun)))
-    return out

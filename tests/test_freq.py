@@ -267,9 +267,9 @@ def test_cli_text_plot_and_symbolic(tmp_path, capsys):
     for name in ("m1", "m2", "k1", "k2", "b1", "b2"):
         assert name in out.split("symbolic")[1]
     assert "matches the numeric G(s)" in out
-    # default PNG path: DIR/NAME.png
+    # default PNG path: DIR/NAME_tf.png (NAME.png is the transient's)
     assert tf_cli([RAIL, "--output", "v(body)", "--plot", "--out", str(tmp_path)]) == 0
-    assert (tmp_path / "rail2dof_mech.png").is_file()
+    assert (tmp_path / "rail2dof_mech_tf.png").is_file()
 
 
 def test_symbolic_is_eq22():
@@ -440,7 +440,7 @@ def _other(kind, spec, text=None):
 @pytest.mark.parametrize("analyses, message", [
     ("ac: {start: 1 Hz, stop: 10 Hz, pointz: 5}", "unknown field 'pointz'"),
     ("ac: {start: 1 Hz, stop: 10 Hz, points: -3}", "ac points"),
-    ("ac: {start: 10 Hz, stop: 1 Hz}", "must be above start"),
+    ("ac: {start: 10 Hz, stop: 1 Hz}", "must be at or above start"),
     ("ac: {start: 1 m, stop: 10 Hz}", "expected a frequency"),
     ("ac: {start: 1 Hz, stop: 10 Hz, outputs: [v(mas)]}", "no node 'mas'"),
     ("ac: {input: K, start: 1 Hz, stop: 10 Hz}", "is not a source"),
