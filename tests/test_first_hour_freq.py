@@ -284,9 +284,9 @@ def test_ac_points_per_decade_or_total_said_in_the_output(tmp_path):
 
 
 @pytest.mark.parametrize("ac, message", [
-    ("{start: 1 Hz, stop: 10 Hz, points: 0}", "per decade"),
+    ("{start: 1 Hz, stop: 10 Hz, points: 0}", "frequencies per decade"),
     ("{start: 1 Hz, stop: 10 Hz, points: 2.5}", "200 total"),
-    ("{start: 1 Hz, stop: 10 Hz, input_as: wavefrom}", "input_as"),
+    ("{start: 1 Hz, stop: 10 Hz, input_as: wavefrom}", "input_as: expected drive or waveform"),
     ("{start: 10 Hz, stop: 1 Hz}", "at or above start"),
 ])
 def test_ac_input_errors_say_what_is_expected(tmp_path, ac, message):
@@ -373,18 +373,18 @@ def _texts_inside(fig):
     assert tight.x1 <= box.x1 + 1e-3 and tight.y1 <= box.y1 + 1e-3, tight
 
 
-def test_bode_axes_units_and_layout():
-    """The ac figure: one magnitude axis per unit (1 and A/V here), phase below, frequency
-    ticks with SI prefixes (1 kHz), a long title wrapped inside the figure."""
+def test_bode_axes_units_and_layout(tmp_path, monkeypatch):
+    """The ac figure of `netsim run --plot`: one magnitude axis per unit (1 and A/V here),
+    phase below, frequency ticks with SI prefixes (1 kHz), a long title wrapped inside it."""
+    import matplotlib.pyplot as plt
     from matplotlib.ticker import EngFormatter
 
-    from netsim.responses import bode_figure
+    import netsim.plotting
 
-    net = netsim.loads(RLC)
-    f = np.geomspace(100, 1e4, 101)
-    H0 = transfer_function(net, output="v(out)").freqresp(f)
-    H1 = transfer_function(net, output="i(L1)").freqresp(f)
-    fig = bode_figure(net.title + ": ac, input V1", f, [("v(out)", "1", H0), ("i(L1)", "A/V", H1)])
+    figs = []
+    monkeypatch.setattr(netsim.plotting, "save", lambda fig, path, *a, **k: figs.append(fig) or str(path))
+    run(netsim.loads(RLC), "ac", tmp_path, "")
+    (fig,) = figs
     axes = fig.get_axes()
     assert len(axes) == 3
     labels = [ax.get_ylabel() for ax in axes]
@@ -396,6 +396,4 @@ def test_bode_axes_units_and_layout():
     ticks = [t.get_text() for t in axes[-1].get_xticklabels() if t.get_text()]
     assert "1 kHz" in ticks
     _texts_inside(fig)
-    import matplotlib.pyplot as plt
-
     plt.close(fig)
