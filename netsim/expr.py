@@ -138,6 +138,7 @@ class _Parser:
     def __init__(self, text: str, names: Collection[str]):
         self.names, self.toks = names, _tokenize(text)
         self.i = self.depth = 0
+        self.number: str | None = None   # the text of the number a unit follows
         self.code: list[tuple] = []
         self.params: set[str] = set()
         self.sensitive: set[str] = set()  # names whose meaning depended on `names`
@@ -214,7 +215,11 @@ class _Parser:
         if tok.kind == "num":
             value = float(tok.text)
             if math.isinf(value):
-                raise ExprError(f"number out of range: {tok.text}", tok.pos)
+                shown = tok.text if len(tok.text) <= 40 else \
+                    f"{tok.text[:12]}...{tok.text[-6:]} ({len(tok.text)} characters)"
+                raise ExprError(f"number out of range: {shown}", tok.pos,
+                                "numbers go up to about 1.8e308")
+            self.number = tok.text
             unit = self.unit()
             try:
                 self.code.append((_PUSH, _u.Quantity(value, unit or "")))
@@ -273,7 +278,13 @@ class _Parser:
         if not self.can_be_unit(0):
             raise self.unexpected(tok)
         if not _u.is_unit_name(tok.text):
-            hint = f"'{tok.text}' is a parameter: write * {tok.text}" if tok.text in self.names else None
+            after_number = self.i > 0 and self.toks[self.i - 1].kind == "num"
+            hint = None
+            if after_number and not tok.space or tok.text not in self.names:
+                # kOhm -> kohm, nf -> nF, RPM -> rpm; SPICE's 1k -> 1000
+                hint = _u.unit_hint(tok.text, self.number if after_number else None)
+            if hint is None and tok.text in self.names:
+                hint = f"'{tok.text}' is a parameter: write * {tok.text}"
             raise ExprError(f"unknown unit '{tok.text}'", tok.pos, hint)
         self.take()
         text = tok.text
