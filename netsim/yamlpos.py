@@ -37,6 +37,8 @@ from .errors import InputError, Pos
 MAX_BYTES = int(os.environ.get("NETSIM_MAX_BYTES", 64 * 1024 * 1024))  # a 3e5-element netlist is ~20 MB
 MAX_NODES = 20_000_000
 MAX_ALIAS_NODES = 100_000  # nodes that aliases may add by repetition
+MAX_DEPTH = 100            # collections nested deeper are refused (a netlist needs ~6 levels)
+_FAST_DEPTH = 20           # block or flow nesting beyond this: the full reader decides
 
 _INT = re.compile(r"^[-+]?[0-9]+$")
 _HEX = re.compile(r"^0x[0-9a-fA-F]+$")
@@ -89,11 +91,11 @@ def _resolve_plain(text: str):
     if text[:1] not in _NUMBER_START:      # names: most scalars, settled by one look-up
         return _WORDS.get(text, text) if len(text) <= 5 else text
     if _INT.match(text):
-        return int(text)
+        return _int(text, 10)
     if _HEX.match(text):
-        return int(text, 16)
+        return _int(text, 16)
     if _OCT.match(text):
-        return int(text[2:], 8)
+        return _int(text, 8)
     if _FLOAT.match(text):
         return float(text)
     if _INF.match(text):
@@ -101,6 +103,19 @@ def _resolve_plain(text: str):
     if _NAN.match(text):
         return float("nan")
     return text
+
+
+def _int(text: str, base: int):
+    """An integer scalar; one Python will not turn from or into decimal text (beyond 4300
+    digits, `sys.get_int_max_str_digits`) stays text: every use of such a number is an
+    error that the value's reader reports, or text where text is expected (a title)."""
+    try:
+        value = int(text, base)
+        if len(text) > 640:             # the least limit Python allows
+            str(value)
+    except ValueError:
+        return text
+    return value
 
 
 class _Scalars(dict):
@@ -418,6 +433,24 @@ def _stream(text: str, file: str):
             dispose()
 
 
+def tab_near(text: str, line: int, col: int) -> tuple | None:
+    """(line, column), 1-based, of the tab that a YAML error at `line`:`col` (1-based) is
+    about: one at that place, or in the indentation of that line; None if there is none.
+    (PyYAML's words for it, "found character that cannot start any token", do not say.)"""
+    if "\t" not in text:
+        return None
+    lines = text.split("\n")
+    if not 1 <= line <= len(lines):
+        return None
+    s = lines[line - 1]
+    if s[col - 1:col] == "\t":
+        return line, col
+    indent = s[:len(s) - len(s.lstrip(" \t"))]
+    if "\t" in indent:
+        return line, indent.index("\t") + 1
+    return None
+
+
 def _stream_events(parser, file, pos):
     get = parser.get_event
     ev = get()                      # StreamStart
@@ -529,6 +562,10 @@ def _stream_events(parser, file, pos):
             elif cls is MappingStart or cls is SequenceStart:
                 mark = ev.start_mark
                 count_node(mark)
+                if len(stack) >= MAX_DEPTH:
+                    raise _Later(InputError(f"YAML syntax: exceeded maximum nesting depth"
+                                            f" ({MAX_DEPTH} levels)", pos(mark),
+                                            "a netlist needs only a few levels"))
                 if ev.anchor is not None:
                     register(ev.anchor, mark)
                 recording = ev.anchor is not None or bool(stack and stack[-1].replay is not None)
@@ -914,6 +951,8 @@ class _Reader:
         if not nested:
             pm[pk] = None
             return None
+        if len(st) >= _FAST_DEPTH:
+            raise _Unsupported              # deep block nesting: the full reader decides
         if seq:
             obj = LList()
             obj._s, obj._i = self.src, []
@@ -1131,8 +1170,10 @@ class _ShapeCompiler:
             self.optional.append(len(self.tokens) - 1)
         return len(self.tokens) - 1
 
-    def collection(self, j):
+    def collection(self, j, depth: int = 1):
         """The collection opening at delimiter j: (node, index of its closing delimiter)."""
+        if depth > _FAST_DEPTH:
+            raise _Unsupported
         d = self.delims
         k = self.ncoll
         self.ncoll += 1
@@ -1154,7 +1195,7 @@ class _ShapeCompiler:
                     raise _Unsupported
                 kt = self.token(j)
                 j += 1              # the value's piece follows the ': '
-            value, j = self.value(j)
+            value, j = self.value(j, depth)
             items.append((kt, value) if close == "}" else value)
             if j >= len(d):
                 raise _Unsupported
@@ -1164,14 +1205,14 @@ class _ShapeCompiler:
                 raise _Unsupported
             j += 1
 
-    def value(self, j):
+    def value(self, j, depth: int = 0):
         """The value whose piece is j: (node, index of the delimiter after it)."""
         d = self.delims
         if j >= len(d):
             raise _Unsupported
         if d[j] in "{[":
             self.empty(j)
-            node, j = self.collection(j)
+            node, j = self.collection(j, depth + 1)
             j += 1
             self.empty(j)           # nothing between the collection and what follows
             return node, j
@@ -1482,7 +1523,9 @@ class _Scanner:
         self.c = m.end()
         return ("s", mark, raw)
 
-    def collection(self):
+    def collection(self, depth: int = 1):
+        if depth > _FAST_DEPTH:
+            raise _Unsupported
         mark = self.mark()
         opener = self.peek()
         close = "}" if opener == "{" else "]"
@@ -1503,10 +1546,10 @@ class _Scanner:
                     raise _Unsupported
                 self.c += 1
                 self.gap()
-                v = self.value()
+                v = self.value(depth)
                 items.append((k, v))
             else:
-                v = self.value()
+                v = self.value(depth)
                 items.append(v)
             if v[0] == "s":                  # a scalar ends on its own line
                 self.spaces()
@@ -1522,10 +1565,10 @@ class _Scanner:
                 raise _Unsupported
             self.c += 1
 
-    def value(self):
+    def value(self, depth: int = 0):
         ch = self.peek()
         if ch in ("{", "["):
-            return self.collection()
+            return self.collection(depth + 1)
         if ch in (",", "]", "}", ":", "#", ""):
             raise _Unsupported
         return self.scalar(flow=True)
