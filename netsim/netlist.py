@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 from .errors import InputError, Pos
 from .library import ElementType, domains, element_types, parts
-from .probes import GROUND, GROUND_NAMES, canonical_node
+from .probes import GROUND, canonical_node, is_ground
 from .values import Values, suggest
 from .yamlpos import LList, LMap, load_file, load_text
 
@@ -76,6 +76,7 @@ class Network:
     doc: LMap                           # the netlist document (positions, raw text for writers)
     probes: list = field(default_factory=list)    # analyses.Probe
     analyses: dict = field(default_factory=dict)  # name -> analysis object
+    warnings: list = field(default_factory=list)  # check.Note: legal, but probably not meant
 
     @property
     def base_dir(self) -> str:
@@ -101,13 +102,36 @@ def load(source, overrides: dict | None = None, probes: list | None = None) -> N
     if "\n" in text:
         return loads(text, overrides=overrides, probes=probes)
     with _no_gc():
-        return _build(load_file(text), text, overrides, probes)
+        return _build(_read(load_file, text, None), text, overrides, probes)
 
 
 def loads(text: str, file: str = "<string>", overrides=None, probes=None) -> Network:
     """Load a netlist from YAML text (`file` names it in error messages)."""
     with _no_gc():
-        return _build(load_text(text, file), file, overrides, probes)
+        return _build(_read(load_text, text, file), file, overrides, probes)
+
+
+def _read(loader, source: str, file):
+    """The YAML document; a syntax error caused by a tab says so, at the tab."""
+    from .yamlpos import tab_near
+
+    try:
+        return loader(source) if file is None else loader(source, file)
+    except InputError as exc:
+        if not exc.message.startswith("YAML syntax") or exc.pos is None or not exc.pos.line:
+            raise
+        text = source
+        if file is None:
+            try:
+                with open(source, encoding="utf-8", errors="replace") as fh:
+                    text = fh.read()
+            except OSError:
+                raise exc from None
+        tab = tab_near(text, exc.pos.line, exc.pos.col)
+        if tab is None:
+            raise
+        raise InputError("YAML syntax: a tab character; YAML indents with spaces",
+                         Pos(exc.pos.file, *tab), "replace the tab by spaces") from None
 
 
 class _no_gc:
@@ -138,7 +162,7 @@ def _build(doc, file, overrides, probe_override) -> Network:
     if not isinstance(name, str) or not _SAFE_NAME.match(name):
         raise InputError(f"name '{name}' must be a plain identifier (letters, digits, _ . + -)",
                          doc.where("name"), "it names the output files, so it cannot hold a path")
-    title = str(doc.get("title") or name)
+    title = _text(doc.get("title") or name)
     params = _parameters(doc, overrides or {})
     vals = Values(params)
     default_domain = doc.get("domain")
@@ -150,11 +174,19 @@ def _build(doc, file, overrides, probe_override) -> Network:
     elems = doc["elements"]
     if not isinstance(elems, LMap) or not elems:
         raise InputError("'elements' must be a mapping of element name -> element", doc.where("elements"))
-    net = Network(name, title, file, {}, [], {}, params, doc)
+    net = Network(name, title, file, {}, [], {}, params, doc, warnings=vals.warnings)
     _add_elements(net, elems, vals, default_domain)
     net.probes = parse_probes(net, probe_override)
     net.analyses = parse_analyses(net)
     return net
+
+
+def _text(value) -> str:
+    """A YAML scalar as text (an integer too long for Python's int-to-text limit in hex)."""
+    try:
+        return str(value)
+    except ValueError:
+        return hex(value)
 
 
 def _check_top(doc: LMap, file: str):
@@ -162,7 +194,9 @@ def _check_top(doc: LMap, file: str):
         raise InputError("missing format version: the netlist must start with 'netsim: 1'",
                          Pos(file, 1, 1))
     if doc["netsim"] not in VERSIONS or isinstance(doc["netsim"], bool):
-        raise InputError(f"unknown netlist format version {doc['netsim']!r}", doc.where("netsim"),
+        shown = _text(doc["netsim"]) if not isinstance(doc["netsim"], str) else repr(doc["netsim"])
+        shown = shown if len(shown) <= 40 else shown[:20] + "..."
+        raise InputError(f"unknown netlist format version {shown}", doc.where("netsim"),
                          "this netsim reads version 1")
     for k, kind in (("map", "a mapping of this netlist's names to the other's"),
                     ("scale", "a mapping {across: S1, through: S2}")):
@@ -197,10 +231,27 @@ def _parameters(doc: LMap, overrides: dict) -> dict:
         if k in RESERVED:
             raise InputError(f"'{k}' is a constant or function name and cannot be a parameter", kp)
         if k in overrides:
-            env[k] = vals.quantity(overrides[k], raw.where(k), f"--set {k}")
+            env[k] = _override(vals, k, overrides[k], v, raw.where(k))
         else:
             env[k] = vals.quantity(v, raw.where(k), f"parameter {k}")
     return env
+
+
+def _override(vals: Values, name: str, text, written, pos):
+    """The value of `--set NAME=TEXT`: a plain number (no unit, no angle) is in the SI unit of
+    the parameter as the netlist writes it (`--set k=800` for `k: 0.8 kN/m` is 800 N/m, as
+    `--vary k=800` is), so expressions over it keep their dimensions."""
+    from .units import Quantity, radian_power, si_unit
+
+    q = vals.quantity(text, pos, f"--set {name}")
+    if getattr(q, "dimensionless", True) and not radian_power(q):
+        try:
+            unit = si_unit(vals.quantity(written, pos, f"parameter {name}"))
+        except InputError:
+            unit = ""           # the netlist's own value is broken: the override stands alone
+        if unit:
+            q = Quantity(float(q.to("").magnitude), unit)
+    return q
 
 
 def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
@@ -255,7 +306,7 @@ def _node(net: Network, seen: dict, raw, domain):
     it is new, as `_add` would add it; None if it already has another domain. `seen`: the
     raw names known to be nodes of this domain (ground is of every domain)."""
     c = raw.strip() if type(raw) is str else canonical_node(raw)     # (as canonical_node)
-    if c in GROUND_NAMES:
+    if is_ground(c):
         c = GROUND
     if c != GROUND:
         d = net.node_domain.get(c)
@@ -366,9 +417,12 @@ def _nodes(full: str, spec: LMap, et: ElementType, port_map: dict, prefix: str) 
     if len(names) == 1:
         names.append(GROUND)
     if et.grounded and names[1] != GROUND:
+        if names[0] == GROUND:          # [ground, x1]: the nodes the wrong way round
+            hint = f"write nodes: [{raw[1]}]"
+        else:
+            hint = f"write nodes: [{raw[0]}]; connect '{raw[1]}' with a spring or damper"
         raise InputError(f"element {full}: a {et.name} is referenced to the inertial frame, so its"
-                         f" second node must be ground, not '{raw[1]}'", raw.where(1),
-                         f"write nodes: [{raw[0]}]; connect '{raw[1]}' with a spring or damper")
+                         f" second node must be ground, not '{raw[1]}'", raw.where(1), hint)
     if names[0] == names[1]:
         raise InputError(f"element {full}: both nodes are '{names[0]}', the element is shorted", where)
     return tuple(names)
@@ -403,7 +457,7 @@ def _part(full: str, spec: LMap, vals: Values, port_map: dict, prefix: str, base
             raise InputError(f"element {full}: part {pname} has no parameter '{k}'", spec.where_key(k),
                              suggest(k, pdefs) or "parameters: " + ", ".join(pdefs))
     env: dict = {}
-    pvals = Values(env)
+    pvals = Values(env, vals.warnings)
     for k, default in pdefs.items():
         if k in spec:
             env[k] = vals.quantity(spec[k], spec.where(k), f"element {full} {k}")
@@ -420,7 +474,8 @@ def _part(full: str, spec: LMap, vals: Values, port_map: dict, prefix: str, base
         inner_map[port] = c if c == GROUND else port_map.get(c, f"{prefix}{c}")
     blame = {k: spec.where(k) for k in pdefs if k in spec}   # values the instance gave
     try:
-        yield from _elements(part["elements"], Values(env), inner_map, f"{full}.", part.get("domain"),
+        yield from _elements(part["elements"], Values(env, vals.warnings), inner_map, f"{full}.",
+                             part.get("domain"),
                              os.path.dirname(lib[pname].file), depth + 1)
     except InputError as exc:
         # a mistake in a value the instance passed belongs at the instance, not in the part file

@@ -4,18 +4,28 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-GROUND_NAMES = ("ground", "gnd", "0")
+GROUND_NAMES = ("ground", "gnd", "0")   # in any letter case: GND, Ground, ...
 GROUND = "ground"
 
 _PROBE = re.compile(r"^\s*([vxafi])\s*\(\s*([^,()]+?)\s*(?:,\s*([^,()]+?)\s*)?\)\s*$")
 
 
+def is_ground(text: str) -> bool:
+    """True for a name of the reference node: `0`, or `ground` / `gnd` in any letter case
+    (SPICE users write GND; a Ground that silently made a new, floating node would be worse)."""
+    return text == "0" or (len(text) in (3, 6) and text.lower() in ("gnd", "ground"))
+
+
 def canonical_node(name) -> str:
-    """A node's canonical name: YAML integers become their decimal text; ground aliases are ground."""
+    """A node's canonical name: YAML integers become their decimal text; ground aliases
+    (`0`, and `ground`/`gnd` in any case) are `ground`."""
     if isinstance(name, bool):
         raise ValueError("a node name cannot be true/false")
-    text = str(name).strip()
-    return GROUND if text in GROUND_NAMES else text
+    try:
+        text = str(name).strip()
+    except ValueError:          # an integer beyond Python's int-to-text limit
+        text = hex(name)
+    return GROUND if is_ground(text) else text
 
 
 @dataclass(frozen=True)

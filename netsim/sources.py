@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 
 from .errors import InputError
 from .values import Values, suggest
@@ -75,13 +76,16 @@ def build_waveform(raw, pos, vals: Values, unit: str, what: str, base_dir: str):
             from .units import DimensionError, angle_rad, angular_speed, frequency_hz
 
             fn = {"frequency": frequency_hz, "speed": angular_speed, "angle": angle_rad}[role]
+            q = vals.quantity(v, p, f"{ws} {k}")
             try:
-                si[k] = float(fn(vals.quantity(v, p, f"{ws} {k}")))
+                si[k] = float(fn(q))
             except DimensionError as exc:
                 raise InputError(f"{ws} {k}: expected a value in {exc.expected}, got {exc.given}",
                                  p) from None
             from .values import check_number
             check_number(si[k], p, f"{ws} {k}", nonnegative=role == "frequency")
+            if role != "angle":
+                _plain_rate_warning(vals, q, v, p, f"{ws} {k}", role)
         elif role in ("file", "column"):
             if not isinstance(v, (str, int)) or isinstance(v, bool):
                 raise InputError(f"{ws} {k}: expected a name", p)
@@ -143,6 +147,26 @@ def build_waveform(raw, pos, vals: Values, unit: str, what: str, base_dir: str):
     return wave
 
 
+# `.../(2*pi)`, `.../2/pi`, `.../pi`: a rate divided by 2π by hand, cycles per second already
+_BY_TWO_PI = re.compile(r"/\s*\(?\s*(?:2\s*\*?\s*)?(?:pi|π)\b|/\s*2\s*/\s*(?:pi|π)\b")
+
+
+def _plain_rate_warning(vals: Values, q, raw, pos, what: str, role: str) -> None:
+    """Warn about a sine frequency or crank speed given as a plain 1/s (``sqrt(k/m)`` of k in
+    N/m): it is read as cycles (revolutions) per second, while such a rate is most often an
+    angular one. A frequency divided by 2π in its expression is taken as meant."""
+    from .units import is_plain_rate
+
+    if not is_plain_rate(q):
+        return
+    if role == "frequency" and isinstance(raw, str) and _BY_TWO_PI.search(raw):
+        return
+    cycles = "cycles per second (Hz)" if role == "frequency" else "revolutions per second"
+    vals.warn(pos, f"{what}: a plain 1/s is taken as {cycles}, not as rad/s",
+              "if it is an angular frequency (as sqrt(k/m) is), multiply by 1 rad or give it in"
+              " rad/s; else give it in Hz")
+
+
 def _ustr(q) -> str:
     from .units import unit_text
 
@@ -183,6 +207,10 @@ def _pwl(raw, vals: Values, ws: str):
         qs[i] = (vals.quantity(pair[1], pair.where(1), f"{ws} point {i + 1} value"), pair.where(1))
     unit_q = _common_unit({f"point {i + 1}": v for i, v in qs.items()}, ws)
     values = [float(q.to_base_units().magnitude) for q, _ in qs.values()]
+    from .values import check_number
+
+    for (i, (q, p)), x in zip(qs.items(), values):
+        check_number(x, p, f"{ws} point {i + 1} value")
     return wf.PWL(times, values), unit_q
 
 
@@ -211,4 +239,16 @@ def _table(raw, si: dict, ws: str, base_dir: str):
         raise InputError(f"{ws}: cannot read the units in the header of {si['file']}",
                          raw.where("file")) from None
     vscale = float(vq.to_base_units().magnitude)
-    return wf.Table(t * tscale, v * vscale), Quantity(1.0, vq.to_base_units().units)
+    import numpy as np
+
+    from .units import TINY
+
+    with np.errstate(all="ignore"):
+        t, v = t * tscale, v * vscale
+    for name, col in (("time", t), ("value", v)):
+        bad = ~np.isfinite(col) | ((col != 0) & (np.abs(col) < TINY))
+        if bad.any():
+            raise InputError(f"{ws}: a {name} in {si['file']} ({col[bad][0]:g} in SI units) is"
+                             " beyond the float range or below the smallest normal float",
+                             raw.where("file"))
+    return wf.Table(t, v), Quantity(1.0, vq.to_base_units().units)
