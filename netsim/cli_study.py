@@ -51,8 +51,8 @@ def register(sub) -> None:
     s = sub.add_parser("sweep", help="parameter study: one simulation per point, on local cores or Dask")
     s.add_argument("netlist", help="the netlist file (YAML) or name")
     s.add_argument("--vary", action="append", required=True, metavar="NAME=SPEC",
-                   help="START:STOP:COUNT (COUNT points, ends included) or V1,V2,...; values in the"
-                   " parameter's unit as written in the netlist, or with their own (repeatable)")
+                   help="START:STOP:COUNT (COUNT points, ends included) or V1,V2,...; a bare number"
+                   " is in the parameter's SI unit (as with --set), or give a unit (repeatable)")
     s.add_argument("--metric", action="append", metavar="\"FUNC PROBE\"",
                    help="rms, min, max, peak, mean, std, p2p, sperling or iso2631 of a probe, e.g."
                    " \"rms a(body)\" (repeatable; default: rms of every probe)")
@@ -98,26 +98,19 @@ def overrides(pairs) -> dict:
 
 
 def param_unit(net, name: str) -> str:
-    """The unit in which a parameter is written in the netlist ("" for a bare SI number)."""
-    from .units import parse_unit, unit_text
+    """The SI unit of a parameter, in which a bare number is taken (as `--set` takes it):
+    ``N/m`` for ``k: 0.8 kN/m``, ``N*s/m`` for ``c: 2*zeta*sqrt(k*m)``, ``rad/s`` for
+    ``speed: 74 rpm``; "" for a plain number."""
+    from .units import si_unit
 
-    raw = (net.doc.get("parameters") or {}).get(name)
-    if isinstance(raw, str):
-        m = _LEADING.match(raw)
-        if m and m.group(1):
-            try:
-                parse_unit(m.group(1))
-                return m.group(1)
-            except ValueError:
-                pass
-    text = unit_text(net.parameters[name])
-    return "" if text == "dimensionless" else text
+    return si_unit(net.parameters[name])
 
 
 def value_in(text: str, unit: str, what: str) -> float:
-    """A value text in a parameter's unit: a bare number is in that unit, else converted."""
+    """A value text in a parameter's SI unit `unit`: a bare number is SI already, a value
+    with a unit is converted (``0.8 kN/m`` -> 800 for ``N/m``)."""
     from .expr import evaluate
-    from .units import DimensionError, to_si
+    from .units import DimensionError, RangeError, to_si
 
     text = text.strip()
     if _NUMBER.match(text):
@@ -127,12 +120,14 @@ def value_in(text: str, unit: str, what: str) -> float:
     except Exception:
         raise InputError(f"{what}: cannot read {text!r}", CLI, "write a number, or a number"
                          " with a unit such as 45 N*s/m") from None
-    if not unit:
-        return float(q.to_base_units().magnitude) if hasattr(q, "units") else float(q)
     try:
+        if not unit:
+            return float(q.to_base_units().magnitude) if hasattr(q, "units") else float(q)
         return to_si(q, unit)
     except DimensionError as exc:
         raise InputError(f"{what}: {text} does not fit the parameter's unit {exc.expected}", CLI) from None
+    except (RangeError, OverflowError) as exc:
+        raise InputError(f"{what}: {text}: {exc}", CLI) from None
 
 
 def split_items(items) -> list:
@@ -234,6 +229,9 @@ def cmd_sweep(args) -> int:
                     args.seed, overrides(args.set), parse_window(args.window))
     if args.jobs is not None and args.jobs < 1:
         raise InputError("--jobs must be at least 1", CLI)
+    if not args.quiet:        # what a bare number meant: the parameter's SI unit
+        for v in plan.varies:
+            print(f"sweep: {v.describe(sampled=bool(args.samples))}", file=sys.stderr)
     try:
         out = sw.run(plan, args.out, args.jobs, args.scheduler, args.dask, args.resume, not args.quiet)
     except sw.Interrupted as exc:

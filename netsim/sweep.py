@@ -1,9 +1,10 @@
 """`netsim sweep`: parameter studies, one full simulation per point, on local cores or Dask.
 
-Values of `--vary NAME=...` are in the unit in which the parameter is written in the
-netlist (`b1: 57.53 N*s/m` makes `b1=20:100:17` mean 20 .. 100 N*s/m; `speed: 74 rpm` makes
-`speed=60,74` rpm); a value may carry its own unit (`k1=0.3 kN/m,400 N/m`), converted to the
-parameter's unit for the table. `START:STOP:COUNT` is COUNT evenly spaced points, both ends
+A bare number of `--vary NAME=...` is in the parameter's SI unit, as a bare number of
+`--set` is (`k: 0.8 kN/m` makes `k=800:1200:3` mean 800 .. 1200 N/m; an expression
+parameter `c: 2*zeta*sqrt(k*m)` is in N*s/m; `speed: 74 rpm` in rad/s); a value may carry its
+own unit (`k1=0.3 kN/m,400 N/m`, `speed=60 rpm,74 rpm`), converted to that SI unit, which
+heads the results column and is printed when the sweep starts. `START:STOP:COUNT` is COUNT evenly spaced points, both ends
 included; a comma list is taken as given; the points are the grid of all combinations, or
 with `samples` a Latin hypercube (`lhs`) or uniform random sample within the ranges (a list
 is sampled by index). Each point is a full simulation with `--set` semantics.
@@ -32,7 +33,7 @@ TAIL = ["status", "error", "seconds", "finished", "worker"]
 
 @dataclass
 class Vary:
-    """One varied parameter: its unit (as in the netlist) and its values or range."""
+    """One varied parameter: its SI unit and its values or range (in that unit)."""
 
     name: str
     unit: str
@@ -48,8 +49,21 @@ class Vary:
         return f"{self.name} [{self.unit}]" if self.unit else self.name
 
     def override(self, v: float) -> str:
-        """The `--set` text of a value."""
-        return f"{float(v)!r} {self.unit}" if self.unit else repr(float(v))
+        """The `--set` text of a value: the bare number, which `--set` takes in the
+        parameter's SI unit (`unit`), so a point is exactly `--set NAME=v`."""
+        return repr(float(v))
+
+    def describe(self, sampled: bool = False) -> str:
+        """What the values mean, as the sweep says when it starts: `k in N/m: 800 … 1200
+        (3 values)`, `zeta (no unit): 0.1, 0.2`."""
+        head = f"{self.name} in {self.unit}" if self.unit else f"{self.name} (no unit)"
+        if self.discrete:
+            shown = ", ".join(f"{x:g}" for x in self.values)
+        else:
+            ends = (self.values[0], self.values[-1]) if self.values else (self.lo, self.hi)
+            shown = f"{ends[0]:g} … {ends[1]:g}"
+            shown += " (sampled)" if sampled else f" ({len(self.values)} values)"
+        return f"{head}: {shown}"
 
 
 @dataclass
@@ -68,7 +82,7 @@ class Metric:
 
 
 def parse_vary(net, text: str, need_count: bool = True) -> Vary:
-    """`NAME=START:STOP:COUNT` or `NAME=V1,V2,...` -> Vary (values in the parameter's unit)."""
+    """`NAME=START:STOP:COUNT` or `NAME=V1,V2,...` -> Vary (values in the parameter's SI unit)."""
     from .cli_study import param_unit, value_in
     from .values import suggest
 

@@ -58,7 +58,10 @@ def test_values_in_the_parameters_unit():
     assert v.values[1] == pytest.approx(25.0)
     assert parse_vary(net, "k1=0.3 kN/m,400,500 N/m").values == pytest.approx([300, 400, 500])
     assert parse_vary(net, "b1=20 N*s/m:0.1 kN*s/m:3").values == pytest.approx([20, 60, 100])
-    assert parse_vary(net, "speed=60,74").unit == "rpm"
+    # a bare number is SI, as for --set (first-hour issue, item 6): speed (74 rpm) is in rad/s
+    v = parse_vary(net, "speed=60 rpm,74 rpm,8")
+    assert v.unit == "rad/s" and v.values == pytest.approx([2 * np.pi, 74 * 2 * np.pi / 60, 8.0],
+                                                           rel=1e-15)
     with pytest.raises(InputError, match="does not fit"):
         parse_vary(net, "k1=300 N*s/m,400")
     with pytest.raises(InputError, match="no parameter 'b3'"):
