@@ -12,7 +12,6 @@ import math
 import os
 
 from .errors import InputError, Pos
-from .responses import plot_bode
 
 CLI = Pos("<command line>")
 AC_KEYS = ("start", "stop", "points", "input", "outputs", "input_as")
@@ -232,6 +231,13 @@ def _notes(tf, src) -> list:
 
 # ------------------------------------------------------------------ plots
 
+def plot_bode(path, title, f, curves, marks=()) -> str:
+    """`netsim.responses.plot_bode`: curves (label, unit, H), one magnitude axis per unit."""
+    from .responses import plot_bode as plot
+
+    return plot(path, title, f, curves, marks)
+
+
 def plot_tf(tf, net, path) -> str:
     """The Bode plot of one transfer function, excitation frequencies and resonances marked."""
     import numpy as np
@@ -340,8 +346,8 @@ def _points(raw, where) -> tuple:
 
 def _ac_grid(net, spec, pos, src):
     """(frequencies in Hz, points per decade or None for a total): start, stop (default: a
-    decade beyond the network's modes and the source's excitation; start == stop is one
-    frequency) and points."""
+    decade beyond the network's modes and the source's excitation, and at least two decades;
+    start == stop is one frequency) and points."""
     import numpy as np
 
     from .freq import excitation_frequencies, frequency_range, modes
@@ -362,8 +368,8 @@ def _ac_grid(net, spec, pos, src):
     if len(fr) < 2:
         lo, hi = frequency_range([m.pole for m in modes(net)],
                                  [f for _, f in excitation_frequencies(src)])
-        fr.setdefault("start", min(lo, fr.get("stop", lo)))
-        fr.setdefault("stop", max(hi, fr["start"]))
+        fr.setdefault("start", min(lo, fr.get("stop", math.inf) / 100))   # or 2 decades below stop
+        fr.setdefault("stop", max(hi, fr["start"] * 100))
     if fr["stop"] < fr["start"]:
         raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
                          _where(spec, "stop", pos), "start == stop is a single frequency")
@@ -424,7 +430,7 @@ def _ac(net, spec, pos, out_dir, plot):
     H = sweep(f)
     drive, unit_in = _drive_label(net, src)
     if how == "waveform" and src.etype.derivative:
-        drive, unit_in = src.name, src.etype.unit
+        drive, unit_in = "its waveform", src.etype.unit
     units = [ratio_unit(p.unit, unit_in) for p in probes]
     csv_path = write_ac_csv(os.path.join(out_dir, f"{net.name}_ac.csv"), f, probes, units, H)
     exc = excitation_frequencies(src)

@@ -13,10 +13,12 @@ over the band of all poles and zeros; the determinant identity
 ``c (sI − A)⁻¹ b = [det(sI − A + α·b c) − det(sI − A)] / (α·det(sI − A))`` gives a second
 numerator, and the closer of the two is kept (`accuracy` is its error: ~1e-15 for teaching
 networks; reports warn above 1e-6, which only very high-order networks reach). Poles and zeros
-within ``ZERO_TOL`` of the fastest pole are placed at 0, and a pole and a zero closer than
+within ``ZERO_TOL`` of the fastest pole are placed at 0, real parts that are rounding of a
+root on the imaginary axis at 0 (`netsim.modes.on_axis`), and a pole and a zero closer than
 ``CANCEL_TOL`` (relative) cancel — a mode that the input does not excite or the output does
 not see; the `cancelled` attribute lists them and reports say so. The AC sweep never uses the
-polynomials: it solves the descriptor system at each frequency.
+polynomials: it solves the descriptor system at each frequency. Modes live in `netsim.modes`,
+sweeps, peaks and Bode figures in `netsim.responses`; their names are importable from here.
 
 Input convention
 ----------------

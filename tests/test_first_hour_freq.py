@@ -397,3 +397,11 @@ def test_bode_axes_units_and_layout(tmp_path, monkeypatch):
     assert "1 kHz" in ticks
     _texts_inside(fig)
     plt.close(fig)
+
+
+def test_ac_stop_alone_below_the_default_band(tmp_path):
+    """Only `stop`, below the default band (0.1 .. 100 Hz here): two decades down to it,
+    50 per decade, not an error and not a single point."""
+    d, _ = run(sdof("{stop: 0.01 Hz, outputs: [v(mass)]}"), "ac", tmp_path)
+    assert d["f_start"] == pytest.approx(1e-4, rel=1e-12) and d["f_stop"] == pytest.approx(0.01)
+    assert d["points"] == 101
