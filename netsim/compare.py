@@ -66,6 +66,7 @@ class Comparison:
     units: list
     unpaired: list = field(default_factory=list)
     tol: float = 1e-6
+    unit_warnings: list = field(default_factory=list)   # pairs whose units do not correspond
 
     @property
     def ok(self) -> bool:
@@ -179,6 +180,98 @@ def _scale(analog) -> tuple:
     return tuple(out)
 
 
+def _scale_units(analog) -> dict:
+    """The unit each `scale` entry was written with, or None for a bare number or no entry."""
+    from .values import Values
+
+    raw = analog.doc.get("scale") or {}
+    vals = Values(analog.parameters)
+    out = {}
+    for k in ("across", "through"):
+        out[k] = None
+        if isinstance(raw, dict) and k in raw:
+            q = vals.quantity(raw[k], raw.where(k), f"scale {k}")
+            if not q.dimensionless:
+                out[k] = q.units
+    return out
+
+
+def _analog_unit(sp, domain: str, analogy: str) -> str:
+    """The unit of the probe that stands for source probe `sp` in `domain` under `analogy`:
+    mobility keeps the kind (velocity <-> voltage, force <-> current), impedance swaps it
+    (velocity <-> current, force <-> voltage), each with its integral and rate."""
+    from .library import domains
+
+    letter, element = sp.ref.letter, bool(sp.ref.element)
+    if analogy == "impedance":
+        if letter in "xa":
+            element = not element
+        else:
+            letter = "v" if letter == "f" else "f"
+    return domains()[domain].probe_unit(letter, element)
+
+
+def unit_warnings(net_a, net_b, pairs) -> list:
+    """Messages for the pairs of `plan` whose units do not correspond.
+
+    Without `analog_of`, probes pair by name and their units must be the same (f(C1) in N
+    is no partner of i(C1) in A). With it, the analog's value times its `scale` entry (the
+    source probe's kind picks it: across or through) must have the source probe's unit; a
+    scale given as a bare number (or none) stands for the units of the analogy, mobility
+    (m/s <-> V, N <-> A) or impedance (m/s <-> A, N <-> V), whichever explains more pairs.
+    """
+    from .units import parse_unit
+
+    def dim(unit):
+        return parse_unit(unit).dimensionality
+
+    b_is_analog = _is_analog_of(net_b, net_a)
+    a_is_analog = not b_is_analog and _is_analog_of(net_a, net_b)
+    out = []
+    if not (b_is_analog or a_is_analog):
+        for pa, pb, _ in pairs:
+            if dim(pa.unit) != dim(pb.unit):
+                out.append(f"probe {pa.text} [{pa.unit}] of {net_a.name} is paired by name with"
+                           f" {pb.text} [{pb.unit}] of {net_b.name}, but their units differ and"
+                           f" nothing relates them (give {net_b.name} 'analog_of:', 'map:' and"
+                           " 'scale:' if it is an analog)")
+        return out
+    analog, source = (net_b, net_a) if b_is_analog else (net_a, net_b)
+    scales = _scale_units(analog)
+    rows = []   # (source probe, analog probe, scale key, analogies that explain the pair)
+    for pa, pb, _ in pairs:
+        sp, ap = (pa, pb) if b_is_analog else (pb, pa)
+        key = "through" if sp.ref.letter == "f" or sp.ref.element else "across"
+        us = scales[key]
+        if us is not None:
+            if dim(ap.unit) * us.dimensionality != dim(sp.unit):
+                out.append(f"probe {sp.text} [{sp.unit}] of {source.name} is paired with"
+                           f" {ap.text} [{ap.unit}] of {analog.name}, but {ap.unit} times"
+                           f" scale {key} ({us:~}) is not {sp.unit}: their units do not correspond")
+            continue
+        if dim(ap.unit) == dim(sp.unit):
+            continue
+        fits = set() if sp.domain == ap.domain else {
+            a for a in ("mobility", "impedance") if dim(_analog_unit(sp, ap.domain, a)) == dim(ap.unit)}
+        rows.append((sp, ap, key, fits))
+    if rows:
+        best = max(("mobility", "impedance"), key=lambda a: sum(a in r[3] for r in rows))
+        for sp, ap, key, fits in rows:
+            if best not in fits:
+                want = _analog_unit(sp, ap.domain, best) if sp.domain != ap.domain else sp.unit
+                out.append(f"probe {sp.text} [{sp.unit}] of {source.name} is paired with"
+                           f" {ap.text} [{ap.unit}] of {analog.name}, but"
+                           + (f" under the {best} analogy {sp.unit} stands for {want}"
+                              if sp.domain != ap.domain else " the units differ")
+                           + f" and scale {key} gives no unit: their units do not correspond")
+    return out
+
+
+def plan_units(net_a, net_b) -> list:
+    """`unit_warnings` of the pairs that `plan` makes, without simulating."""
+    return unit_warnings(net_a, net_b, plan(net_a, net_b)[0])
+
+
 def plan(net_a, net_b) -> tuple:
     """The pairs (A probe, B probe, factor B→A) and A's probes left unpaired."""
     from .analyses import resolve_probe
@@ -232,6 +325,7 @@ def compare(net_a, net_b, tol: float = 1e-6, progress=None) -> Comparison:
     from .transient import simulate_transient
 
     pairs, unpaired = plan(net_a, net_b)
+    warnings = unit_warnings(net_a, net_b, pairs)
     tr_a = net_a.analyses.get("transient")
     tr_b = net_b.analyses.get("transient")
     if tr_a is None and tr_b is None:
@@ -258,7 +352,7 @@ def compare(net_a, net_b, tol: float = 1e-6, progress=None) -> Comparison:
         rel = diff / rms_a if rms_a > 0 else (0.0 if diff == 0 else float("inf"))
         out.append(Pair(pa.text, pb.text, f, rms_a, rms_b, diff, rel, bool(rel <= tol)))
     return Comparison(net_a.name, net_b.name, ra.t, out, A, B, [p[0].unit for p in pairs],
-                      unpaired, tol)
+                      unpaired, tol, warnings)
 
 
 def plot_comparison(cmp: Comparison, path, title: str = "") -> str:

@@ -75,13 +75,13 @@ def _si_formatter(unit: str):
 
     class SIFormatter(EngFormatter):
         def set_locs(self, locs):
-            self.locs = list(locs)
+            locs = list(locs)
             lo, hi = sorted(self.axis.get_view_interval()) if self.axis is not None else (-math.inf, math.inf)
-            shown = [v for v in self.locs if lo <= v <= hi] or self.locs
+            shown = [v for v in locs if lo <= v <= hi] or locs
             big = max((abs(v) for v in shown), default=0.0)
             exp = 3 * math.floor(math.log10(big) / 3) if big > 0 else 0
             self._exp = min(max(exp, min(self.ENG_PREFIXES)), max(self.ENG_PREFIXES))
-            steps = [abs(b - a) for a, b in zip(self.locs, self.locs[1:]) if b != a]
+            steps = [abs(b - a) for a, b in zip(locs, locs[1:]) if b != a]
             step = min(steps) / 10.0 ** self._exp if steps else 1.0
             self._decimals = next((d for d in range(13)                # 0.25 needs 2, 0.5 one
                                    if abs(step * 10 ** d - round(step * 10 ** d)) < 1e-6 * step * 10 ** d), 12)
