@@ -480,6 +480,25 @@ INPUT_ERRORS += [
         (r"\bS1\b", r"N\s*/\s*m", r"\bkg\b")),
 ]
 
+# The first hour of a student and the hardening of values and YAML (tests/test_first_hour_input.py
+# has the details): each an exit 2 at the offending line, never an internal error.
+INPUT_ERRORS += [
+    Case("unit_beyond_float_range", net(elements=spring("1 km^103")), (r"beyond the float range",)),
+    Case("power_of_a_unit_beyond_float_range", net(elements=spring("(1 km)^999")),
+         (r"beyond the float range",)),
+    Case("subnormal_value", net(elements=spring("1e-310")), (r"smallest normal float",)),
+    Case("integer_of_5000_digits", net(elements=spring("1" * 5000)), (r"out of range",)),
+    Case("flow_list_500_deep", net(elements=spring("[" * 500 + "1" + "]" * 500)),
+         (r"nesting depth",)),
+    Case("tab_says_tab", net(elements=elements("\tK2: {type: spring, nodes: [rail, body], k: k1}  "
+                                                  + MARK)), (r"a tab character", r"spaces")),
+    Case("mass_with_ground_first", net(elements=elements(
+        "  M2: {type: mass, nodes: [ground, body], m: m1}  " + MARK)), (r"write nodes: \[body\]",)),
+    Case("unit_in_the_wrong_case", net(elements=spring("0.4 kn/m")),      # kn: pint's knot
+         (r"expected a value in N/m", r"did you mean 'kN/m'")),
+    Case("spice_suffix", net(elements=spring("1k")), (r"write 1000",)),
+]
+
 SINGULAR = [
     # a spring between two massless nodes, connected to nothing else: float1 and float2 float
     Case("floating_nodes", net(elements=elements(

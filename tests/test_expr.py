@@ -507,3 +507,42 @@ def test_an_integer_beyond_the_float_range_is_an_input_error(tmp_path):
     with pytest.raises(netsim.InputError) as exc:
         netsim.loads(text, "big.yaml")
     assert exc.value.pos.line == 6 and "not a finite number" in str(exc.value)
+
+
+# ---- first-hour issue, item 17: unit spellings pint does not take, with the spelling it does
+
+
+@pytest.mark.parametrize("text, hint", [
+    ("4.7 kOhm", "did you mean 'kohm'?"),
+    ("10 nf", "did you mean 'nF'?"),
+    ("74 RPM", "did you mean 'rpm'?"),
+    ("1k", "write 1000 (or 1e3), or 1 kohm"),
+    ("2.2k", "write 2200 (or 2.2e3), or 2.2 kohm"),
+    ("74 rev/min", "write rpm (74 rpm) or revolution/min"),
+])
+def test_unknown_unit_hints(text, hint):
+    from netsim.expr import ExprError, parse
+
+    with pytest.raises(ExprError) as info:
+        parse(text)
+    assert info.value.message.startswith("unknown unit") and info.value.hint == hint
+
+
+def test_spice_suffix_beside_a_parameter_named_k():
+    """`1k` glued to its number is SPICE's kilo even when a parameter is called k."""
+    from netsim.expr import ExprError, parse
+
+    with pytest.raises(ExprError) as info:
+        parse("1k", {"k"})
+    assert info.value.hint == "write 1000 (or 1e3), or 1 kohm"
+    with pytest.raises(ExprError) as info:
+        parse("2 k", {"k"})
+    assert info.value.hint == "'k' is a parameter: write * k"
+
+
+def test_number_out_of_range_message_is_short():
+    from netsim.expr import ExprError, parse
+
+    with pytest.raises(ExprError) as info:
+        parse("1" * 5000).evaluate({})
+    assert "out of range" in info.value.message and len(info.value.message) < 80

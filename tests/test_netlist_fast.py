@@ -81,6 +81,13 @@ MISTAKES = [
     lambda t: t.replace("  E1: {", "  E1: 5 #", 1),
     lambda t: t + "  K9: {type: spring, nodes: [a, b], k: 1}\n  R9: {type: resistor, nodes: [a, b], R: 1}\n",
     lambda t: t + "  P1: {type: part, part: suspension, ports: {top: a, bottom: b}, k: 1, b: 1}\n",
+    # ground in any case; values beyond the float range or below its normal numbers
+    lambda t: t.replace("ground", "GND").replace("gnd", "Ground"),
+    lambda t: t.replace("nodes: [a, b]", "nodes: [a, gNd]", 1),
+    lambda t: t.replace("type: mass, nodes: [", "type: mass, nodes: [GROUND, ", 1),
+    lambda t: t.replace(": 7}", ": 1e-310}", 1),
+    lambda t: t.replace(": 7}", ": -1e-310}", 1),
+    lambda t: t.replace(": 7}", ": 1 km^103}", 1),
 ]
 
 
@@ -123,3 +130,17 @@ def test_mistakes(i, monkeypatch):
         compare(MISTAKES[i](text), monkeypatch)
         compare(MISTAKES[i](text.replace("E3: {", "E3: {type: spring, nodes: [a, b], k: 1}\n  E3b: {")),
                 monkeypatch)
+
+
+def test_ground_in_any_case_on_both_paths(monkeypatch):
+    """`GND`, `Ground`, `gNd` are the reference node (first-hour issue, item 8), on the fast
+    path as on the careful one: no node of that name, every such end is `ground`."""
+    rnd = random.Random(7)
+    for _ in range(20):
+        text = netlist_text(rnd, 15)
+        for a, b in (("ground", "GND"), ("gnd", "Ground"), ("0", "gNd")):
+            text = text.replace(f"[{a}", f"[{b}").replace(f"{a}]", f"{b}]")
+        assert compare(text, monkeypatch) in ("ok", "error")
+        fast = outcome(text)
+        if fast[0] == "ok":
+            assert not {"GND", "Ground", "gNd"} & set(fast[2]), text
