@@ -405,3 +405,19 @@ def test_ac_stop_alone_below_the_default_band(tmp_path):
     d, _ = run(sdof("{stop: 0.01 Hz, outputs: [v(mass)]}"), "ac", tmp_path)
     assert d["f_start"] == pytest.approx(1e-4, rel=1e-12) and d["f_stop"] == pytest.approx(0.01)
     assert d["points"] == 101
+
+
+def test_transfer_function_input_as_in_the_netlist(tmp_path, capsys):
+    """`transfer_function: {input_as: waveform}` is tf's --input-as in the netlist: x(mass)/Yb =
+    (bs + k)/(ms² + bs + k) (closed form), for `run` and `tf`; --input-as drive overrides it."""
+    text = SDOF.replace("  ac: AC", "  transfer_function: {output: x(mass), input_as: waveform}")
+    net = netsim.loads(text)
+    d, _ = run(net, "transfer_function", tmp_path)
+    assert d["num"] == pytest.approx([4.0, 400.0], rel=1e-12)
+    assert d["den"] == pytest.approx([1.0, 4.0, 400.0], rel=1e-12)
+    path = tmp_path / "sdof.yaml"
+    path.write_text(text)
+    assert tf_cli([str(path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["num"] == pytest.approx([4.0, 400.0], rel=1e-12)
+    assert tf_cli([str(path), "--json", "--input-as", "drive"]) == 0
+    assert json.loads(capsys.readouterr().out)["den"] == pytest.approx([1.0, 4.0, 400.0, 0.0], rel=1e-12)
