@@ -190,8 +190,12 @@ def radian_power(units: Any) -> int:
     key = units._units
     power = _RAD_CACHE.get(key)
     if power is None:
-        root = ureg().get_root_units(units)[1]
-        power = root._units.get("radian", 0)
+        reg = ureg()
+        try:
+            power = reg.get_root_units(units)[1]._units.get("radian", 0)
+        except OverflowError:       # kg**103 in grams: unit by unit, without the factor
+            power = sum(reg.get_root_units(reg.Unit(name))[1]._units.get("radian", 0) * p
+                        for name, p in units._units.items())
         _RAD_CACHE[key] = power
     return power
 

@@ -16,6 +16,8 @@ TINY = 2.2250738585072014e-308      # the smallest normal float (as units.TINY)
 
 def _range_hint(exc=None) -> str:
     """What to do about a value outside the float range."""
+    if exc is not None and str(exc).startswith("the unit"):
+        return "a unit's powers must stay small enough for its factor to SI to be a float"
     return "values must lie within about 1e-300 .. 1e300 in SI units"
 
 
@@ -124,7 +126,7 @@ class Values:
                 raise InputError(f"{what}: expected a value in {exc.expected}, got {exc.given}",
                                  pos, case_hint(exc.given, unit)) from None
             except RangeError as exc:
-                raise InputError(f"{what}: {exc}", pos) from None
+                raise InputError(f"{what}: {exc}", pos, _range_hint(exc)) from None
             if key is not None:
                 self._cache[key] = val
         check_number(val, pos, what, positive, nonnegative, unit)

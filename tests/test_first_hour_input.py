@@ -309,7 +309,8 @@ def test_huge_hex_integer_title():
 # ---------------------------------------------------------------- hardening 10: huge units
 
 
-@pytest.mark.parametrize("value", ["1 km^103", "1 Mm^60", "(1 km)^999", "2 * 1 km**200 / 1 s"])
+@pytest.mark.parametrize("value", ["1 km^103", "1 Mm^60", "(1 km)^999", "2 * 1 km**200 / 1 s",
+                                   "1 kg^103/s"])
 def test_unit_beyond_float_range_is_an_input_error(value):
     err = error_of(sdof(f"  m: 2 kg\n  k: 800 N/m\n  c: 4 N*s/m\n  p: {value}\n"))
     assert (err.pos.line, err.pos.col) == (8, 6) and "beyond the float range" in err.message
