@@ -192,10 +192,12 @@ class Integrator:
         for b in self.inputs.breakpoints(t_stop)[:64]:   # the kicks the inputs give (impulses)
             guess = max(guess, np.abs(self.across_jump(np.zeros_like(y0), b)).max(initial=0.0))
         bmax = 0.0
-        for tt in np.linspace(0, t_stop, 64):
+        bps = self.inputs.breakpoints(t_stop)[:64]
+        for tt in np.concatenate([np.linspace(0, t_stop, 64), bps]):   # right after each jump
             bmax = max(bmax, np.abs(self.rhs(tt, np.zeros_like(y0))).max(initial=0.0))
         self.nfev = 0
-        atol = max(guess, bmax * t_stop, 1e-200) * 1e-6
+        # nothing moves and nothing drives (a step after the run): the answer is 0, at any atol
+        atol = max(guess, bmax * t_stop) * 1e-6 or 1.0
         P, Y = self._sweep(y0, grid, t_stop, method, PILOT_RTOL, atol, keep_y=True)
         return np.abs(Y).max(axis=1), np.abs(P).max(axis=1)
 
@@ -213,7 +215,10 @@ class Integrator:
             if b - a <= 0:
                 continue
             t_eval = te if te.size and te[-1] == b else np.append(te, b)  # b: to restart from
-            extra = {"jac": self.A} if method in ("Radau", "BDF", "LSODA") else {}
+            # LSODA takes its Jacobian only as a function (scipy tests `jac or ...`)
+            A = self.A
+            extra = ({"jac": A} if method in ("Radau", "BDF") else
+                     {"jac": lambda _t, _y: A} if method == "LSODA" else {})
             sol = solve_ivp(self.rhs, (a, b), y, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
                             **extra)
             if sol.status != 0:
