@@ -393,6 +393,8 @@ def frequency_analyses(net):
         if kind in ("ac", "transfer_function"):
             from .freq import pick_source
 
+            cf._input_as(spec, kind, pos)
+
             inp = cf._name(spec, "input", kind) if spec.get("input") is not None else None
             pick_source(net, inp, w("input") if "input" in spec else pos)
         if kind == "transfer_function" and spec.get("output") is not None:
@@ -417,9 +419,9 @@ def _check_ac(net, spec, w, cf):
                                  w(key)) from None
             if not (math.isfinite(fr[key]) and fr[key] > 0):
                 raise InputError(f"ac {key}: must be a positive frequency, got {fr[key]:g} Hz", w(key))
-    if len(fr) == 2 and fr["stop"] <= fr["start"]:
-        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be above start ({fr['start']:g} Hz)",
-                         w("stop"))
+    if len(fr) == 2 and fr["stop"] < fr["start"]:
+        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
+                         w("stop"), "start == stop is a single frequency")
     if "points" in spec:
         cf._points(spec["points"], w("points"))
     raw = spec.get("outputs")
@@ -438,6 +440,7 @@ def explain(net) -> Report:
 
     frequency_analyses(net)
     rep = Report(net, states(net))
+    rep.warnings += list(getattr(net, "warnings", ()))   # found while reading values
     for fn in (unused_parameters, node_warnings, suspicious_values, stiffness, source_at_start,
                impulses, run_size, analog_keys):
         rep.warnings += fn(net)

@@ -37,38 +37,10 @@ def overrides(pairs) -> dict:
     return out
 
 
-def resolve_name(name: str, root: str = ".") -> str:
-    """A netlist's path, or its name, looked for in netlists/ as the contract says
-    (`netlists/NAME.yaml`, else the single `netlists/*_NAME.yaml`), and when netlists/ has
-    no answer, the same in the current folder (`./NAME.yaml`, else the single
-    `./*_NAME.yaml`), so names work inside netlists/ too. Several matches in a folder are
-    an input error listing them; netlists/ answering first keeps the contract's results
-    in the project's root whatever lies beside it (the tutorial's `rail_elec.yaml`)."""
-    import glob
+def _resolve(name: str) -> str:
+    from .compare import resolve_name
 
-    from .errors import InputError
-
-    if os.path.isfile(name):
-        return name
-    folders = [os.path.normpath(os.path.join(root, "netlists")), os.path.normpath(root)]
-    seen = set()
-    for folder in folders:
-        if os.path.realpath(folder) in seen:     # root/netlists may be root itself
-            continue
-        seen.add(os.path.realpath(folder))
-        direct = os.path.normpath(os.path.join(folder, f"{name}.yaml"))
-        if os.path.isfile(direct):
-            return direct
-        found = sorted(os.path.normpath(p) for p in glob.glob(os.path.join(folder, f"*_{glob.escape(name)}.yaml"))
-                       if os.path.isfile(p))
-        if len(found) == 1:
-            return found[0]
-        if found:
-            raise InputError(f"'{name}' matches several netlists: {', '.join(found)}", None,
-                             "give the file's path")
-    tried = [os.path.join(f, pat) if f != "." else "./" + pat
-             for f in folders for pat in (f"{name}.yaml", f"*_{name}.yaml")]
-    raise InputError(f"no netlist '{name}': not a file, nor {', '.join(tried[:-1])} or {tried[-1]}")
+    return resolve_name(name)
 
 
 def check_outputs(net, out_dir: str, plot: str | None) -> None:
@@ -76,9 +48,12 @@ def check_outputs(net, out_dir: str, plot: str | None) -> None:
     from the netlist's name can all be written (else an input error, and nothing is run)."""
     from .results import check_name, check_writable
 
+    from .plotting import image_format
+
     check_writable(out_dir, folder=True, what="results")
     check_name(net, out_dir)
     if plot:
+        image_format(plot)                  # a suffix netsim cannot write: refused at once
         check_writable(plot, what="the plot")
 
 
@@ -114,6 +89,8 @@ def cmd_run(args) -> int:
                          "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
     out_dir = args.out
     check_outputs(net, out_dir, args.plot or None)   # before simulating: fail at once, write nothing
+    for note in getattr(net, "warnings", ()):       # found while reading values (check says them too)
+        print(note.line(), file=sys.stderr)
     report = {"netlist": net.name, "analyses": {}}
     for kind, an in net.analyses.items():
         if kind != "transient":   # ac, transfer_function, modes
@@ -157,14 +134,17 @@ def cmd_compare(args) -> int:
     if args.b.lower().endswith(".csv"):   # a netlist against measured data
         from .measure import compare_measured
 
-        args.a = resolve_name(args.a)
+        args.a = _resolve(args.a)
         return compare_measured(args)
-    net_a = netsim.load(resolve_name(args.a))
-    net_b = netsim.load(resolve_name(args.b))
+    net_a = netsim.load(_resolve(args.a))
+    net_b = netsim.load(_resolve(args.b))
     if args.plot is not None:
         from .results import check_writable
 
         if args.plot:
+            from .plotting import image_format
+
+            image_format(args.plot)
             check_writable(args.plot, what="the plot")
         else:
             check_writable(args.out, folder=True, what="results")
@@ -175,6 +155,8 @@ def cmd_compare(args) -> int:
     for p in cmp.unpaired:
         print(f"netsim: warning: probe {p} of {net_a.name} has no partner in {net_b.name}",
               file=sys.stderr)
+    for w in cmp.unit_warnings:
+        print(f"netsim: warning: {w}", file=sys.stderr)
     png = None
     if args.plot is not None:
         png = args.plot or os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png")

@@ -199,7 +199,8 @@ def cmd_check(args) -> int:
         print(text(rep))
         n = len(rep.warnings)
         verdict = ("the network is singular (see below)" if rep.topology is not None else
-                   "ready for netsim run")
+                   "no analyses, so nothing for netsim run to do (netsim tf and modes work)"
+                   if not net.analyses else "ready for netsim run")
         print(f"{n} warning{'s' if n != 1 else ''}; {verdict}")
     sys.stdout.flush()
     for note in rep.warnings:

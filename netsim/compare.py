@@ -15,24 +15,37 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InputError, Pos
-from .probes import GROUND, parse_probe
+from .probes import GROUND, is_ground, parse_probe
 
 
 def resolve_name(name: str, root: str = ".") -> str:
-    """A path, or a name: `netlists/NAME.yaml`, else the single `netlists/*_NAME.yaml`."""
+    """A netlist's path, or its name, looked for in netlists/ as the contract says
+    (`netlists/NAME.yaml`, else the single `netlists/*_NAME.yaml`), and when netlists/ has
+    no answer, the same in the current folder (`./NAME.yaml`, else the single
+    `./*_NAME.yaml`), so names work inside netlists/ too. Several matches in a folder are
+    an input error listing them; netlists/ answering first keeps the contract's results
+    in the project's root whatever lies beside it (the tutorial's `rail_elec.yaml`)."""
     if os.path.isfile(name):
         return name
-    direct = os.path.join(root, "netlists", f"{name}.yaml")
-    if os.path.isfile(direct):
-        return direct
-    found = sorted(glob.glob(os.path.join(root, "netlists", f"*_{glob.escape(name)}.yaml")))
-    if len(found) == 1:
-        return found[0]
-    if len(found) > 1:
-        raise InputError(f"'{name}' matches several netlists: {', '.join(found)}", Pos(name),
-                         "give the file's path")
-    raise InputError(f"no netlist '{name}': not a file, nor netlists/{name}.yaml,"
-                     f" nor netlists/*_{name}.yaml", Pos(name))
+    folders = [os.path.normpath(os.path.join(root, "netlists")), os.path.normpath(root)]
+    seen = set()
+    for folder in folders:
+        if os.path.realpath(folder) in seen:     # root/netlists may be root itself
+            continue
+        seen.add(os.path.realpath(folder))
+        direct = os.path.normpath(os.path.join(folder, f"{name}.yaml"))
+        if os.path.isfile(direct):
+            return direct
+        found = sorted(os.path.normpath(p) for p in glob.glob(os.path.join(folder, f"*_{glob.escape(name)}.yaml"))
+                       if os.path.isfile(p))
+        if len(found) == 1:
+            return found[0]
+        if found:
+            raise InputError(f"'{name}' matches several netlists: {', '.join(found)}", None,
+                             "give the file's path")
+    tried = [os.path.join(f, pat) if f != "." else "./" + pat
+             for f in folders for pat in (f"{name}.yaml", f"*_{name}.yaml")]
+    raise InputError(f"no netlist '{name}': not a file, nor {', '.join(tried[:-1])} or {tried[-1]}")
 
 
 @dataclass
@@ -115,7 +128,7 @@ class _Mapping:
                     self.probe[parse_probe(k).text.replace(" ", "")] = parse_probe(v).text.replace(" ", "")
                 except ValueError as exc:
                     raise InputError(f"map: {exc}", pos) from None
-            elif k in analog.node_domain or k in ("ground", "gnd", "0"):
+            elif k in analog.node_domain or is_ground(str(k).strip()):
                 self.node[_node(k)] = _node(v)
             elif k in analog.elements:
                 self.elem[k] = v
@@ -146,7 +159,7 @@ def _key(text: str) -> tuple:
 
 
 def _node(name: str) -> str:
-    return GROUND if name in ("ground", "gnd", "0") else name
+    return GROUND if is_ground(str(name).strip()) else name
 
 
 def _translate(text, nodes: dict, elems: dict):

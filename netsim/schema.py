@@ -20,7 +20,9 @@ import os
 
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netlist.schema.json")
-GROUND_NAMES = ["ground", "gnd", "0", 0]
+# ground and gnd in any letter case (GND, Ground), and 0, are the reference node
+GROUND = {"anyOf": [{"type": "string", "pattern": "^\\s*([Gg][Rr][Oo][Uu][Nn][Dd]|[Gg][Nn][Dd]|0)\\s*$"},
+                   {"const": 0}], "description": "ground: ground or gnd in any case, or 0"}
 _VALUE = {"$ref": "#/$defs/value"}
 _NAME = {"anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]}
 
@@ -88,7 +90,7 @@ def _element_branch(et) -> dict:
     props = {"type": {"const": et.name}, "domain": {"const": et.domain}}
     if et.grounded:
         props["nodes"] = {"type": "array", "minItems": 1, "maxItems": 2,
-                          "prefixItems": [{"$ref": "#/$defs/node"}, {"enum": GROUND_NAMES}],
+                          "prefixItems": [{"$ref": "#/$defs/node"}, GROUND],
                           "description": "[node] or [node, ground]: referenced to the inertial frame"}
     else:
         props["nodes"] = {"$ref": "#/$defs/nodes"}
@@ -149,7 +151,11 @@ def _analyses() -> dict:
                            "propertyNames": {"$ref": "#/$defs/probe"},
                            "description": "initial state in probe syntax, {v(body): 0.1 m/s}"},
                "points": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "string"}],
-                          "description": "per decade (50) or a total (\"500 total\")"},
+                          "description": "per decade (20, or \"20 per decade\") or a total"
+                                         " (\"200 total\")"},
+               "input_as": {"enum": ["drive", "waveform"],
+                            "description": "drive: what the source imposes (a displacement"
+                                           " source's velocity); waveform: its waveform quantity"},
                "input": {**_NAME, "description": "a source element"},
                "output": {"$ref": "#/$defs/probe"},
                "outputs": {"anyOf": [{"$ref": "#/$defs/probe"},

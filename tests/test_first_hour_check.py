@@ -31,3 +31,43 @@ def test_a_displacement_jump_is_announced_as_an_impulse():
     msgs = _warnings("{shape: step, value: 1 m, at: 0.5 s}")
     assert any("jumps by 1 m at t = 0.5 s" in m for m in msgs)
     assert not [m for m in _warnings("{shape: step, value: 1 m, at: 0 s}") if "jumps" in m]
+
+
+def test_schema_takes_ground_in_any_case_and_input_as():
+    """Editors validate what netsim runs: GND is ground (issue 11.8), input_as a field (11.19)."""
+    import jsonschema
+    import yaml
+
+    from netsim.schema import schema
+
+    doc = yaml.safe_load(BASE.replace("WAVE", "0").replace("[x1], m", "[x1, GND], m").replace(
+        "ANALYSES", "analyses:\n  ac: {start: 1 Hz, stop: 1 Hz, input_as: waveform}\n"))
+    jsonschema.validate(doc, schema())
+    doc["elements"]["M"]["nodes"] = ["x1", "floor"]
+    try:
+        jsonschema.validate(doc, schema())
+    except jsonschema.ValidationError:
+        pass
+    else:
+        raise AssertionError("a mass on a node other than ground validated")
+
+
+def test_check_takes_a_single_ac_frequency_and_says_the_values_warnings():
+    text = BASE.replace("WAVE", "{shape: sine, amplitude: 1 mm, frequency: sqrt(k/m)}").replace(
+        "ANALYSES", "analyses:\n  ac: {start: 3 Hz, stop: 3 Hz}\n").replace(
+        "elements:", "parameters: {m: 2 kg, k: 800 N/m}\nelements:")
+    net = netsim.loads(text)
+    msgs = [w.message for w in explain(net).warnings]
+    assert any("cycles per second" in m for m in msgs), msgs
+
+
+def test_check_does_not_call_a_netlist_without_analyses_ready(tmp_path, capsys):
+    """Issue 11.18: `check` said "ready for netsim run", then `run` exited 2."""
+    from netsim.cli import main
+
+    p = tmp_path / "none.yaml"
+    p.write_text(BASE.replace("WAVE", "0").replace("ANALYSES", ""))
+    assert main(["check", str(p)]) == 0
+    out = capsys.readouterr().out
+    assert "ready for netsim run" not in out and "no analyses" in out
+    assert main(["run", str(p), "--out", str(tmp_path)]) == 2

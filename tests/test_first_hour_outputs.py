@@ -382,7 +382,7 @@ def test_stale_temporaries_planted_are_cleaned_and_others_kept(tmp_path):
 
 def test_names_resolve_in_the_netlists_folder_itself(capsys, monkeypatch, tmp_path):
     """Item 16: `netsim compare mech elec` inside netlists/ finds ./*_mech.yaml and ./*_elec.yaml."""
-    from netsim.cli import resolve_name
+    from netsim.compare import resolve_name
 
     monkeypatch.chdir(ROOT / "netlists")
     assert os.path.samefile(resolve_name("mech"), RAIL)
@@ -394,7 +394,7 @@ def test_names_resolve_in_the_netlists_folder_itself(capsys, monkeypatch, tmp_pa
 def test_name_resolution_in_the_current_folder(tmp_path, capsys, monkeypatch):
     """Item 16: ./NAME.yaml and ./*_NAME.yaml are found when netlists/ has no answer; several
     matches in one folder are an input error listing them."""
-    from netsim.cli import resolve_name
+    from netsim.compare import resolve_name
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "netlists").mkdir()
@@ -418,7 +418,7 @@ def test_name_resolution_in_the_current_folder(tmp_path, capsys, monkeypatch):
 def test_netlists_folder_answers_before_the_current_folder(tmp_path, monkeypatch):
     """Item 16: in the project's root the contract's netlists/ wins, so the tutorial's
     ./rail_elec.yaml beside netlists/rail2dof_elec.yaml does not make `elec` ambiguous."""
-    from netsim.cli import resolve_name
+    from netsim.compare import resolve_name
 
     monkeypatch.chdir(tmp_path)
     (tmp_path / "netlists").mkdir()
