@@ -149,8 +149,8 @@ def test_files_the_tutorial_promises(ran):
     """The CSV, PNGs, the analog netlist and the schema the text talks about exist."""
     root, _ = ran
     for rel in ("results/mass.csv", "results/rail.csv", "results/rail.png",
-                "results/rail_network.png", "results/rail_mobility_network.png",
-                "results/soft/rail.csv", "rail_elec.yaml", "results/rail_vs_rail_mobility.png",
+                "results/rail_network.png", "results/rail_mobility_s100_network.png",
+                "results/soft/rail.csv", "rail_elec.yaml", "results/rail_vs_rail_mobility_s100.png",
                 "results/rail2dof_mech_vs_rail2dof_elec.png"):
         path = root / rel
         assert path.is_file() and path.stat().st_size > 0, f"{rel} was not written"
