@@ -32,7 +32,7 @@ def overrides(pairs) -> dict:
     for item in pairs or []:
         name, sep, value = item.partition("=")
         if not sep or not name.strip():
-            raise InputError(f"--set {item!r}: write NAME=VALUE, e.g. --set b1=45 N*s/m")
+            raise InputError(f"--set {item!r}: write NAME=VALUE, e.g. --set 'b1=45 N*s/m' (quoted: the shell splits at spaces)")
         out[name.strip()] = value.strip()
     return out
 

@@ -246,7 +246,9 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
     def simulate(x):
         """Simulate at the ratios x (one simulation counted)."""
         ov = dict(fixed)
-        ov.update({n: (f"{float(v)!r} {u}" if u else repr(float(v))) for (n, u, _), v in zip(spec, x * scale)})
+        # a bare number is the parameter's SI unit (as --set); a unit text would clash with a
+        # parameter named like a unit word (N*s/m beside a parameter s)
+        ov.update({n: repr(float(v)) for (n, _u, _), v in zip(spec, x * scale)})
         evals[0] += 1
         try:
             return netsim.simulate(netsim.load(netlist, overrides=ov, probes=probes))
