@@ -376,7 +376,8 @@ def _ac_grid(net, spec, pos, src):
     n, total = _points(spec.get("points", DEFAULT_PER_DECADE), _where(spec, "points", pos))
     if fr["stop"] == fr["start"]:
         return np.array([fr["start"]]), None if total else n
-    count = n if total else max(2, int(math.ceil(math.log10(fr["stop"] / fr["start"]) * n - 1e-9)) + 1)
+    decades = math.log10(fr["stop"]) - math.log10(fr["start"])   # no overflow of stop/start
+    count = n if total else max(2, int(math.ceil(decades * n - 1e-9)) + 1)
     if count > MAX_AC_POINTS:
         raise InputError(f"ac: {count} frequencies is too many (at most {MAX_AC_POINTS})",
                          _where(spec, "points", pos))
