@@ -3,6 +3,41 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+_ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def _escape_char(c: str) -> str:
+    if c in _ESCAPES:
+        return _ESCAPES[c]
+    n = ord(c)
+    return f"\\x{n:02x}" if n < 0x100 else f"\\u{n:04x}" if n < 0x10000 else f"\\U{n:08x}"
+
+
+def escape(text) -> str:
+    """`text` with every character that is not printable (control characters, line breaks,
+    tabs, invisible formatting characters, lone surrogates) written as a Python-style escape
+    (`\\n`, `\\x1b`, `\\u200b`), so that user text quoted in a message stays on one line and
+    cannot drive the terminal. Printable text (`µF`, `Ω`, a backslash) is left as it is."""
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else _escape_char(c) for c in text)
+
+
+def excerpt(text, limit: int = 40) -> str:
+    """At most `limit` characters of `text` (a cell or line of a file the user named), escaped
+    as `escape` does, with "..." when cut: enough to recognise a value, never a whole line
+    of a file that the netlist had no business reading."""
+    text = str(text)
+    out, n = [], 0
+    for c in text:
+        e = c if c.isprintable() else _escape_char(c)
+        if n + len(e) > limit:
+            return "".join(out) + "..."
+        out.append(e)
+        n += len(e)
+    return "".join(out)
+
 
 class Pos(NamedTuple):
     """A place in a source file: 1-based line and column (a tuple: cheap to make by the million)."""
@@ -29,11 +64,12 @@ class NetsimError(Exception):
         self.hint = hint
 
     def lines(self) -> list[str]:
-        """The error as the lines printed on stderr."""
-        where = f"{self.pos}: " if self.pos else "netsim: "
-        text = f"{where}error: {self.message}"
+        """The error as the lines printed on stderr: one line each, whatever user text the
+        message quotes (a newline or control character in it is shown escaped)."""
+        where = f"{escape(self.pos)}: " if self.pos else "netsim: "
+        text = f"{where}error: {escape(self.message)}"
         if self.hint:
-            text += f" ({self.hint})"
+            text += f" ({escape(self.hint)})"
         return [text]
 
 

@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 from dataclasses import dataclass, field
 
 from .errors import InputError, Pos
 from .library import ElementType, domains, element_types, parts
 from .probes import GROUND, canonical_node, is_ground
 from .values import Values, suggest
-from .yamlpos import LList, LMap, load_file, load_text
+from .yamlpos import LList, LMap, load_text, read_file
 
 TOP_KEYS = ("netsim", "name", "title", "description", "domain", "parameters", "elements",
             "analyses", "probes", "analog_of", "map", "scale")
@@ -77,56 +78,74 @@ class Network:
     probes: list = field(default_factory=list)    # analyses.Probe
     analyses: dict = field(default_factory=dict)  # name -> analysis object
     warnings: list = field(default_factory=list)  # check.Note: legal, but probably not meant
+    base: str | None = None             # the folder that file names in the netlist are relative to
+    confine: str | None = None          # files it names must lie inside this folder (realpath)
 
     @property
     def base_dir(self) -> str:
+        if self.base is not None:
+            return self.base
         return os.path.dirname(os.path.abspath(self.file)) if not self.file.startswith("<") else os.getcwd()
 
     def where(self) -> Pos:
         return self.doc.pos
 
+    def file_path(self, name, pos: Pos) -> str:
+        """The path of a file that the netlist names (`analog_of:`, a table's `file:`):
+        relative to `base_dir`; inside the `confine` folder, when there is one, or an
+        InputError at `pos`."""
+        return _file_path(str(name), self.base_dir, self.confine, pos)
 
-def load(source, overrides: dict | None = None, probes: list | None = None) -> Network:
+
+def load(source, overrides: dict | None = None, probes: list | None = None, *,
+         base=None, confine=None) -> Network:
     """Load a netlist from a path (or from text when `source` contains a newline).
 
     Parameters
     ----------
     source : str or os.PathLike
-        A file path, or the YAML text itself.
+        A file path, or the YAML text itself. The file must be a regular file of at most
+        `netsim.yamlpos.MAX_BYTES` bytes (a device, pipe or directory is an input error).
     overrides : dict, optional
         Parameter overrides, ``{"b1": "45 N*s/m"}`` (the `--set` of the command line).
     probes : list of str, optional
         Probes replacing the netlist's own (the `--probe` of the command line).
+    base : str or os.PathLike, optional
+        The folder that file names in the netlist (a table's `file:`) are relative to;
+        default: the netlist's own folder (the working directory for text).
+    confine : str or os.PathLike, optional
+        A folder that every file the netlist names must lie in, symbolic links followed
+        (`os.path.realpath`); a file outside it is an input error at its `file:` key. For a
+        server that runs netlists it did not write. Without it a netlist may read any file
+        its user can. (The files of netsim's own part library are not confined.)
     """
-    text = str(source)
+    text = os.fspath(source) if isinstance(source, os.PathLike) else str(source)
     if "\n" in text:
-        return loads(text, overrides=overrides, probes=probes)
+        return loads(text, overrides=overrides, probes=probes, base=base, confine=confine)
     with _no_gc():
-        return _build(_read(load_file, text, None), text, overrides, probes)
+        return _build(_read(read_file(text), text), text, overrides, probes, base, confine)
 
 
-def loads(text: str, file: str = "<string>", overrides=None, probes=None) -> Network:
-    """Load a netlist from YAML text (`file` names it in error messages)."""
+def loads(text: str, file: str = "<string>", overrides=None, probes=None, *,
+          base=None, confine=None) -> Network:
+    """Load a netlist from YAML text (`file` names it in error messages); `base` and
+    `confine` as for `load` (text with a `confine` folder and no `base` is taken to be in
+    that folder)."""
+    if base is None and confine is not None and file.startswith("<"):
+        base = confine
     with _no_gc():
-        return _build(_read(load_text, text, file), file, overrides, probes)
+        return _build(_read(text, file), file, overrides, probes, base, confine)
 
 
-def _read(loader, source: str, file):
+def _read(text: str, file: str):
     """The YAML document; a syntax error caused by a tab says so, at the tab."""
     from .yamlpos import tab_near
 
     try:
-        return loader(source) if file is None else loader(source, file)
+        return load_text(text, file)
     except InputError as exc:
         if not exc.message.startswith("YAML syntax") or exc.pos is None or not exc.pos.line:
             raise
-        text = source
-        if file is None:
-            try:
-                with open(source, encoding="utf-8", errors="replace") as fh:
-                    text = fh.read()
-            except OSError:
-                raise exc from None
         tab = tab_near(text, exc.pos.line, exc.pos.col)
         if tab is None:
             raise
@@ -152,7 +171,7 @@ class _no_gc:
         return False
 
 
-def _build(doc, file, overrides, probe_override) -> Network:
+def _build(doc, file, overrides, probe_override, base=None, confine=None) -> Network:
     from .analyses import parse_analyses, parse_probes
 
     if not isinstance(doc, LMap):
@@ -174,7 +193,9 @@ def _build(doc, file, overrides, probe_override) -> Network:
     elems = doc["elements"]
     if not isinstance(elems, LMap) or not elems:
         raise InputError("'elements' must be a mapping of element name -> element", doc.where("elements"))
-    net = Network(name, title, file, {}, [], {}, params, doc, warnings=vals.warnings)
+    net = Network(name, title, file, {}, [], {}, params, doc, warnings=vals.warnings,
+                  base=None if base is None else os.path.abspath(os.fspath(base)),
+                  confine=None if confine is None else os.path.realpath(os.fspath(confine)))
     _add_elements(net, elems, vals, default_domain)
     net.probes = parse_probes(net, probe_override)
     net.analyses = parse_analyses(net)
@@ -297,7 +318,8 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
                         elements[ename] = Element(ename, et, (ca, cb), elems, value, None,
                                                   spec, env)
                         continue
-        for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0):
+        for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0,
+                           net.confine):
             _add(net, el)
 
 
@@ -328,8 +350,9 @@ def _elements(elems: LMap, vals: Values, port_map: dict, prefix: str, default_do
 
 
 def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str,
-             default_domain, base_dir: str, depth: int):
-    """Yield the Element(s) of one entry of an `elements:` mapping (a part's, expanded)."""
+             default_domain, base_dir: str, depth: int, confine=None):
+    """Yield the Element(s) of one entry of an `elements:` mapping (a part's, expanded).
+    `confine`: the folder that files named in it must lie in (None: anywhere)."""
     types = element_types()
     pos = elems.where_key(ename)
     if ename is None or isinstance(ename, (bool, float)):
@@ -380,9 +403,62 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
                              spec.pos)
         from .sources import build_waveform
 
+        _check_files(spec["waveform"], base_dir, confine)
         el.waveform = build_waveform(spec["waveform"], spec.where("waveform"), vals, et.unit,
                                      f"{what} waveform", base_dir)
     yield el
+
+
+def _check_files(wave, base_dir: str, confine):
+    """A table waveform's `file:` may be read: a name (not a NUL in it), a regular file if it
+    exists (not /dev/zero, a FIFO or a directory, which would never end, block or fail), and
+    inside `confine` when there is one. The table's reader (sources, waveforms) does the
+    rest; a missing file is its error."""
+    if not isinstance(wave, LMap) or wave.get("shape") != "table" or "file" not in wave:
+        return
+    name = wave["file"]
+    if not isinstance(name, (str, int)) or isinstance(name, bool):
+        return                      # not a name: build_waveform says so
+    _file_path(str(name), base_dir, confine, wave.where("file"), "table file")
+
+
+def _file_path(name: str, base_dir: str, confine, pos: Pos, what: str = "file") -> str:
+    """`name` relative to `base_dir`: checked as `_check_files` says."""
+    from .errors import excerpt
+
+    if "\0" in name:
+        raise InputError(f"{what} name '{excerpt(name)}' holds a NUL character", pos)
+    path = os.path.join(base_dir, name)
+    if confine is not None:
+        path = confined_path(path, confine, pos, what, shown=name)
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return path                 # missing or unreadable: the reader reports it
+    if not stat.S_ISREG(mode):
+        kind = "a directory" if stat.S_ISDIR(mode) else "a device, pipe or socket"
+        raise InputError(f"{what} '{excerpt(name, 200)}' is {kind}, not a regular file", pos)
+    return path
+
+
+def confined_path(path, root, pos: Pos | None, what: str = "file", shown=None) -> str:
+    """`path` with every symbolic link resolved (`os.path.realpath`), if that lies inside the
+    folder `root` (itself resolved); else an InputError at `pos` that shows the path only as
+    written, or as `shown` (never where its links lead)."""
+    from .errors import excerpt
+
+    path = os.fspath(path)
+    top = os.path.realpath(os.fspath(root))
+    try:
+        real = os.path.realpath(path)
+        inside = os.path.commonpath([real, top]) == top
+    except (ValueError, OSError):   # a NUL, another drive, a link loop
+        inside = False
+    if not inside:
+        raise InputError(f"{what} '{excerpt(path if shown is None else shown, 200)}' is outside"
+                         " the folder this netlist may"
+                         " read", pos, "name a file in the netlist's own folder")
+    return real
 
 
 def _fast_types(types: dict, default_domain) -> dict:

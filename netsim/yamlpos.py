@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import os
 import re
+import stat
 from array import array
 from bisect import bisect_right
 from itertools import repeat as _repeat
@@ -367,18 +368,81 @@ def load_text(text: str, file: str = "<string>"):
 
 
 def load_file(path: str):
-    """Read and parse a YAML file; a missing or unreadable file is an InputError."""
+    """Read and parse a YAML file; a missing, unreadable, special or oversized file, or one
+    that is not UTF-8, is an InputError."""
+    return load_text(read_file(path), path)
+
+
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a named pipe"),
+          (stat.S_ISSOCK, "a socket"))
+
+
+def read_file(path, limit: int | None = None, what: str = "file") -> str:
+    """The text of the regular file `path`: at most `limit` bytes (default `MAX_BYTES`), UTF-8.
+
+    A device, pipe, socket or directory is refused before anything is read (``/dev/zero``
+    would never end, a FIFO would block), and the bytes are counted as they are read, so a
+    file that grows, or says it is smaller than it is (``/proc``), cannot make it read more.
+    Text that is not UTF-8 is an error at the line and column of the first bad byte."""
+    limit = MAX_BYTES if limit is None else limit
+    path = os.fspath(path)
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0) \
+        | getattr(os, "O_BINARY", 0)
+    too_big = f"{what} is larger than {limit // 2**20} MiB" if limit >= 2**20 else \
+        f"{what} is larger than {limit} bytes"
     try:
-        size = os.path.getsize(path)
-        if size > MAX_BYTES:
-            raise InputError(f"file is larger than {MAX_BYTES // 2**20} MiB", Pos(path, 1, 1))
-        with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+        fd = os.open(path, flags)      # non-blocking: opening a FIFO must not wait for a writer
     except OSError as exc:
-        raise InputError(f"cannot read file: {exc.strerror}", Pos(path)) from None
+        raise InputError(f"cannot read {what}: {exc.strerror}", Pos(path)) from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = next((k for test, k in _KINDS if test(st.st_mode)), "not a regular file")
+            raise InputError(f"cannot read {what}: it is {kind}, not a regular file", Pos(path))
+        if st.st_size > limit:
+            raise InputError(too_big, Pos(path, 1, 1))
+        chunks, n = [], 0
+        step = max(st.st_size + 1, 1 << 16)
+        while True:
+            b = os.read(fd, min(step, limit + 1 - n))
+            if not b:
+                break
+            chunks.append(b)
+            n += len(b)
+            if n > limit:
+                raise InputError(too_big, Pos(path, 1, 1))
+    except OSError as exc:
+        raise InputError(f"cannot read {what}: {exc.strerror}", Pos(path)) from None
+    finally:
+        os.close(fd)
+    data = b"".join(chunks)
+    try:
+        return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise InputError(f"not UTF-8 text ({exc.reason})", Pos(path, 1, 1)) from None
-    return load_text(text, path)
+        head = data[:exc.start].decode("utf-8")
+        bad = data[exc.start:exc.end]
+        raise InputError(f"not UTF-8 text (byte{'s' * (len(bad) > 1)} "
+                         + " ".join(f"0x{c:02x}" for c in bad[:4]) + f": {exc.reason})",
+                         Pos(path, *line_col(head, len(head))),
+                         "save the file as UTF-8") from None
+
+
+_BREAKS = re.compile("\r\n|[\r\n\x85\u2028\u2029]")
+
+
+def line_col(text: str, index: int) -> tuple:
+    """(line, column), 1-based, of `text[index]`, counted as the YAML parser counts its marks:
+    a break is LF, CR LF, CR, NEL, LS or PS; a byte order mark that starts the text is not a
+    column."""
+    head = text[:index]
+    if head.startswith("\ufeff"):
+        head = head[1:]
+    line, start = 1, 0
+    for m in _BREAKS.finditer(head):
+        line += 1
+        start = m.end()
+    return line, len(head) - start + 1
 
 
 # ---------------------------------------------------------------- the full reader
@@ -420,9 +484,15 @@ def _stream(text: str, file: str):
             mark = exc.problem_mark or exc.context_mark
             where = pos(mark) if mark else Pos(file, 1, 1)
             return InputError(f"YAML syntax: {exc.problem or exc.context}", where)
+        if isinstance(exc, yaml.reader.ReaderError):
+            return _reader_error(exc, text, file)
         return InputError(f"YAML syntax: {exc}", Pos(file, 1, 1))
 
-    parser = _Parser(text)
+    try:
+        parser = _Parser(text)
+    except UnicodeEncodeError as exc:       # a lone surrogate: text that no file can hold
+        raise InputError(f"not valid text: a lone surrogate (U+{ord(text[exc.start]):04X})"
+                         " is not a character", Pos(file, *line_col(text, exc.start))) from None
     try:
         return _stream_events(parser, file, pos)
     except yaml.YAMLError as exc:
@@ -431,6 +501,20 @@ def _stream(text: str, file: str):
         dispose = getattr(parser, "dispose", None)
         if dispose is not None:
             dispose()
+
+
+def _reader_error(exc, text: str, file: str) -> InputError:
+    """A character YAML does not allow (a control character, U+FFFE, ...), at its line and
+    column, on one line. libyaml counts `position` in bytes of UTF-8, PyYAML's own reader in
+    characters."""
+    index = exc.position
+    if exc.encoding != "unicode":
+        index = len(text.encode("utf-8", "surrogatepass")[:index].decode("utf-8", "replace"))
+    ch = exc.character
+    what = f"unacceptable character #x{ch:04x}" if isinstance(ch, int) else \
+        f"unacceptable byte #x{ch[0]:02x}" if isinstance(ch, bytes) and ch else "unacceptable character"
+    return InputError(f"YAML syntax: {what}: {exc.reason}", Pos(file, *line_col(text, index)),
+                      "write it as an escape in a double-quoted string, or delete it")
 
 
 def tab_near(text: str, line: int, col: int) -> tuple | None:
