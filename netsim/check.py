@@ -376,59 +376,33 @@ def analog_keys(net) -> list:
 
 
 def frequency_analyses(net):
-    """Validate ac / transfer_function / modes fields without computing them (InputError)."""
+    """Validate ac / transfer_function / modes fields without computing them (InputError):
+    the same checks, and messages, as running them (freq_spec)."""
+    from . import freq_spec as fs
     from .analyses import resolve_probe
 
     for kind, an in net.analyses.items():
         if kind == "transient":
             continue
         spec, pos = an.spec or {}, an.pos
-        try:
-            from . import cli_freq as cf
-        except ImportError:  # pragma: no cover - frequency domain not installed
-            return
-        allowed = {"ac": cf.AC_KEYS, "transfer_function": cf.TF_KEYS, "modes": ()}.get(kind, ())
-        cf._fields(spec, allowed, kind)
+        allowed = {"ac": fs.AC_KEYS, "transfer_function": fs.TF_KEYS, "modes": ()}.get(kind, ())
+        fs.check_fields(spec, allowed, kind)
         w = spec.where if hasattr(spec, "where") else (lambda k: pos)
         if kind in ("ac", "transfer_function"):
             from .freq import pick_source
 
-            cf._input_as(spec, kind, pos)
-
-            inp = cf._name(spec, "input", kind) if spec.get("input") is not None else None
+            fs.input_as(spec, kind, pos)
+            inp = fs.source_name(spec, "input", kind) if spec.get("input") is not None else None
             pick_source(net, inp, w("input") if "input" in spec else pos)
         if kind == "transfer_function" and spec.get("output") is not None:
             resolve_probe(net, spec["output"], w("output"))
         if kind == "ac":
-            _check_ac(net, spec, w, cf)
-
-
-def _check_ac(net, spec, w, cf):
-    """The start/stop/points/outputs of an ac sweep."""
-    from .analyses import resolve_probe
-    from .units import DimensionError, frequency_hz
-    from .values import Values
-
-    vals, fr = Values(net.parameters), {}
-    for key in ("start", "stop"):
-        if key in spec:
-            try:
-                fr[key] = frequency_hz(vals.quantity(spec[key], w(key), f"ac {key}"))
-            except DimensionError as exc:
-                raise InputError(f"ac {key}: expected a frequency in Hz (or rad/s), got {exc.given}",
-                                 w(key)) from None
-            if not (math.isfinite(fr[key]) and fr[key] > 0):
-                raise InputError(f"ac {key}: must be a positive frequency, got {fr[key]:g} Hz", w(key))
-    if len(fr) == 2 and fr["stop"] < fr["start"]:
-        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
-                         w("stop"), "start == stop is a single frequency")
-    if "points" in spec:
-        cf._points(spec["points"], w("points"))
-    raw = spec.get("outputs")
-    if raw is not None:
-        items = raw if isinstance(raw, list) else [raw]
-        for i, p in enumerate(items):
-            resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos") else w("outputs"))
+            fs.ac_band(net, spec, pos)
+            raw = spec.get("outputs")
+            if raw is not None:
+                items = raw if isinstance(raw, list) else [raw]
+                for i, p in enumerate(items):
+                    resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos") else w("outputs"))
 
 
 # ------------------------------------------------------------------ the report

@@ -4,7 +4,7 @@ Nothing here is written twice: element types, their parameters and units come fr
 component library (`netsim.library.element_types`), parts and their ports from
 `components/parts/`, waveform shapes and their keys from `netsim.sources.SHAPES`, top-level
 keys from `netsim.netlist.TOP_KEYS`, transient fields and methods from `netsim.analyses`, and
-the frequency-domain fields from `netsim.cli_freq`. So the schema cannot drift from what
+the frequency-domain fields from `netsim.freq_spec`. So the schema cannot drift from what
 netsim accepts; `netsim schema` prints it, and ``netsim/netlist.schema.json`` is the same
 text checked in for editors (a test keeps the two equal). In a netlist::
 
@@ -142,10 +142,7 @@ def _analyses() -> dict:
     """The `analyses:` mapping: transient, ac, transfer_function, modes."""
     from .analyses import ANALYSES, METHODS, TRANSIENT_KEYS
 
-    try:
-        from .cli_freq import AC_KEYS, TF_KEYS
-    except ImportError:  # pragma: no cover - frequency domain not installed
-        AC_KEYS, TF_KEYS = ("start", "stop", "points", "input", "outputs"), ("input", "output")
+    from .freq_spec import AC_KEYS, TF_KEYS
     special = {"method": {"enum": list(METHODS)},
                "initial": {"type": "object", "additionalProperties": _VALUE,
                            "propertyNames": {"$ref": "#/$defs/probe"},
