@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import csvio
 from .errors import InputError, Pos
 
 CLI = Pos("<command line>")
@@ -87,8 +88,15 @@ def _number(cell: str, decimal_comma: bool) -> float:
         raise
 
 
+MAX_MEASURED_BYTES = csvio.MAX_BYTES    # a measured CSV is read up to this size (100 MiB)
+
+
 def read_measured(path, time_column: str | None = None, units: dict | None = None) -> Measured:
     """Read a measured CSV into a `Measured` (time converted to s; data left as read).
+
+    Only a regular file of at most MAX_MEASURED_BYTES is read (a device, a pipe, a folder or
+    a larger file is an InputError), and its numbers go straight into one float array
+    (netsim.csvio), so the memory is about that of the numbers.
 
     Parameters
     ----------
@@ -102,30 +110,23 @@ def read_measured(path, time_column: str | None = None, units: dict | None = Non
     path = os.fspath(path)
     pos = Pos(path, 1, 1)
     try:
-        with open(path, newline="", encoding="utf-8-sig") as fh:
-            lines = [(i + 1, ln) for i, ln in enumerate(fh) if ln.strip() and not ln.lstrip().startswith("#")]
-    except OSError as exc:
-        raise InputError(f"cannot read measured data: {exc.strerror or exc}", Pos(path)) from None
-    if len(lines) < 3:
-        raise InputError("a measured CSV needs a header row and at least two data rows", pos)
-    first = lines[0][1]
-    delim = max((",", ";", "\t"), key=first.count) if any(d in first for d in ",;\t") else ","
-    rows = list(csv.reader([ln for _, ln in lines], delimiter=delim))
-    header = [h.strip() for h in rows[0]]
-    bases, hunits = zip(*(split_header(h) for h in header))
-    if len(set(bases)) != len(bases):
-        raise InputError("the measured CSV has two columns of the same name", Pos(path, lines[0][0], 1))
-    data = np.full((len(rows) - 1, len(header)), np.nan)
-    for r, row in enumerate(rows[1:]):
-        lineno = lines[r + 1][0]
-        if len(row) != len(header):
-            raise InputError(f"row has {len(row)} fields, the header {len(header)}", Pos(path, lineno, 1))
-        for c, cell in enumerate(row):
+        with csvio.Lines(path, MAX_MEASURED_BYTES, breaks="newline") as lines:
             try:
-                data[r, c] = _number(cell, delim != ",")
-            except ValueError:
-                raise InputError(f"column '{bases[c]}': not a number: {cell.strip()!r}",
-                                 Pos(path, lineno, 1)) from None
+                header, bases, hunits, data = _read_rows(lines, path)
+            except InputError:
+                lines.drain()     # a file that cannot be read or decoded says so first
+                raise
+    except csvio.ReadError as e:
+        if e.kind == "special":
+            msg = f"cannot read measured data: it is {e.detail}, not a regular file"
+        elif e.kind == "big":
+            msg = (f"measured data is larger than {e.detail}, the most netsim reads"
+                   " (netsim.measure.MAX_MEASURED_BYTES)")
+        elif e.kind == "decode":
+            msg = f"cannot read measured data: not UTF-8 text ({e.detail})"
+        else:
+            msg = f"cannot read measured data: {e.strerror}"
+        raise InputError(msg, Pos(path)) from None
     meas = Measured(path, np.empty(0), {}, {}, headers=dict(zip(bases, header)))
     for b, u, col in zip(bases, hunits, data.T):
         meas.columns[b], meas.units[b] = col, u
@@ -138,7 +139,8 @@ def read_measured(path, time_column: str | None = None, units: dict | None = Non
     meas.time_column = tname
     ok = np.isfinite(t)
     t = t[ok] * (_factor(tunit, "s", f"time column '{tname}'", pos) if tunit else 1.0)
-    meas.columns = {k: v[ok] for k, v in meas.columns.items()}
+    if not ok.all():               # else the columns stay views of the one array read
+        meas.columns = {k: v[ok] for k, v in meas.columns.items()}
     if t.size < 2 or np.any(np.diff(t) <= 0):
         raise InputError(f"time column '{tname}' must increase from row to row", pos,
                          None if time_column else "name the time column with --time-column")
@@ -146,6 +148,60 @@ def read_measured(path, time_column: str | None = None, units: dict | None = Non
     if not meas.columns:
         raise InputError("the measured CSV has no data column besides time", pos)
     return meas
+
+
+def _read_rows(lines, path):
+    """Header, base names, header units and the (rows × columns) data of a measured CSV,
+    with the errors of the row-by-row reader, in its order (too few rows first)."""
+    few = InputError("a measured CSV needs a header row and at least two data rows", Pos(path, 1, 1))
+    first = next(lines, None)
+    if first is None:
+        raise few
+    hline, line = first
+    delim = max((",", ";", "\t"), key=line.count) if any(d in line for d in ",;\t") else ","
+    comma = delim != ","
+
+    def fields(lineno, line):
+        try:
+            return csvio.csv_fields(line, delim)
+        except csv.Error as exc:
+            raise InputError(f"cannot read the line as CSV: {exc}", Pos(path, lineno, 1)) from None
+
+    header = [h.strip() for h in fields(hline, line)]
+    bases, hunits = zip(*(split_header(h) for h in header))
+    n = len(header)
+
+    def exact(lineno, line):
+        """One row as the row-by-row reader read it: its values, or its error."""
+        row = fields(lineno, line)
+        if len(row) != n:
+            raise InputError(f"row has {len(row)} fields, the header {n}", Pos(path, lineno, 1))
+        out = []
+        for c, cell in enumerate(row):
+            try:
+                out.append(_number(cell, comma))
+            except ValueError:
+                raise InputError(f"column '{bases[c]}': not a number: {_shown(cell.strip())}",
+                                 Pos(path, lineno, 1)) from None
+        return out
+
+    try:
+        if len(set(bases)) != len(bases):
+            raise InputError("the measured CSV has two columns of the same name", Pos(path, hline, 1))
+        data, _ = csvio.read_rows(lines, delim, range(n), width=n, decimal_comma=comma, exact=exact)
+    except InputError:
+        lines.drain()                    # the error is owed only if the file has rows enough
+        if lines.count < 3:
+            raise few from None
+        raise
+    if data.shape[0] < 2:
+        raise few
+    return header, bases, hunits, data
+
+
+def _shown(cell: str) -> str:
+    """A cell as messages quote it: repr, at most 40 characters of it."""
+    return repr(cell) if len(cell) <= 40 else repr(cell[:40]) + "..."
 
 
 def _detect_time(meas: Measured) -> str:

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputError, Pos
+from . import csvio
+from .errors import InputError, Pos, excerpt
 
 __all__ = ["Waveform", "Constant", "Step", "Sine", "Pulse", "PWL", "Table", "CrankSlider",
            "Derived", "TableError", "read_table", "split_header", "SHAPES"]
@@ -342,25 +343,41 @@ def _is_number(s: str) -> bool:
         return False
 
 
+MAX_TABLE_BYTES = csvio.MAX_BYTES   # a table's file is read up to this size (100 MiB)
+
+
 def read_table(path, time=None, value=None):
-    """Read a CSV table: (times, values, time_unit, value_unit); columns named by header text or name part."""
-    path = Path(path)
-    name = str(path)
+    """Read a CSV table: (times, values, time_unit, value_unit); columns named by header text or name part.
+
+    Only a regular file of at most MAX_TABLE_BYTES is read, and its numbers go straight into
+    float arrays (netsim.csvio): a device, a pipe or a folder, or a larger file, is a
+    TableError without a line (the netlist's `file:` is to blame)."""
+    name = str(Path(path))
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise TableError(f"table file '{name}' not found", path=name) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise TableError(f"cannot read table file '{name}': {e}", path=name) from None
-    header, hline, rows = None, 0, []
-    for lineno, line in enumerate(text.splitlines(), 1):
-        if not line.strip() or line.lstrip().startswith("#"):
-            continue
-        fields = [f.strip() for f in next(csv.reader([line]))]
-        if header is None:
-            header, hline = fields, lineno
+        with csvio.Lines(path, MAX_TABLE_BYTES) as lines:
+            try:
+                return _read_table(lines, name, time, value)
+            except TableError:
+                lines.drain()     # a file that cannot be read or decoded says so first
+                raise
+    except csvio.ReadError as e:
+        if e.kind == "missing":
+            msg = f"table file '{name}' not found"
+        elif e.kind == "special":
+            msg = f"table file '{name}' is {e.detail}, not a regular file"
+        elif e.kind == "big":
+            msg = (f"table file '{name}' is larger than {e.detail}, the most netsim reads for a table"
+                   " (netsim.waveforms.MAX_TABLE_BYTES)")
         else:
-            rows.append((lineno, fields))
+            msg = f"cannot read table file '{name}': {e.detail}"
+        raise TableError(msg, path=name) from None
+
+
+def _read_table(lines, name, time, value):
+    header, hline = None, 0
+    for hline, line in lines:
+        header = [f.strip() for f in _csv_line(line, hline, name)]
+        break
     if header is None:
         raise TableError(f"table file '{name}' is empty: a header row naming the columns is required", path=name)
     if all(_is_number(f) for f in header):
@@ -370,6 +387,9 @@ def read_table(path, time=None, value=None):
         raise TableError(f"the table needs two columns (time and value), the header has {len(header)}",
                          line=hline, path=name)
     names = [split_header(h)[0] for h in header]
+
+    def shown(i):                    # a header as messages quote it (bounded: a line may be huge)
+        return repr(excerpt(header[i], 80))
 
     def column(key, what):
         """Index of the column that `key` names (full header text first, then the name part)."""
@@ -384,10 +404,12 @@ def read_table(path, time=None, value=None):
             if len(hits) == 1:
                 return hits[0]
             if len(hits) > 1:
-                raise TableError(f"{what} column '{key_s}' is ambiguous: "
-                                 + ", ".join(repr(header[i]) for i in hits), line=hline, path=name)
-        raise TableError(f"no column '{key}' for the {what}; available columns: "
-                         + ", ".join(repr(h) for h in header), line=hline, path=name)
+                raise TableError(f"{what} column '{excerpt(key_s, 80)}' is ambiguous: "
+                                 + ", ".join(shown(i) for i in hits[:20]), line=hline, path=name)
+        listed = ", ".join(shown(i) for i in range(min(len(header), 20)))
+        more = f" ... ({len(header)} in all)" if len(header) > 20 else ""
+        raise TableError(f"no column '{excerpt(key, 80)}' for the {what}; available columns: "
+                         + listed + more, line=hline, path=name)
 
     ti = column(time, "time") if time is not None else None
     vi = column(value, "value") if value is not None else None
@@ -395,27 +417,43 @@ def read_table(path, time=None, value=None):
         ti = 0 if vi != 0 else 1
     if vi is None:
         vi = next(i for i in range(len(header)) if i != ti)
-    data = np.empty((len(rows), 2))
-    for r, (lineno, fields) in enumerate(rows):
-        for c, idx in enumerate((ti, vi)):
+
+    def exact(lineno, line):
+        """One row as the row-by-row reader read it: its two values, or its error."""
+        fields = [f.strip() for f in _csv_line(line, lineno, name)]
+        out = []
+        for idx in (ti, vi):
             cell = fields[idx] if idx < len(fields) else ""
             if cell == "":
-                raise TableError(f"missing value in column '{header[idx]}'", line=lineno, path=name)
+                raise TableError(f"missing value in column '{excerpt(header[idx], 80)}'", line=lineno, path=name)
             try:
                 x = float(cell)
             except ValueError:
-                raise TableError(f"non-numeric value '{cell}' in column '{header[idx]}'",
+                raise TableError(f"non-numeric value '{excerpt(cell)}' in column '{excerpt(header[idx], 80)}'",
                                  line=lineno, path=name) from None
             if not math.isfinite(x):
-                raise TableError(f"non-finite value '{cell}' in column '{header[idx]}'", line=lineno, path=name)
-            data[r, c] = x
-    if not rows:
+                raise TableError(f"non-finite value '{excerpt(cell)}' in column '{excerpt(header[idx], 80)}'",
+                                 line=lineno, path=name)
+            out.append(x)
+        return out
+
+    data, rows = csvio.read_rows(lines, ",", (ti, vi), finite=True, exact=exact)
+    if not data.shape[0]:
         raise TableError("the table has no data rows", line=hline, path=name)
-    bad = np.nonzero(np.diff(data[:, 0]) < 0)[0]
+    t, v = data[:, 0], data[:, 1]
+    bad = np.flatnonzero(t[1:] < t[:-1])
     if bad.size:
         r = int(bad[0]) + 1
-        raise TableError(f"time decreases ({data[r, 0]:g} after {data[r - 1, 0]:g})", line=rows[r][0], path=name)
-    return data[:, 0].copy(), data[:, 1].copy(), split_header(header[ti])[1], split_header(header[vi])[1]
+        raise TableError(f"time decreases ({t[r]:g} after {t[r - 1]:g})", line=rows.line(r), path=name)
+    return t, v, split_header(header[ti])[1], split_header(header[vi])[1]
+
+
+def _csv_line(line, lineno, name):
+    """The fields of one line (quotes as CSV has them); a line CSV cannot read is a TableError."""
+    try:
+        return csvio.csv_fields(line)
+    except csv.Error as e:
+        raise TableError(f"cannot read the line as CSV: {e}", line=lineno, path=name) from None
 
 
 class CrankSlider(Waveform):
