@@ -251,7 +251,8 @@ def cmd_sweep(args) -> int:
         print(json.dumps({"netlist": plan.name, "points": len(plan.points), "ran": out.ran,
                           "skipped": out.skipped, "failed": out.failed, "seconds": out.seconds,
                           "backend": out.backend, "workers": out.workers, "csv": out.csv,
-                          "parquet": out.parquet, "plot": png, "best": best}, indent=2))
+                          "parquet": out.parquet, "plot": png, "best": best,
+                          "warnings": out.warnings}, indent=2))
     else:
         shape = " × ".join(f"{v.name} {len(v.values)}" for v in plan.varies) if not args.samples \
             else f"{args.samples} {args.method} samples of {', '.join(v.name for v in plan.varies)}"

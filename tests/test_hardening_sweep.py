@@ -114,6 +114,7 @@ def test_a_line_that_is_not_utf8_is_skipped_named_kept_and_rerun(copy, done, cap
     for r in rows:                                       # the other rows are kept, not recomputed
         assert (r["finished"] == finished[int(r["point"])]) == (r["point"] != "2")
     assert (copy / f"{NAME}.skipped").read_bytes() == raw + b"\n"     # never lost
+    assert len(rep["warnings"]) == 1 and rep["warnings"][0] in err
     code, rep = _sweep(copy, "--resume")                 # once repaired, nothing more to say
     assert code == 0 and rep["ran"] == 0 and "warning" not in capsys.readouterr().err
     assert (copy / f"{NAME}.skipped").read_bytes() == raw + b"\n"
