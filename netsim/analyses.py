@@ -12,7 +12,7 @@ from .values import Values, suggest
 ANALYSES = ("transient", "ac", "transfer_function", "modes")
 TRANSIENT_KEYS = ("stop", "step", "start", "rtol", "atol", "method", "initial")
 METHODS = ("auto", "dop853", "radau", "bdf", "lsoda", "radau5", "trapezoid")
-MAX_POINTS = 50_000_000
+MAX_POINTS = 100_000_000   # output times, whatever the probes (results.MAX_CELLS with one probe)
 
 
 @dataclass(frozen=True)
@@ -202,7 +202,18 @@ def _transient(net, spec, pos) -> Transient:
                          " output steps", w("stop"), "give the times in a unit that suits them")
     if (stop - start) / step > MAX_POINTS:
         raise InputError(f"transient: {(stop - start) / step:.3g} output points is too many"
-                         f" (at most {MAX_POINTS})", w("step"), "use a larger step")
+                         f" (at most {MAX_POINTS:.3g})", w("step"), "use a larger step")
+    from .results import MAX_CELLS, check_size
+
+    span = (stop - start) / step
+    n = math.floor(span * (1 + 1e-15))              # as output_grid counts: start ... stop
+    too_big = check_size(n + (1 if n >= span - 1e-9 else 2), len(net.probes))
+    if too_big:
+        fit = MAX_CELLS // (len(net.probes) + 1) - 1      # steps that fit
+        least = (stop - start) / max(fit, 1)
+        least = math.ceil(least / 10 ** (math.floor(math.log10(least)) - 2)) * 10 ** (math.floor(math.log10(least)) - 2)
+        raise InputError(f"transient: {too_big}", w("step"),
+                         f"use a step of at least {least:.3g} s, or fewer probes")
     rtol = vals.si(spec.get("rtol", 1e-6), w("rtol"), "transient rtol", "", positive=True)
     if not 1e-13 <= rtol <= 0.1:
         raise InputError(f"transient: rtol {rtol:g} is outside 1e-13 ... 0.1", w("rtol"))

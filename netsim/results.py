@@ -82,17 +82,57 @@ class TransientResult:
         return "\n".join(lines)
 
     def to_csv(self, path) -> str:
-        """Write `t [s],PROBE [unit],...`, via a temporary file renamed into place."""
+        """Write `t [s],PROBE [unit],...`, via a temporary file renamed into place.
+
+        The rows are written a block at a time (CSV_BLOCK values), each value as Python's
+        shortest round-trip `repr`: the memory beyond the result is one block, not a copy
+        of the whole table."""
         header = ["t [s]"] + [f"{p} [{u}]" for p, u in zip(self.probes, self.units)]
-        data = np.vstack([self.t, self.values]).T
+        t = np.asarray(self.t, dtype=float).reshape(-1)
+        values = np.asarray(self.values, dtype=float)
+        if values.ndim < 2:                  # one probe given as a flat array
+            values = values.reshape(1, -1)
+        width = values.shape[0] + 1
+        rows = max(1, CSV_BLOCK // width)
 
         def write(fh):
-            w = csv.writer(fh, lineterminator="\n")
-            w.writerow(header)
-            for row in data:
-                w.writerow([repr(float(x)) for x in row])
+            csv.writer(fh, lineterminator="\n").writerow(header)
+            block = np.empty((min(rows, t.size), width))
+            for i in range(0, t.size, rows):
+                b = block[: min(rows, t.size - i)]
+                b[:, 0] = t[i:i + rows]
+                b[:, 1:] = values[:, i:i + rows].T
+                fh.write("".join([",".join(map(repr, r)) + "\n" for r in b.tolist()]))
 
         return atomic_write(path, write)
+
+
+CSV_BLOCK = 1 << 16      # values formatted and written at a time by `to_csv`
+
+# The output grid's memory: a run holds its times and one row per probe, all float64, and a
+# larger grid than MAX_CELLS values is an input error at `step:` (before any work is done).
+MAX_CELLS = 200_000_000  # points × (probes + 1): 1.6 GB of float64
+
+
+def _bytes(n: float) -> str:
+    return f"{n / 1e9:.3g} GB" if n >= 1e9 else f"{n / 1e6:.3g} MB"
+
+
+def check_size(points: int, probes: int) -> str | None:
+    """Why an output grid of `points` times and `probes` probes is too large to hold, or None.
+
+    The results are points × (probes + 1) float64 values (the times included); above
+    MAX_CELLS the message says how much memory they would need and how many points are
+    allowed with this many probes."""
+    cells = int(points) * (int(probes) + 1)
+    if cells <= MAX_CELLS:
+        return None
+    allowed = MAX_CELLS // (int(probes) + 1)
+    return (f"{int(points):,} output points × {probes} probe{'s' * (probes != 1)} would need"
+            f" {_bytes(8.0 * cells)} of memory for the results alone ({float(cells):.3g} values of"
+            f" 8 bytes, the times included); netsim holds at most {MAX_CELLS:.3g} values"
+            f" ({_bytes(8.0 * MAX_CELLS)}): at most {allowed:,} points with {probes}"
+            f" probe{'s' * (probes != 1)}")
 
 
 # ------------------------------------------------------------------ writing files
