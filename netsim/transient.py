@@ -162,7 +162,11 @@ class Integrator:
             from .expo import Exponential
 
             self.used = "exponential"
-            return Exponential(self).run(grid, t_stop, rtol, atol)
+            ex = Exponential(self)
+            out = ex.run(grid, t_stop, rtol, atol)
+            if ex.floor:   # rtol below what double precision allows here: said, not hidden
+                self.used = f"exponential (at the rounding floor, about {ex.floor:.1g} of the peaks)"
+            return out
         ysc, psc = self._pilot(y0, t_stop, method)
         tol_y = self._atol(ysc, psc, rtol, atol)
         # BDF's error estimate is the loosest of scipy's: it missed 0.1·rtol by 25x on an
