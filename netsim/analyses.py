@@ -200,20 +200,20 @@ def _transient(net, spec, pos) -> Transient:
     if not step > 0 or not math.isfinite((stop - start) / step):
         raise InputError(f"transient: a run of {stop - start:g} s is too short to divide into"
                          " output steps", w("stop"), "give the times in a unit that suits them")
-    if (stop - start) / step > MAX_POINTS:
-        raise InputError(f"transient: {(stop - start) / step:.3g} output points is too many"
-                         f" (at most {MAX_POINTS:.3g})", w("step"), "use a larger step")
     from .results import MAX_CELLS, check_size
 
     span = (stop - start) / step
-    n = math.floor(span * (1 + 1e-15))              # as output_grid counts: start ... stop
-    too_big = check_size(n + (1 if n >= span - 1e-9 else 2), len(net.probes))
+    n = math.floor(span * (1 + 1e-15)) if span < 1e15 else None   # as output_grid counts
+    too_big = n is not None and check_size(n + (1 if n >= span - 1e-9 else 2), len(net.probes))
     if too_big:
         fit = MAX_CELLS // (len(net.probes) + 1) - 1      # steps that fit
         least = (stop - start) / max(fit, 1)
-        least = math.ceil(least / 10 ** (math.floor(math.log10(least)) - 2)) * 10 ** (math.floor(math.log10(least)) - 2)
+        unit = 10.0 ** (math.floor(math.log10(least)) - 2)
         raise InputError(f"transient: {too_big}", w("step"),
-                         f"use a step of at least {least:.3g} s, or fewer probes")
+                         f"use a step of at least {math.ceil(least / unit) * unit:.3g} s, or fewer probes")
+    if span > MAX_POINTS:
+        raise InputError(f"transient: {span:.3g} output points is too many"
+                         f" (at most {MAX_POINTS:.3g})", w("step"), "use a larger step")
     rtol = vals.si(spec.get("rtol", 1e-6), w("rtol"), "transient rtol", "", positive=True)
     if not 1e-13 <= rtol <= 0.1:
         raise InputError(f"transient: rtol {rtol:g} is outside 1e-13 ... 0.1", w("rtol"))

@@ -32,7 +32,7 @@ from operator import itemgetter
 import numpy as np
 
 MAX_BYTES = 100 * 2**20   # the largest table or measured CSV netsim reads (100 MiB)
-CHUNK = 1 << 20           # bytes read and decoded at a time
+CHUNK = 1 << 18           # bytes read and decoded at a time
 
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a named pipe"),
@@ -245,5 +245,8 @@ def read_rows(lines, delimiter: str, take, width: int | None = None, decimal_com
 
 
 def csv_fields(line: str, delimiter: str = ","):
-    """The fields of one line by the csv module (quotes), as read before: a line at a time."""
+    """The fields of one line as the csv module reads it, a line at a time (quotes; without
+    them the same as a split, which has no field size limit)."""
+    if '"' not in line:
+        return line.split(delimiter)
     return next(csv.reader([line], delimiter=delimiter), [])
