@@ -316,7 +316,12 @@ class Results:
         """Read the file and sort its lines into rows kept, lines skipped (with the reason)
         and a torn last line; nothing is changed. The first line must be the header, or a
         start of it (a sweep killed while writing it: "torn header")."""
+        import stat
+
         try:
+            if not stat.S_ISREG(os.stat(self.path).st_mode):
+                raise InputError(f"the results file {self.path} is not a regular file", None,
+                                 "choose another --out")
             with open(self.path, "rb") as fh:
                 data = fh.read()
         except FileNotFoundError:
@@ -492,8 +497,11 @@ class Results:
 
     def open(self, fresh: bool):
         """Open for appending (a fresh file gets the header)."""
-        os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
-        self.fh = open(self.path, "w" if fresh else "a", newline="", encoding="utf-8")
+        try:
+            os.makedirs(os.path.dirname(os.path.abspath(self.path)), exist_ok=True)
+            self.fh = open(self.path, "w" if fresh else "a", newline="", encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"cannot write results to '{self.path}': {exc.strerror or exc}", None) from None
         self.w = csv.writer(self.fh, lineterminator="\n")
         if fresh:
             self.w.writerow(self.header)
@@ -501,8 +509,12 @@ class Results:
 
     def write(self, row: dict):
         """Append one row and push it to the disk."""
-        self.w.writerow(_cells(row, self.header))
-        self._sync()
+        try:
+            self.w.writerow(_cells(row, self.header))
+            self._sync()
+        except OSError as exc:       # a full disk: the rows before are kept, a torn one is dropped
+            raise InputError(f"cannot write results to '{self.path}': {exc.strerror or exc}", None,
+                             "the rows written are kept; --resume runs the rest") from None
 
     def _sync(self):
         """Flush the row to the file and the file to the disk."""

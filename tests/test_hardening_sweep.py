@@ -514,3 +514,46 @@ def test_kill_9_at_random_points_then_resume(tmp_path, reference, sweep_no):
     for r in rows:
         if r["point"] in seen:
             assert r["finished"] == seen[r["point"]]
+
+
+# ------------------------------------------------------------------ writing and reading failures
+
+
+def test_results_that_are_not_a_regular_file_are_exit_2(copy, capsys):
+    (copy / f"{NAME}.csv").unlink()
+    (copy / f"{NAME}.csv").mkdir()
+    code, _ = _sweep(copy, "--resume")
+    err = capsys.readouterr().err
+    assert code == 2 and "is not a regular file" in err and f"{NAME}.csv" in err, err
+    (copy / f"{NAME}.csv").rmdir()
+    os.mkfifo(copy / f"{NAME}.csv")                    # reading it would wait for ever
+    try:
+        res = subprocess.run([sys.executable, "-m", "netsim", "sweep", NETLIST, *SMALL, "--jobs", "1",
+                              "--out", str(copy), "--quiet", "--resume"], env=_env("fifo"),
+                             cwd=str(PKG_ROOT), capture_output=True, text=True, timeout=60)
+    except subprocess.TimeoutExpired:
+        pytest.fail("--resume waited for ever on a FIFO as its results file")
+    assert res.returncode == 2 and "is not a regular file" in res.stderr, res.stderr
+
+
+def test_a_full_disk_while_appending_is_exit_2_and_keeps_the_rows(copy, capsys, monkeypatch):
+    import errno
+
+    from netsim import sweep as sw
+
+    lines = _lines(copy)
+    _set_lines(copy, lines[:3] + [b""])                # points 0 and 1 kept; 2 and 3 to run
+    calls = []
+
+    def full(self):
+        calls.append(1)
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(sw.Results, "_sync", full)
+    code, _ = _sweep(copy, "--resume")
+    err = capsys.readouterr().err
+    assert code == 2 and calls and "No space left on device" in err and "--resume" in err, err
+    assert "internal error" not in err
+    monkeypatch.undo()
+    code, rep = _sweep(copy, "--resume")
+    assert code == 0 and rep["skipped"] >= 2
