@@ -13,6 +13,16 @@ Results go to `DIR/NAME_sweep.csv`, one row per finished point, written and flus
 point finishes, in finishing order; the plan of the sweep is in `DIR/NAME_sweep.json`, so
 `--resume` runs only the points without a row. When the sweep completes, the CSV is rewritten
 in point order (and `NAME_sweep.parquet` written when pyarrow is importable).
+
+Starting anew writes the CSV's header (atomically) before the plan, so a plan never vouches
+for rows of an earlier sweep. `--resume` reads the CSV before changing anything: a file of
+other columns is refused as it is; a header cut short holds nothing and the sweep starts
+anew; rows to keep need the plan beside them, the same as this sweep's (else exit 2, nothing
+changed). A line that is not UTF-8, not a row of this sweep (cells, point number, the plan's
+values of that point, numbers, status) or a second row of a point is skipped with a warning
+`CSV:LINE: warning: ...`, kept byte for byte in `NAME_sweep.skipped`, and its point run
+again; a last line cut short by a kill is dropped with a note. Pool workers die with the
+sweep's process, even when it is killed with SIGKILL (`die_with_parent`).
 """
 from __future__ import annotations
 
