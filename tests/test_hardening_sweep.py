@@ -414,6 +414,15 @@ def test_the_fallback_watcher_ends_a_worker_whose_parent_died(tmp_path):
             _kill_tagged(tag)
 
 
+@needs_proc
+def test_the_kernel_is_told_to_kill_a_worker_with_its_parent():
+    code = ("import ctypes, os; from netsim.sweep import die_with_parent; die_with_parent(os.getppid());"
+            " v = ctypes.c_int(0); ctypes.CDLL(None).prctl(2, ctypes.byref(v), 0, 0, 0); print(v.value)")
+    res = subprocess.run([sys.executable, "-c", code], env=_env("none"), capture_output=True, text=True,
+                         timeout=60)
+    assert res.returncode == 0 and res.stdout.split() == [str(int(signal.SIGKILL))], res.stderr
+
+
 def test_a_worker_whose_parent_is_already_gone_ends_at_once():
     code = "from netsim.sweep import die_with_parent; die_with_parent(1); print('alive')"
     res = subprocess.run([sys.executable, "-c", code], env=_env("none"), capture_output=True, text=True,
