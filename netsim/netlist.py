@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import os
 import re
-import stat
 from dataclasses import dataclass, field
 
 from .errors import InputError, Pos
@@ -410,11 +409,11 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
 
 
 def _check_files(wave, base_dir: str, confine):
-    """A table waveform's `file:` may be read: a name (not a NUL in it), a regular file if it
-    exists (not /dev/zero, a FIFO or a directory, which would never end, block or fail), and
-    inside `confine` when there is one. The table's reader (sources, waveforms) does the
-    rest; a missing file is its error."""
-    if not isinstance(wave, LMap) or wave.get("shape") != "table" or "file" not in wave:
+    """With a `confine` folder, a table waveform's `file:` must lie inside it (an error at
+    `file:`). Everything else about the file (missing, a device, a NUL in its name, its
+    contents) is for the table's reader (sources, waveforms, csvio) to say."""
+    if confine is None or not isinstance(wave, LMap) or wave.get("shape") != "table" \
+            or "file" not in wave:
         return
     name = wave["file"]
     if not isinstance(name, (str, int)) or isinstance(name, bool):
@@ -423,22 +422,11 @@ def _check_files(wave, base_dir: str, confine):
 
 
 def _file_path(name: str, base_dir: str, confine, pos: Pos, what: str = "file") -> str:
-    """`name` relative to `base_dir`: checked as `_check_files` says."""
-    from .errors import excerpt
-
-    if "\0" in name:
-        raise InputError(f"{what} name '{excerpt(name)}' holds a NUL character", pos)
+    """`name` relative to `base_dir`, resolved inside `confine` when there is one."""
     path = os.path.join(base_dir, name)
-    if confine is not None:
-        path = confined_path(path, confine, pos, what, shown=name)
-    try:
-        mode = os.stat(path).st_mode
-    except (OSError, ValueError):
-        return path                 # missing or unreadable: the reader reports it
-    if not stat.S_ISREG(mode):
-        kind = "a directory" if stat.S_ISDIR(mode) else "a device, pipe or socket"
-        raise InputError(f"{what} '{excerpt(name, 200)}' is {kind}, not a regular file", pos)
-    return path
+    if confine is None or "\0" in name:   # (a name with a NUL opens nothing: its reader says so)
+        return path
+    return confined_path(path, confine, pos, what, shown=name)
 
 
 def confined_path(path, root, pos: Pos | None, what: str = "file", shown=None) -> str:

@@ -4,9 +4,10 @@
   true line and column on one line; user text quoted in a message (a YAML escape can put a
   newline, or a terminal's escape sequence, into a value) is shown escaped.
 - Item 22: a netlist may name any file (a table's `file:`); `confine=` keeps a server's
-  netlists inside one folder (symbolic links followed); files' contents are echoed in
-  messages only as short escaped excerpts (`netsim.errors.excerpt`); a table file that is a
-  device, pipe or directory, or whose name holds a NUL, is an input error at `file:`.
+  netlists inside one folder (symbolic links followed: a link to /dev/zero is outside too);
+  files' contents are echoed in messages only as short escaped excerpts
+  (`netsim.errors.excerpt`). (Tables that are devices, pipes or folders: the table reader's,
+  tests/test_hardening_files.py.)
 - The netlist file: a device, FIFO or directory is refused before anything is read, and at
   most `netsim.yamlpos.MAX_BYTES` bytes are read, counted as they are read.
 
@@ -198,11 +199,12 @@ def test_confine_allows_files_inside(folder):
 
 
 @pytest.mark.parametrize("name", ["../secret.csv", "/etc/passwd", "'{folder}/../secret.csv'",
-                                  "link.csv", "dirlink/secret.csv"])
+                                  "link.csv", "dirlink/secret.csv", "zero.csv", "/dev/zero"])
 def test_confine_refuses_files_outside(folder, name):
     """Outside the folder, by `..`, an absolute path, or a symbolic link: an input error at
     `file:`, which shows the name as written, not where the link leads."""
     (folder / "link.csv").symlink_to(folder.parent / "secret.csv")
+    (folder / "zero.csv").symlink_to("/dev/zero")
     (folder / "dirlink").symlink_to(folder.parent)
     name = name.format(folder=folder)
     lines = errors(table_netlist(name), confine=folder)
@@ -213,6 +215,13 @@ def test_confine_refuses_files_outside(folder, name):
     with pytest.raises(InputError) as exc:
         netlist.load(folder / "net.yaml", confine=folder)
     assert exc.value.lines() == [f"{folder / 'net.yaml'}:5:75:" + lines[0].split(":", 3)[3]]
+
+
+def test_confine_with_a_base_outside_and_an_integer_name(folder, tmp_path):
+    """`file: 0` names the file `0`; a `base` outside the folder does not widen it."""
+    (tmp_path / "0").write_text("t [s],v [V]\n0,0\n1,1\n")
+    assert netlist.loads(table_netlist("0"), base=tmp_path).elements["V"].waveform is not None
+    assert "table file '0' is outside" in errors(table_netlist("0"), base=tmp_path, confine=folder)[0]
 
 
 def test_base_for_text(folder, tmp_path):
@@ -236,37 +245,6 @@ def test_confined_path():
     with pytest.raises(InputError) as exc:
         netlist.confined_path("/usrx/a", "/usr", Pos("f", 2, 3))
     assert exc.value.pos == ("f", 2, 3)
-
-
-@pytest.mark.parametrize("file, kind", [("/dev/null", "a device, pipe or socket"),
-                                        ("'.'", "a directory")])
-def test_table_file_that_is_not_a_regular_file(file, kind):
-    """(/dev/zero, which the old code read until memory ran out, is tested in a subprocess.)"""
-    lines = errors(table_netlist(file))
-    assert lines == [f"f.yaml:5:75: error: table file '{file.strip(chr(39))}' is {kind},"
-                     " not a regular file"]
-
-
-def test_table_file_that_is_a_fifo(tmp_path):
-    """A FIFO as a table would block for ever in open()."""
-    os.mkfifo(tmp_path / "pipe.csv")
-    path = tmp_path / "n.yaml"
-    path.write_text(table_netlist("pipe.csv"))
-    status, stderr = cli("check", path, timeout=20)
-    assert status == 2 and stderr.splitlines() == [
-        f"{path}:5:75: error: table file 'pipe.csv' is a device, pipe or socket, not a regular file"]
-
-
-def test_table_file_name_with_a_nul():
-    lines = errors(table_netlist('"a\\0b.csv"'))
-    assert lines == ["f.yaml:5:75: error: table file name 'a\\x00b.csv' holds a NUL character"]
-
-
-def test_dev_zero_as_a_table_through_the_command_line(tmp_path):
-    path = tmp_path / "z.yaml"
-    path.write_text(table_netlist("/dev/zero"))
-    status, stderr = cli("check", path, timeout=20)
-    assert status == 2 and "not a regular file" in stderr
 
 
 # ---------------------------------------------------------------- the netlist file itself
