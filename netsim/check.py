@@ -416,10 +416,28 @@ def explain(net) -> Report:
     rep = Report(net, states(net))
     rep.warnings += list(getattr(net, "warnings", ()))   # found while reading values
     for fn in (unused_parameters, node_warnings, suspicious_values, stiffness, source_at_start,
-               impulses, run_size, analog_keys):
+               impulses, run_size, analog_keys, segments):
         rep.warnings += fn(net)
     try:
         check(net)
     except TopologyError as exc:
         rep.topology = exc
     return rep
+
+
+def segments(net) -> list:
+    """How many smooth segments between source breakpoints (pulse corners, pwl points) a run
+    will have, when very many (transient.MANY_SEGMENTS); beyond transient.MAX_SEGMENTS the
+    run is refused (an InputError at the waveform), as `netsim run` refuses it."""
+    from .transient import MANY_SEGMENTS, refuse_many_segments
+
+    tr = net.analyses.get("transient")
+    if tr is None:
+        return []
+    n, srcs = refuse_many_segments(net, tr.stop)
+    if n <= MANY_SEGMENTS:
+        return []
+    c, el = srcs[0]
+    return [Note(where(net, el, "waveform"), f"the run will integrate about {n:,} smooth segments"
+                 f" between source breakpoints one by one ({el.name}'s waveform has {c:,}): it"
+                 " will be slow", "a larger period or a shorter stop")]

@@ -22,6 +22,7 @@ samples come from the collocation polynomial, evaluated in probe space.
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time as _time
 
@@ -158,7 +159,7 @@ def march(st, grid, t_stop, ptol, stol):
     rm = st.radau = RadauMarch(st)                 # kept for inspection (benchmarks)
     inv_stol = 1.0 / stol
     out = np.empty((st.Cx.shape[0], grid.size))
-    edges = list(st.inputs.breakpoints(t_stop)) + [t_stop]
+    edges = itertools.chain(st.inputs.iter_breakpoints(t_stop), [t_stop])   # read as reached
     h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
     h_unit = min(h_max, 16 * (grid[1] - grid[0]) if grid.size > 1 else h_max)
     ex = st.e_start.copy()

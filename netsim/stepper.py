@@ -16,6 +16,7 @@ inputs, probe maps, factorization caches), and the adaptive trapezoidal rule its
 """
 from __future__ import annotations
 
+import itertools
 import math
 import time as _time
 
@@ -203,7 +204,7 @@ class Stepper:
         """Step over [0, t_stop]; record probes at `grid` by Hermite interpolation."""
         n = self.E.shape[0]
         out = np.empty((self.Cx.shape[0], grid.size))
-        edges = [b for b in self.inputs.breakpoints(t_stop)] + [t_stop]
+        edges = itertools.chain(self.inputs.iter_breakpoints(t_stop), [t_stop])   # read as reached
         h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
         ex = self.e_start.copy()
         eps = 1e-7 * h_max

@@ -8,6 +8,8 @@ quick pilot run that measures the scales of the states and probes.
 """
 from __future__ import annotations
 
+import heapq
+import itertools
 import time as _time
 
 import numpy as np
@@ -49,16 +51,73 @@ class Inputs:
         return out
 
     def has_impulses(self, t_stop) -> bool:
-        """Does any input carry a Dirac impulse (or its derivative) inside (0, t_stop)?"""
-        return any(np.any(self.impulses(b)) for b in self.breakpoints(t_stop))
+        """Does any input carry a Dirac impulse (or its derivative) inside (0, t_stop)?
+        Only a waveform's derivative can, at its own breakpoints: checked there, a chunk of
+        them at a time."""
+        from .waveforms import Derived
+
+        for w in self.waves:
+            if not isinstance(w, Derived):
+                continue
+            for chunk in w.breakpoint_chunks(t_stop):
+                chunk = chunk[(chunk > 0) & (chunk < t_stop)]
+                if chunk.size and any(np.any(_antijumps(w, chunk, -1 - d)) for d in range(2)):
+                    return True
+        return False
+
+    def iter_breakpoints(self, t_stop):
+        """Every input's breakpoints in (0, t_stop), merged in order (heapq.merge) as they
+        are read, never all at once; points closer than rounding (1e-13 × t_stop) to the
+        one before count once."""
+        its = [w.iter_breakpoints(t_stop) for w in self.waves]
+        merged = its[0] if len(its) == 1 else heapq.merge(*its)
+        tol = 1e-13 * t_stop
+        last = None
+        for b in merged:
+            if b >= t_stop:
+                break
+            if b > 0 and (last is None or b - last > tol):
+                yield b
+                last = b
+
+    def breakpoint_chunks(self, t_stop, size=1 << 16):
+        """iter_breakpoints() as float arrays of at most `size`."""
+        it = self.iter_breakpoints(t_stop)
+        while True:
+            chunk = np.fromiter(itertools.islice(it, size), float)
+            if not chunk.size:
+                return
+            yield chunk
 
     def breakpoints(self, t_stop):
-        pts = sorted({b for w in self.waves for b in w.breakpoints(t_stop) if 0 < b < t_stop})
-        out = []
-        for b in pts:  # merge points closer than rounding
-            if not out or b - out[-1] > 1e-13 * t_stop:
-                out.append(b)
-        return out
+        """iter_breakpoints() as a list (the integrators read them lazily)."""
+        return list(self.iter_breakpoints(t_stop))
+
+    def snap(self, grid, t_stop):
+        """analyses.snap of the grid onto every breakpoint, a chunk of breakpoints at a time
+        (only the stretch of the sorted grid around each chunk is looked at)."""
+        from .analyses import snap
+
+        grid = np.array(grid, float)
+        if grid.size > 1 and np.any(grid[1:] < grid[:-1]):
+            return snap(grid, self.breakpoints(t_stop))
+        for chunk in self.breakpoint_chunks(t_stop):
+            # a grid time snaps within 4 ulps of the larger of the two: 8 ulps of the point
+            lo = np.searchsorted(grid, chunk[0] - 8 * np.spacing(abs(chunk[0])), "left")
+            hi = np.searchsorted(grid, chunk[-1] + 8 * np.spacing(abs(chunk[-1])), "right")
+            if hi > lo:
+                grid[lo:hi] = snap(grid[lo:hi], chunk)
+        return grid
+
+
+def _antijumps(w, t, order):
+    """Derived.antijump at many times at once (the jumps of w's antiderivative of `order`)."""
+    from .waveforms import Derived
+
+    k = order + w.derivative
+    if k < 0:
+        return w.gain * _antijumps(w.base, t, k) if isinstance(w.base, Derived) else np.zeros_like(t)
+    return w.gain * (np.asarray(w.base(t, k), float) - np.asarray(w.base(t, k, left=True), float))
 
 
 class ProbeMap:
@@ -119,12 +178,22 @@ class Integrator:
 
     def segments(self, grid, t_stop):
         """(i, a, b, sel) per smooth stretch between breakpoints; sel marks the output times it
-        records (right-continuous: a sample on a jump belongs to the stretch after it)."""
-        edges = [0.0] + self.inputs.breakpoints(t_stop) + [t_stop]
-        for i in range(len(edges) - 1):
-            a, b = edges[i], edges[i + 1]
-            last = i == len(edges) - 2
-            yield i, a, b, (grid >= a) & ((grid <= b) if last else (grid < b))
+        records (right-continuous: a sample on a jump belongs to the stretch after it): a
+        slice of the sorted grid (a mask if it is not sorted). The breakpoints are read as
+        the stretches are integrated."""
+        grid = np.asarray(grid, float)
+        ordered = grid.size < 2 or not np.any(grid[1:] < grid[:-1])
+        a = 0.0
+        ends = itertools.chain(((b, False) for b in self.inputs.iter_breakpoints(t_stop)),
+                               [(t_stop, True)])
+        for i, (b, last) in enumerate(ends):
+            if ordered:
+                sel = slice(int(np.searchsorted(grid, a, "left")),
+                            int(np.searchsorted(grid, b, "right" if last else "left")))
+            else:
+                sel = (grid >= a) & ((grid <= b) if last else (grid < b))
+            yield i, a, b, sel
+            a = b
 
     def across_jump(self, y, t):
         """y just after the breakpoint t: the regular part of the response to the impulses
@@ -193,10 +262,10 @@ class Integrator:
         """A loose run that measures the peak of every state and probe."""
         grid = np.linspace(0.0, t_stop, 401)
         guess = np.abs(y0).max(initial=0.0)
-        for b in self.inputs.breakpoints(t_stop)[:64]:   # the kicks the inputs give (impulses)
+        bps = list(itertools.islice(self.inputs.iter_breakpoints(t_stop), 64))
+        for b in bps:   # the kicks the inputs give (impulses)
             guess = max(guess, np.abs(self.across_jump(np.zeros_like(y0), b)).max(initial=0.0))
         bmax = 0.0
-        bps = self.inputs.breakpoints(t_stop)[:64]
         for tt in np.concatenate([np.linspace(0, t_stop, 64), bps]):   # right after each jump
             bmax = max(bmax, np.abs(self.rhs(tt, np.zeros_like(y0))).max(initial=0.0))
         self.nfev = 0
@@ -236,6 +305,49 @@ class Integrator:
         return out, ys
 
 
+MAX_SEGMENTS = 10 ** 7   # smooth stretches between breakpoints a run may have (each about 1 ms)
+MANY_SEGMENTS = 10 ** 5  # `netsim check` says how many above this
+
+
+def segment_count(net, t_stop):
+    """(segments, [(breakpoints, element), ...] most first): the smooth stretches between
+    source breakpoints a run of `net` to `t_stop` has, counted without generating them
+    (about, for very many; sources whose breakpoints coincide are merged when the sum
+    passes MAX_SEGMENTS)."""
+    srcs = [(el.waveform.count_breakpoints(t_stop), el) for el in net.elements.values()
+            if getattr(el, "waveform", None) is not None]
+    srcs.sort(key=lambda p: -p[0])
+    total = sum(c for c, _ in srcs)
+    if total > MAX_SEGMENTS >= srcs[0][0]:     # several sources: their union, counted
+        total = 0
+        for _ in Inputs([el.waveform for _, el in srcs]).iter_breakpoints(t_stop):
+            total += 1
+            if total > MAX_SEGMENTS:
+                break
+    return total + 1, srcs
+
+
+def _count(n) -> str:
+    """A count as people read it: 100,001 or 6.67e+11."""
+    return f"{n:,}" if n < 10 ** 9 else f"{n:.3g}"
+
+
+def refuse_many_segments(net, t_stop):
+    """segment_count(), or an InputError at the waveform with the most breakpoints when the
+    run would have more than MAX_SEGMENTS segments (refused before anything is generated)."""
+    from .check import where
+    from .errors import InputError
+
+    n, srcs = segment_count(net, t_stop)
+    if n > MAX_SEGMENTS:
+        c, el = srcs[0]
+        raise InputError(f"{el.name}'s waveform has about {_count(c)} breakpoints before stop ="
+                         f" {t_stop:g} s: the run would integrate {_count(n)} smooth segments one"
+                         f" by one, more than the {_count(MAX_SEGMENTS)} netsim allows",
+                         where(net, el, "waveform"), "a larger period or a shorter stop")
+    return n, srcs
+
+
 SPARSE_MIN = 400   # unknowns above which `auto` prefers the sparse stepper (dense SVDs grow as n³)
 
 
@@ -262,19 +374,19 @@ def _sparse(net, system, method, t_stop) -> bool:
 
 def simulate_transient(net, tr, probes=None, progress=None):
     """Run one transient analysis of a network; returns a results.TransientResult."""
-    from .analyses import snap
     from .assemble import assemble
     from .reduce import reduce_system
     from .results import TransientResult
     from .topology import check, index_one
 
     t0 = _time.perf_counter()
+    refuse_many_segments(net, tr.stop)
     check(net)
     system = assemble(net, probes, tr.initial)
     grid = tr.grid()
     # a sample within ulps of a breakpoint is evaluated just after it (right-continuity),
     # while its time keeps its exact decimal value
-    at = snap(grid, Inputs(system.inputs).breakpoints(tr.stop))
+    at = Inputs(system.inputs).snap(grid, tr.stop)
     sparse = _sparse(net, system, tr.method, tr.stop)
     red = None
     if not sparse:

@@ -8,8 +8,10 @@ sees them through ``breakpoints`` and ``jumps`` instead.
 from __future__ import annotations
 
 import csv
+import itertools
 import math
 import re
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +70,23 @@ class Waveform:
     def breakpoints(self, t_stop: float) -> list[float]:
         """Sorted times in (0, t_stop] where the value or a derivative is discontinuous."""
         return []
+
+    def breakpoint_chunks(self, t_stop: float):
+        """The breakpoints in (0, t_stop] as sorted float arrays, each after the last: a
+        waveform with very many (a fast pulse train) generates them as they are read."""
+        pts = self.breakpoints(t_stop)
+        if len(pts):
+            yield np.asarray(pts, dtype=float)
+
+    def iter_breakpoints(self, t_stop: float):
+        """The breakpoints in (0, t_stop], one float at a time, generated as they are read."""
+        for chunk in self.breakpoint_chunks(t_stop):
+            yield from chunk.tolist()
+
+    def count_breakpoints(self, t_stop: float) -> int:
+        """How many breakpoints there are in (0, t_stop] (about, for very many), without
+        generating them."""
+        return len(self.breakpoints(t_stop))
 
     def jumps(self, t: float, max_order: int) -> np.ndarray:
         """Right limit minus left limit of orders 0..max_order at time t."""
@@ -235,21 +254,113 @@ class Pulse(Waveform):
                 (lo_ - hi_) / self.fall if self.fall > 0 else 0.0)
         return lo_ if order == 0 else 0.0
 
+    def _periods(self, t_stop):
+        """The first and last period index (floats) whose corners may fall in (0, t_stop]."""
+        d, p = self.delay, self.period
+        return max(0.0, math.floor(-d / p) - 1.0), math.floor((t_stop - d) / p) + 1.0
+
+    def _offsets(self) -> int:
+        """Distinct corners per period (the start, the ends of rise, width and fall)."""
+        offs = {0.0, self.rise, self.rise + self.width, self.rise + self.width + self.fall}
+        return len({o for o in offs if o < self.period})
+
+    def count_breakpoints(self, t_stop):
+        if math.isinf(self.period):
+            return len(self.breakpoints(t_stop))
+        k0, k1 = self._periods(t_stop)
+        if k1 < k0:
+            return 0
+        if (k1 - k0 + 1.0) * 4 <= LIST_MAX:       # few: exactly
+            return sum(c.size for c in self.breakpoint_chunks(t_stop))
+        inside = (t_stop - max(self.delay, 0.0)) / self.period + 1.0
+        return int(min(max(inside, 0.0) * self._offsets(), 2.0 ** 62))
+
     def breakpoints(self, t_stop):
+        """A list, as every waveform's; beyond LIST_MAX of them a LazyBreakpoints, which
+        generates them when iterated or sliced (a 3 ps period over a second asked for
+        terabytes)."""
+        if not math.isinf(self.period):
+            k0, k1 = self._periods(t_stop)
+            if (k1 - k0 + 1.0) * self._offsets() > LIST_MAX:
+                return LazyBreakpoints(self, t_stop)
+        return [x for c in self.breakpoint_chunks(t_stop) for x in c.tolist()]
+
+    def breakpoint_chunks(self, t_stop):
+        """Corners period by period, PULSE_CHUNK periods at a time (the same arithmetic as
+        evaluation: s = delay + k*period, then + rise, + width, + fall)."""
         d, p = self.delay, self.period
         if math.isinf(p):
-            s, nxt = np.array([d]), np.array([math.inf])
+            chunks = [(np.array([d]), np.array([math.inf]))]
         else:
-            k0 = max(0.0, math.floor(-d / p) - 1.0)
-            k1 = math.floor((t_stop - d) / p) + 1.0
-            if k1 < k0:
+            k0, k1 = self._periods(t_stop)
+            chunks = self._period_chunks(k0, k1)
+        last = -math.inf
+        for s, nxt in chunks:
+            with np.errstate(invalid="ignore"):
+                c1, c2, c3 = self._corners(s)
+                pts = np.concatenate([s] + [c[c < nxt] for c in (c1, c2, c3)])
+            pts = pts[np.isfinite(pts) & (pts > 0.0) & (pts <= t_stop)]
+            pts = np.unique(pts)
+            pts = pts[pts > last]      # a period's corners lie in [s_k, s_k+1): only s repeats
+            if pts.size:
+                last = float(pts[-1])
+                yield pts
+
+    def _period_chunks(self, k0, k1):
+        """(s, next s) for the periods k0..k1, PULSE_CHUNK at a time."""
+        d, p = self.delay, self.period
+        k = k0
+        while k <= k1:
+            ks = np.arange(k, min(k + PULSE_CHUNK, k1 + 1.0))
+            if not ks.size or k + PULSE_CHUNK == k:   # indices beyond 2**53: no distinct periods
+                return
+            yield d + ks * p, d + (ks + 1.0) * p
+            k += PULSE_CHUNK
+
+
+PULSE_CHUNK = 4096       # periods of a pulse train generated at a time
+LIST_MAX = 2 ** 20       # breakpoints() returns a list up to about this many, else a LazyBreakpoints
+
+
+class LazyBreakpoints(Sequence):
+    """A waveform's breakpoints in (0, t_stop], too many to hold: generated chunk by chunk
+    when iterated, sliced from the front (``[:1000]`` generates a thousand). Its length is
+    counted by generating them all (without keeping them)."""
+
+    def __init__(self, wave: Waveform, t_stop: float):
+        self.wave, self.t_stop = wave, float(t_stop)
+        self._len = None
+
+    def __iter__(self):
+        return self.wave.iter_breakpoints(self.t_stop)
+
+    def __len__(self) -> int:
+        if self._len is None:
+            self._len = sum(c.size for c in self.wave.breakpoint_chunks(self.t_stop))
+        return self._len
+
+    def __bool__(self) -> bool:
+        return next(iter(self), None) is not None
+
+    def __getitem__(self, i):
+        if isinstance(i, slice):
+            if (i.step or 1) > 0 and (i.start or 0) >= 0 and i.stop is not None and i.stop >= 0:
+                return list(itertools.islice(self, i.start or 0, i.stop, i.step or 1))
+            idx = range(*i.indices(len(self)))
+            if not idx:
                 return []
-            k = np.arange(k0, k1 + 1.0)
-            s, nxt = d + k * p, d + (k + 1.0) * p
-        with np.errstate(invalid="ignore"):
-            c1, c2, c3 = self._corners(s)
-            pts = [s] + [c[c < nxt] for c in (c1, c2, c3)]
-        return _window(np.concatenate(pts), t_stop)
+            lo = min(idx[0], idx[-1])
+            part = list(itertools.islice(self, lo, max(idx[0], idx[-1]) + 1))
+            return [part[j - lo] for j in idx]
+        i = int(i)
+        if i < 0:
+            i += len(self)
+        for x in itertools.islice(self, i, i + 1) if i >= 0 else ():
+            return x
+        raise IndexError("breakpoint index out of range")
+
+    def __repr__(self) -> str:
+        return f"LazyBreakpoints({self.wave!r}, t_stop={self.t_stop!r})"
 
 
 class PWL(Waveform):
@@ -515,6 +626,12 @@ class Derived(Waveform):
 
     def breakpoints(self, t_stop):
         return self.base.breakpoints(t_stop)
+
+    def breakpoint_chunks(self, t_stop):
+        return self.base.breakpoint_chunks(t_stop)
+
+    def count_breakpoints(self, t_stop):
+        return self.base.count_breakpoints(t_stop)
 
     def antijump(self, t: float, order: int) -> float:
         """Jump at t of the order-th antiderivative (order < 0) of this derivative: for a
