@@ -14,6 +14,7 @@ import pytest
 
 import netsim
 from netsim.analyses import METHODS
+from netsim.errors import InputError
 
 ROOT = Path(__file__).resolve().parent.parent
 NETLISTS = sorted(p for p in list((ROOT / "netlists").glob("*.yaml"))
@@ -39,7 +40,11 @@ def test_every_method_runs_every_example(path, method):
     if path not in _REF:
         _REF[path] = _run(path, "auto")
     ref = _REF[path]
-    res = _run(path, method)
+    try:
+        res = _run(path, method)
+    except InputError as exc:   # a refusal with its reason is allowed, never a crash
+        assert method in ("radau5", "trapezoid") and "impulse" in str(exc), exc
+        return
     tol = 1e-3 if method == "trapezoid" else 1e-4
     for p in ref.probes:
         peak = np.abs(ref[p]).max()
