@@ -16,6 +16,7 @@ inputs, probe maps, factorization caches), and the adaptive trapezoidal rule its
 """
 from __future__ import annotations
 
+import heapq
 import itertools
 import math
 import time as _time
@@ -133,8 +134,16 @@ class Stepper:
         # probes and of every state
         peaks_x = np.zeros(self.E.shape[0])
         t_pilot = _time.perf_counter()
-        peak = self._pilot(t_stop, max(1, min(PILOT, int(round(t_stop / h_out)))), peaks_x)
-        floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-300)
+        n_pilot = max(1, min(PILOT, int(round(t_stop / h_out))))
+        peak = self._pilot(t_stop, n_pilot, peaks_x)
+        if self.inputs.waves and self._missed(t_stop, n_pilot):
+            # the pilot's steps missed the drive (pulses shorter than its step): scales of
+            # zero or of rounding made every error infinite, NaN or enormous (wrong results
+            # after a hundred seconds); again, landing on every breakpoint
+            peaks_x[:] = 0.0
+            peak = self._pilot(t_stop, n_pilot, peaks_x, land=True)
+        # (a floor of normal size: a subnormal one is zero while subnormals are flushed)
+        floor = (atol or 0.0) + 1e-3 * rtol * max(peak.max(initial=0.0), 1e-280)
         ptol = rtol * np.maximum(peak, 0.0) + floor
         stol = self._state_tol(peaks_x, rtol)
         self.tiny = np.maximum(TINY / rtol * stol, 1e-300)
@@ -150,10 +159,23 @@ class Stepper:
         self.timing["march_s"] = _time.perf_counter() - t_march
         return out
 
-    def _pilot(self, t_stop, steps, peaks):
+    def _missed(self, t_stop, steps) -> bool:
+        """Did the pilot's fixed steps see less than half of some input's largest value?
+        A piecewise-linear drive (pulse, pwl) takes its extremes at its breakpoints, which
+        are looked at a chunk at a time."""
+        seen = np.abs(self.inputs.at(np.minimum(np.arange(steps + 1) * (t_stop / steps), t_stop), 0))
+        seen = seen.max(axis=1)
+        top = seen.copy()
+        for chunk in self.inputs.breakpoint_chunks(t_stop):
+            for left in (False, True):
+                np.maximum(top, np.abs(self.inputs.at(chunk, 0, left)).max(axis=1), out=top)
+        return bool(np.any(top > 2.0 * seen))
+
+    def _pilot(self, t_stop, steps, peaks, land=False):
         """Each probe's peak (returned) and each state's (into `peaks`) from a coarse
         fixed-step trapezoidal pass: no error control and no landing on breakpoints, as
-        only the scales matter; ẋ for derivative probes by backward differences."""
+        only the scales matter; ẋ for derivative probes by backward differences.
+        `land`: also step onto every breakpoint (for drives the fixed steps miss)."""
         h = t_stop / steps
         f, M = self.factor(h, 0.5), self.explicit(h)
         x = self.restart(self.e_start.copy(), 0.0, 1e-7 * h)
@@ -161,8 +183,17 @@ class Stepper:
         pk = np.abs(self.probes(x, xd, 0.0))
         waves = bool(self.inputs.waves)
         bu = self.B @ self.u(0.0) if waves else None
-        for k in range(1, steps + 1):
-            t1 = min(k * h, t_stop)
+        ends = (min(k * h, t_stop) for k in range(1, steps + 1))
+        if land:
+            ends = heapq.merge(ends, self.inputs.iter_breakpoints(t_stop))
+        t0 = 0.0
+        for t1 in ends:
+            if land:                 # a step of its own length, up to this end
+                if t1 - t0 <= 1e-13 * t_stop:
+                    continue
+                h = t1 - t0
+                f, M = self.factor(h, 0.5), self.explicit(h)
+                t0 = t1
             rhs = M @ x
             if waves:
                 bu_next = self.B @ self.u(t1)
