@@ -216,7 +216,7 @@ def _name_max(folder: str) -> int:
 
 # what netsim appends to a netlist's name to name its output files (the longest counts)
 OUTPUT_SUFFIXES = (".csv", ".png", "_tf.png", "_ac.csv", "_ac.png", "_network.png", "_fit.png",
-                   "_sweep.csv", "_sweep.json", "_sweep.png", "_sweep.parquet")
+                   "_sweep.csv", "_sweep.json", "_sweep.png", "_sweep.parquet", "_sweep.skipped")
 
 
 def _existing_folder(folder) -> str:

@@ -224,13 +224,18 @@ def _table(raw, si: dict, ws: str, base_dir: str):
     except wf.TableError as exc:
         msg = str(getattr(exc, "message", exc))
         where = raw.where("file")
-        if "column" in msg:  # a name in the netlist is wrong, not the file
+        if msg.startswith(("no column", "time column", "value column")):
+            # a column the netlist names is missing or ambiguous: the netlist is wrong
             key = next((k for k in ("value", "time") if k in raw and f"the {k}" in msg), None)
             key = key or next((k for k in ("value", "time") if k in raw), "file")
             where = raw.where(key)
-        elif getattr(exc, "line", None):
+        elif getattr(exc, "line", None):   # a row of the file is wrong: its line
             from .errors import Pos
             where = Pos(path, exc.line, 1)
+        elif "column" in msg:  # no line: a column name in the netlist is wrong, not the file
+            key = next((k for k in ("value", "time") if k in raw and f"the {k}" in msg), None)
+            key = key or next((k for k in ("value", "time") if k in raw), "file")
+            where = raw.where(key)
         raise InputError(f"{ws}: {getattr(exc, 'message', exc)}", where) from None
     try:
         tscale = Quantity(1.0, tu).to("s").magnitude if tu else 1.0

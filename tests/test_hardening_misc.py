@@ -92,3 +92,17 @@ def test_kill_minus_nine_during_runs_leaves_no_partial_file(tmp_path):
     left = sorted(f.name for f in out.iterdir())
     assert left == ["long.csv"], left                      # the dead writers' temporaries are gone
     complete_or_absent()
+
+
+def test_a_bad_cell_of_a_table_is_reported_at_its_line_of_the_file(tmp_path):
+    """A row error mentions its column; it was placed at the netlist's `file:` key."""
+    from netsim.errors import InputError
+
+    (tmp_path / "tab.csv").write_text("t [s],v [N]\n0,1\n1,x\n2,3\n")
+    text = ("netsim: 1\nname: tb\ndomain: translational\nelements:\n"
+            "  M: {type: mass, nodes: [x], m: 1 kg}\n  K: {type: spring, nodes: [x, ground], k: 1 N/m}\n"
+            "  F: {type: force_source, nodes: [ground, x], waveform: {shape: table, file: tab.csv}}\n"
+            "analyses:\n  transient: {stop: 2 s}\n")
+    with pytest.raises(InputError) as info:
+        netsim.loads(text, file=str(tmp_path / "tb.yaml"))
+    assert str(info.value.pos).endswith("tab.csv:3:1")
