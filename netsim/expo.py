@@ -39,7 +39,7 @@ from .errors import SimulationError
 NODES = 6            # Gauss–Legendre nodes per step (the check uses NODES + 2)
 MAX_STATES = 150     # beyond this the block exponential costs more than an ODE solver
 MAX_HALVINGS = 12
-WORK = 2 ** 22       # forcing numbers (states or inputs × substeps × nodes) a march holds at once
+WORK = 2 ** 20       # forcing numbers (states or inputs × substeps × nodes) a march holds at once
 MAX_SUBSTEPS = 2 ** 20   # substeps of one pass over one segment
 RUN_SUBSTEPS = 2 ** 24   # substeps the halvings of a whole run may add, every pass counted
 BLOCKED = 2 ** 15    # passes of more substeps than this (and ≥ 2 per output step) are blocked
