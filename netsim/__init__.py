@@ -17,18 +17,20 @@ __all__ = ["load", "loads", "simulate", "plot", "InputError", "SimulationError",
 from .errors import InputError, SimulationError  # noqa: E402  (light: no numpy)
 
 
-def load(source, overrides=None, probes=None):
-    """Load and validate a netlist from a path (or YAML text); see `netsim.netlist.load`."""
+def load(source, overrides=None, probes=None, *, base=None, confine=None):
+    """Load and validate a netlist from a path (or YAML text); see `netsim.netlist.load`
+    (`confine=FOLDER`: every file the netlist names must lie inside FOLDER)."""
     from .netlist import load as _load
 
-    return _load(source, overrides=overrides, probes=probes)
+    return _load(source, overrides=overrides, probes=probes, base=base, confine=confine)
 
 
-def loads(text, file="<string>", overrides=None, probes=None):
-    """Load and validate a netlist from YAML text."""
+def loads(text, file="<string>", overrides=None, probes=None, *, base=None, confine=None):
+    """Load and validate a netlist from YAML text (`base`: the folder its file names are
+    relative to; `confine`: the folder they must lie in)."""
     from .netlist import loads as _loads
 
-    return _loads(text, file=file, overrides=overrides, probes=probes)
+    return _loads(text, file=file, overrides=overrides, probes=probes, base=base, confine=confine)
 
 
 def simulate(net, analysis=None, probes=None, progress=None):

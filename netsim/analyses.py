@@ -63,16 +63,16 @@ def output_grid(start: float, step: float, stop: float):
     import numpy as np
 
     span = (stop - start) / step
-    n = int(math.floor(span * (1 + 1e-15)))
+    n = int(math.floor(span * (1 + 1e-15))) if span >= 1 else 0   # a step beyond the run: 0
     i = np.arange(n + 1, dtype=np.int64 if n < 2**62 else float)
     (s_num, s_den), (h_num, h_den) = _decimal(start), _decimal(step)
     den = math.lcm(s_den, h_den)
-    big = abs(s_num * (den // s_den)) + abs(h_num * (den // h_den)) * n
+    big = abs(s_num * (den // s_den)) + abs(h_num * (den // h_den)) * max(n, 1)
     if den <= 10**22 and big < 2**53:   # (S + i·P)/D: exact integers, one correctly rounded division
         t = (s_num * (den // s_den) + i * (h_num * (den // h_den))) / float(den)
     else:
         t = start + step * i.astype(float)
-    t = t[t < stop - 1e-9 * step]
+    t = t[t < stop - 1e-9 * min(step, stop - start)]
     return np.append(t, stop)
 
 

@@ -49,8 +49,10 @@ class Note:
 
     def line(self) -> str:
         """The warning as printed on stderr, `FILE:LINE:COL: warning: MESSAGE (hint)`."""
-        text = f"{self.pos}: warning: {self.message}"
-        return text + (f" ({self.hint})" if self.hint else "")
+        from .errors import escape
+
+        text = f"{escape(str(self.pos))}: warning: {escape(self.message)}"
+        return text + (f" ({escape(self.hint)})" if self.hint else "")
 
 
 @dataclass

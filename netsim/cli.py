@@ -156,7 +156,9 @@ def cmd_compare(args) -> int:
         print(f"netsim: warning: probe {p} of {net_a.name} has no partner in {net_b.name}",
               file=sys.stderr)
     for w in cmp.unit_warnings:
-        print(f"netsim: warning: {w}", file=sys.stderr)
+        from .errors import escape
+
+        print(f"netsim: warning: {escape(w)}", file=sys.stderr)
     png = None
     if args.plot is not None:
         png = args.plot or os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png")

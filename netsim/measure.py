@@ -200,8 +200,10 @@ def _read_rows(lines, path):
 
 
 def _shown(cell: str) -> str:
-    """A cell as messages quote it: repr, at most 40 characters of it."""
-    return repr(cell) if len(cell) <= 40 else repr(cell[:40]) + "..."
+    """A cell as messages quote it: escaped, at most 40 characters of it."""
+    from .errors import excerpt
+
+    return "'" + excerpt(cell) + "'"
 
 
 def _detect_time(meas: Measured) -> str:

@@ -158,3 +158,10 @@ def test_ground_has_no_initial_state(key):
     text = _base_step("0", True).replace("method: auto", f"method: auto, initial: {{{key}: 1}}")
     with pytest.raises(InputError, match="ground is the reference"):
         netsim.loads(text)
+
+
+@pytest.mark.parametrize("step", ["1e300 s", "1e106 s"])
+def test_a_step_beyond_the_run_gives_start_and_stop(step):
+    """Fuzzer: step: 1e300 overflowed the exact grid's integers (OverflowError)."""
+    text = SQUARE.replace("transient: {stop: 10 ms, step: 10 us}", f"transient: {{stop: 1 s, step: {step}}}")
+    assert list(netsim.loads(text).analyses["transient"].grid()) == [0.0, 1.0]

@@ -7,7 +7,8 @@ same FILE:LINE:COL. The documents: every YAML file of the project, a list of tri
 cases (each YAML feature the fast reader declines, and each it takes), and hypothesis'
 random mutations of those (derandomized: the same examples every run).
 
-The one intended difference: a recursive alias (`a: &x [*x]`) made the old reader recurse
+Intended differences: a character YAML does not allow is reported at its own line and
+column on one line (the reference: 1:1 and a character position); and a recursive alias (`a: &x [*x]`) made the old reader recurse
 until Python gave up (a traceback); now it is an input error at the alias.
 """
 from __future__ import annotations
@@ -17,6 +18,7 @@ import glob
 import importlib.util
 import math
 import pickle
+import re
 from pathlib import Path
 
 import pytest
@@ -60,9 +62,27 @@ def outcome(load, text):
         return ("recursion",)
 
 
+_READER_ERROR = re.compile(r'^f\.yaml:1:1: error: (YAML syntax: unacceptable character #x[0-9a-f]+: .*)'
+                           r'\\n  in "<unicode string>", position (\d+)$')
+
+
+def reference(text):
+    """The reference's outcome, but for the second intended difference: a character YAML does
+    not allow is reported at its line and column, on one line (the reference said 1:1 and
+    added a second line with a character position)."""
+    want = outcome(ref.load_text, text)
+    m = want[0] == "error" and _READER_ERROR.match(want[1][0])
+    if not m:
+        return want
+    index = len(text.encode("utf-8")[:int(m.group(2))].decode("utf-8"))
+    line, col = yp.line_col(text, index)
+    return ("error", [f"f.yaml:{line}:{col}: error: {m.group(1)}"
+                      " (write it as an escape in a double-quoted string, or delete it)"])
+
+
 def same(text):
     """The reference's outcome, the full reader's and the fast reader's (if it takes it)."""
-    want = outcome(ref.load_text, text)
+    want = reference(text)
     got = outcome(yp.load_text, text)
     assert got == want, text
     if text.strip():
