@@ -354,7 +354,13 @@ class _Direct:
     def __call__(self, s):
         """(G(s), the size of its terms): a G far below its terms is rounding of a G ≡ 0."""
         M = (s * self.E + self.G) * self.dr[:, None] * self.dc[None, :]
-        x = np.linalg.solve(M, self.b * self.dr) * self.dc if len(self.b) else np.zeros(0)
+        try:
+            x = np.linalg.solve(M, self.b * self.dr) * self.dc if len(self.b) else np.zeros(0)
+        except np.linalg.LinAlgError:
+            from .errors import SimulationError
+
+            raise SimulationError(f"the network's equations are singular at s = {s:.6g} 1/s (element"
+                                  " values too far apart for double precision?)") from None
         row = self.cx + s * self.cd
         d = self.d[0] + s * self.d[1]
         return row @ x + d, np.abs(row).sum() * np.abs(x).max(initial=0.0) + abs(d)

@@ -76,7 +76,10 @@ def moving_part(A, C):
         return A
     norm = np.abs(A).sum(axis=1).max(initial=0.0) or 1.0
     thr = ZERO_TOL * max(np.abs(np.linalg.eigvals(A)).max(initial=0.0), norm)
-    T, Z, k = la.schur(A, output="real", sort=lambda re, im: math.hypot(re, im) <= thr)
+    try:
+        T, Z, k = la.schur(A, output="real", sort=lambda re, im: math.hypot(re, im) <= thr)
+    except la.LinAlgError:   # the ordering fails on rounding-level clusters (k = 1e40 N/m):
+        return A             # keep every eigenvalue rather than guess which are static
     if k == 0:
         return A
     rows = np.linalg.norm(C, axis=1)

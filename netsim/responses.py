@@ -152,7 +152,10 @@ def resonances(tf, f_range=None) -> list:
     undamped pole's peak is (its frequency, ∞)."""
     if tf.is_zero:
         return []
-    lo, hi = f_range or frequency_range(tf)
+    lo, hi = (float(v) for v in (f_range or frequency_range(tf)))
+    lo, hi = max(lo, 1e-300), min(hi, 1e300)     # a band beyond the floats (1e300 rad/s drives)
+    if not (math.isfinite(lo) and math.isfinite(hi) and hi > lo):
+        return []
     f = np.geomspace(lo, hi, 4001)
     return peaks(lambda x: abs(complex(tf.freqresp(x))), f, np.abs(tf.freqresp(f)),
                  undamped_hz(tf.poles))

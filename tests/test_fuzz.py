@@ -791,3 +791,16 @@ def _main(argv: list) -> int:
 
 if __name__ == "__main__":
     sys.exit(_main(sys.argv[1:]))
+
+
+FOUND = (831, 1272, 1954, 2747, 3987)   # internal errors the harness found beyond the default cases
+
+
+def test_cases_the_fuzzer_found_stay_fixed():
+    """Seed-0 cases that once ended in an internal error: a Schur reordering that failed on
+    1e40 N/m springs, a singular frequency solve at 1e280 kg, an output grid with step 1e300 s
+    overflowing, a Bode band beyond the floats (a 1e300 rad/s drive)."""
+    failures = []
+    for i in FOUND:
+        failures += run_cases("netlist", i, i + 1)
+    assert not failures, _report(failures)
