@@ -318,12 +318,15 @@ def segment_count(net, t_stop):
             if getattr(el, "waveform", None) is not None]
     srcs.sort(key=lambda p: -p[0])
     total = sum(c for c, _ in srcs)
-    if total > MAX_SEGMENTS >= srcs[0][0]:     # several sources: their union, counted
-        total = 0
-        for _ in Inputs([el.waveform for _, el in srcs]).iter_breakpoints(t_stop):
-            total += 1
-            if total > MAX_SEGMENTS:
-                break
+    if total > MAX_SEGMENTS and len(srcs) > 1:   # several sources: their union counts
+        if srcs[0][0] > MAX_SEGMENTS:
+            total = srcs[0][0]                   # at least the largest's
+        else:                                    # counted, up to the bound
+            total = 0
+            for _ in Inputs([el.waveform for _, el in srcs]).iter_breakpoints(t_stop):
+                total += 1
+                if total > MAX_SEGMENTS:
+                    break
     return total + 1, srcs
 
 
