@@ -12,9 +12,10 @@ nothing; the only error is the interpolation of b, estimated by repeating each s
 with two more nodes and halving the step until every probe is within rtol × its peak.
 
 The work is bounded. Memory: a pass holds at most WORK numbers of forcing at once (long
-segments are marched in chunks, with the same arithmetic). Time: a pass over a segment
-takes at most MAX_SUBSTEPS substeps and a run RUN_SUBSTEPS in all; a drive too fast to
-resolve within them is a SimulationError that says so, not hours and a MemoryError. Long
+segments are marched in chunks, with the same arithmetic). Time: a halved pass over a
+segment takes at most MAX_SUBSTEPS substeps, and the halvings of a run RUN_SUBSTEPS in all
+(one substep per output step is always allowed); a drive too fast to resolve within them
+is a SimulationError that says so, not hours and a MemoryError. Long
 passes of many substeps per output step add the forcing of one output step's substeps
 first (y ← e^{A·span}·y + Σ_j Φ^{m−1−j}·g_j, vectorised over the output steps), so the loop
 in Python runs once per output step, not once per substep.

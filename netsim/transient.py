@@ -19,6 +19,7 @@ from .errors import SimulationError
 PILOT_RTOL = 1e-4
 MAX_EXPO_STATES = 150   # `auto` integrates up to this many states exponentially (expo.py)
 STIFF = 2e4          # |λ|max · t_stop above which an explicit method would be stability-bound
+SCIPY_MIN_RTOL = 100 * np.finfo(float).eps   # the least rtol scipy's solvers take
 METHOD_NAMES = {"dop853": "DOP853", "radau": "Radau", "bdf": "BDF", "lsoda": "LSODA"}
 
 
@@ -292,8 +293,9 @@ class Integrator:
             A = self.A
             extra = ({"jac": A} if method in ("Radau", "BDF") else
                      {"jac": lambda _t, _y: A} if method == "LSODA" else {})
-            sol = solve_ivp(self.rhs, (a, b), y, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                            **extra)
+            # scipy raises rtol to 100·eps itself, with a warning on the user's terminal
+            sol = solve_ivp(self.rhs, (a, b), y, method=method, t_eval=t_eval,
+                            rtol=max(rtol, SCIPY_MIN_RTOL), atol=atol, **extra)
             if sol.status != 0:
                 raise SimulationError(f"the solver failed at t = {sol.t[-1]:.6g} s: {sol.message}")
             if te.size:

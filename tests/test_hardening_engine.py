@@ -159,6 +159,23 @@ def test_a_stiff_network_at_rtol_1e13_stops_at_the_rounding_floor():
     assert np.all(np.abs(a - b) <= 1e-9 * np.abs(a).max(axis=1, keepdims=True))
 
 
+@pytest.mark.parametrize("method", ["dop853", "radau", "bdf", "lsoda"])
+def test_scipy_methods_at_the_smallest_rtol_warn_of_nothing(method):
+    """scipy raises rtol below 100·eps itself (the same numbers) but printed a UserWarning
+    on the user's terminal for rtol 1e-13."""
+    import warnings
+
+    net = netsim.load(REPO / "netlists/examples/sdof_free.yaml")
+    tr = net.analyses["transient"]
+    tr.rtol, tr.method, tr.stop = 1e-13, method, 0.3
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = netsim.simulate(net, tr)
+    w = math.sqrt(400.0 - 1.0)
+    ref = 0.1 / w * np.exp(-res.t) * np.sin(w * res.t)
+    assert np.abs(res["x(mass)"] - ref).max() < 1e-8 * np.abs(ref).max()
+
+
 def _exponential(path, **tr_changes):
     from netsim.assemble import assemble
     from netsim.expo import Exponential
