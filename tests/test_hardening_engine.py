@@ -190,12 +190,16 @@ def _exponential(path, **tr_changes):
     return Exponential(it), it, tr.grid()
 
 
-@pytest.mark.parametrize("m", [2, 16, 64])
-def test_the_blocked_pass_agrees_with_the_march_of_every_substep(m):
+@pytest.mark.parametrize("m,irregular", [(2, False), (16, False), (64, False), (8, True)])
+def test_the_blocked_pass_agrees_with_the_march_of_every_substep(m, irregular):
     """Many substeps per output step are summed per output step first (one Python step per
-    output step): the same states as marching every substep, to rounding."""
+    output step): the same states as marching every substep, to rounding (also with output
+    steps of hundreds of different lengths)."""
     ex, it, grid = _exponential("netlists/rail2dof_mech.yaml")
     knots = grid[:1001]
+    if irregular:
+        extra = np.random.default_rng(0).uniform(0.0, knots[-1], 300)
+        knots = np.unique(np.concatenate([knots[::3], extra]))
     spans = np.array([float(f"{h:.11g}") for h in np.diff(knots)])
     y = it.start_state()
     seq = ex.march(y, (knots[:-1, None] + spans[:, None] * (np.arange(m) / m)).ravel(),
