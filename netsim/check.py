@@ -308,6 +308,10 @@ def source_at_start(net) -> list:
 def impulses(net) -> list:
     """Across sources whose waveform jumps while its derivative drives the node (a displacement
     step): the network takes an impulse there, as the textbook base-step response."""
+    import itertools
+
+    import numpy as np
+
     from .library import domains
     from .waveforms import Derived
 
@@ -318,15 +322,16 @@ def impulses(net) -> list:
         d = src.etype.derivative if src.waveform is not None else 0
         if src.kind != "across_source" or not d or stop is None:
             continue
-        wave = Derived(src.waveform, derivative=d)
-        for b in src.waveform.breakpoints(stop)[:1000]:
-            dw = wave.antijump(b, -1) if 0 < b < stop else 0.0
-            if dw:
-                unit = domains()[src.domain].across["unit"].split("/")[0]
-                out.append(Note(where(net, src, "waveform"),
-                                f"{src.name} jumps by {dw:.4g} {unit} at t = {b:.6g} s: springs on its"
-                                " node deflect at once and dampers pass an impulse (b times the jump)"))
-                break
+        bps = np.fromiter(itertools.islice(src.waveform.iter_breakpoints(stop), 1000), float)
+        bps = bps[(bps > 0) & (bps < stop)]
+        dws = Derived(src.waveform, derivative=d).antijump(bps, -1)
+        hit = np.flatnonzero(dws)
+        if hit.size:
+            b, dw = bps[hit[0]], dws[hit[0]]
+            unit = domains()[src.domain].across["unit"].split("/")[0]
+            out.append(Note(where(net, src, "waveform"),
+                            f"{src.name} jumps by {dw:.4g} {unit} at t = {b:.6g} s: springs on its"
+                            " node deflect at once and dampers pass an impulse (b times the jump)"))
     return out
 
 

@@ -62,7 +62,7 @@ class Inputs:
                 continue
             for chunk in w.breakpoint_chunks(t_stop):
                 chunk = chunk[(chunk > 0) & (chunk < t_stop)]
-                if chunk.size and any(np.any(_antijumps(w, chunk, -1 - d)) for d in range(2)):
+                if chunk.size and any(np.any(w.antijump(chunk, -1 - d)) for d in range(2)):
                     return True
         return False
 
@@ -109,16 +109,6 @@ class Inputs:
             if hi > lo:
                 grid[lo:hi] = snap(grid[lo:hi], chunk)
         return grid
-
-
-def _antijumps(w, t, order):
-    """Derived.antijump at many times at once (the jumps of w's antiderivative of `order`)."""
-    from .waveforms import Derived
-
-    k = order + w.derivative
-    if k < 0:
-        return w.gain * _antijumps(w.base, t, k) if isinstance(w.base, Derived) else np.zeros_like(t)
-    return w.gain * (np.asarray(w.base(t, k), float) - np.asarray(w.base(t, k, left=True), float))
 
 
 class ProbeMap:

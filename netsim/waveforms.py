@@ -633,15 +633,17 @@ class Derived(Waveform):
     def count_breakpoints(self, t_stop):
         return self.base.count_breakpoints(t_stop)
 
-    def antijump(self, t: float, order: int) -> float:
-        """Jump at t of the order-th antiderivative (order < 0) of this derivative: for a
-        displacement source's velocity (order -1) the displacement's own jump Δw, the
-        strength of the Dirac impulse the velocity carries there."""
+    def antijump(self, t, order: int):
+        """Jump at t (a float, or an array of times) of the order-th antiderivative (order < 0)
+        of this derivative: for a displacement source's velocity (order -1) the displacement's
+        own jump Δw, the strength of the Dirac impulse the velocity carries there."""
         k = order + self.derivative
         if k < 0:
-            inner = self.base.antijump(t, k) if isinstance(self.base, Derived) else 0.0
-            return self.gain * inner
-        return self.gain * float(self.base(t, k) - self.base(t, k, left=True))
+            inner = self.base.antijump(t, k) if isinstance(self.base, Derived) else np.zeros_like(t, float)
+        else:
+            inner = np.asarray(self.base(t, k), float) - np.asarray(self.base(t, k, left=True), float)
+        out = self.gain * inner
+        return float(out) if np.ndim(t) == 0 else out
 
 
 SHAPES = {"constant": Constant, "step": Step, "sine": Sine, "pulse": Pulse, "pwl": PWL,
