@@ -76,6 +76,18 @@ def output_grid(start: float, step: float, stop: float):
     return np.append(t, stop)
 
 
+def grid_points(start: float, step: float, stop: float) -> int:
+    """How many times output_grid(start, step, stop) has, without making them (the grid's
+    own count; for a grid too long to count exactly, an estimate)."""
+    span = (stop - start) / step
+    if span >= 1e15:
+        return int(span) + 2
+    if span < 1:
+        return 2                                  # a step beyond the run: start and stop
+    n = math.floor(span * (1 + 1e-15))
+    return n + (1 if n >= span - 1e-9 else 2)    # stop on the grid, or after its last step
+
+
 def snap(grid, points, ulps: float = 4.0):
     """The grid with every time within a few ulps of a breakpoint set exactly to it, so a
     sample on a jump is right-continuous whatever the rounding of either."""
@@ -203,8 +215,7 @@ def _transient(net, spec, pos) -> Transient:
     from .results import MAX_CELLS, check_size
 
     span = (stop - start) / step
-    n = math.floor(span * (1 + 1e-15)) if span < 1e15 else None   # as output_grid counts
-    too_big = n is not None and check_size(n + (1 if n >= span - 1e-9 else 2), len(net.probes))
+    too_big = span < 1e15 and check_size(grid_points(start, step, stop), len(net.probes))
     if too_big:
         fit = MAX_CELLS // (len(net.probes) + 1) - 1      # steps that fit
         least = (stop - start) / max(fit, 1)

@@ -343,7 +343,9 @@ def run_size(net) -> list:
     tr = net.analyses.get("transient")
     if tr is None:
         return []
-    points = int((tr.stop - tr.start) / tr.step) + 2
+    from .analyses import grid_points
+
+    points = grid_points(tr.start, tr.step, tr.stop)
     probes = max(len(net.probes), 1)
     pos = tr.pos or net.where()
     if points < MIN_POINTS:

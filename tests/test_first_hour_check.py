@@ -21,7 +21,7 @@ def _warnings(wave="0", analyses="analyses:\n  transient: {stop: 2 s, step: 1 ms
 
 def test_too_few_and_very_many_points_are_said():
     few = _warnings(analyses="analyses:\n  transient: {stop: 2 s, step: 1 s}\n")
-    assert any("only 4 output points" in m for m in few)
+    assert any("only 3 output points" in m for m in few)   # 0, 1 and 2 s
     many = _warnings(analyses="analyses:\n  transient: {stop: 2 s, step: 1 us}\n")
     assert any("2e+06 output points" in m and "MiB" in m for m in many)
     assert not [m for m in _warnings() if "points" in m]

@@ -165,3 +165,12 @@ def test_a_step_beyond_the_run_gives_start_and_stop(step):
     """Fuzzer: step: 1e300 overflowed the exact grid's integers (OverflowError)."""
     text = SQUARE.replace("transient: {stop: 10 ms, step: 10 us}", f"transient: {{stop: 1 s, step: {step}}}")
     assert list(netsim.loads(text).analyses["transient"].grid()) == [0.0, 1.0]
+
+
+@pytest.mark.parametrize("start, step, stop", [(0, 1, 2), (0, 1e-6, 2), (0, 0.3, 1), (0, 1e300, 1),
+                                               (0.1, 0.3, 1.0), (0, 1e-5, 0.01), (0, 1e-13, 1e-10)])
+def test_grid_points_counts_the_grid(start, step, stop):
+    """check and the memory bound count the grid with grid_points, without making it."""
+    from netsim.analyses import grid_points, output_grid
+
+    assert grid_points(start, step, stop) == len(output_grid(start, step, stop))
