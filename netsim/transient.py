@@ -231,8 +231,8 @@ class Integrator:
         tol_y = self._atol(ysc, psc, rtol, atol)
         # BDF's error estimate is the loosest of scipy's: it missed 0.1·rtol by 25x on an
         # undamped oscillator (tests/test_stiff_scales.py), so it is asked for ten times more
-        inner = 0.01 * rtol if method == "BDF" else 0.1 * rtol
-        return self._sweep(y0, grid, t_stop, method, inner, inner / (0.1 * rtol) * tol_y)[0]
+        tighter = 0.1 if method == "BDF" else 1.0
+        return self._sweep(y0, grid, t_stop, method, tighter * 0.1 * rtol, tighter * tol_y)[0]
 
     def _atol(self, ysc, psc, rtol, atol):
         """Absolute tolerance per state so each probe stays within rtol × its peak."""
