@@ -4,11 +4,11 @@ and the sparse-solver comparison behind netsim's choice.
     python benchmarks/solvers.py [--sizes 1000,10000,100000] [--families ladder,chain]
 
 The matrix is the one netsim's trapezoid factors, M = E/h + G/2, from netsim's own
-assembly (`netsim.load`, `netsim.assemble.assemble`), at h = the output step. Timed
+assembly (`netsim.load`, `netsim.engine.assemble.assemble`), at h = the output step. Timed
 (medians of batches, in-process, one core busy):
 - SuperLU (scipy.sparse.linalg.splu, COLAMD column order): `lu.solve(b)`;
 - SuperLU on the RCM-reordered matrix with its natural order;
-- banded LAPACK after RCM as netsim does it: `netsim.linsolve.Factored(...).solve(b)` (dgbtrs
+- banded LAPACK after RCM as netsim does it: `netsim.engine.linsolve.Factored(...).solve(b)` (dgbtrs
   plus the permutation gather and scatter), and the bare `dgbtrs` call;
 - KLU (PyPI wheel `pyklu`, module PyKLU) when it is importable.
 netsim's per-step cost is its Stepper's run time (pilot march included) divided by the
@@ -49,7 +49,7 @@ def _timeit(fn, min_time=0.3, batches=7):
 
 def load_system(family, n, rtol, out_dir):
     import netsim
-    from netsim.assemble import assemble
+    from netsim.engine.assemble import assemble
 
     c = circuits.circuit(family, n)
     path = Path(out_dir) / f"{c.name}_rtol{rtol:g}.yaml"
@@ -60,7 +60,7 @@ def load_system(family, n, rtol, out_dir):
     tr = net.analyses["transient"]
     t0 = time.perf_counter()
     try:
-        from netsim.topology import check
+        from netsim.engine.topology import check
 
         check(net)
     except ImportError:
@@ -144,7 +144,7 @@ def solve_costs(E, G, h, with_klu=True):
     out["SuperLU (COLAMD)"] = (tf, _timeit(lambda: lu.solve(b)), lu.L.nnz + lu.U.nnz)
 
     try:
-        from netsim.linsolve import Factored, _ordering
+        from netsim.engine.linsolve import Factored, _ordering
 
         perm, band = _ordering(E.tocsr(), G.tocsr())
     except ImportError:
@@ -228,7 +228,7 @@ def solve_costs(E, G, h, with_klu=True):
 def _scheme_cost(system, tr, scheme):
     """One in-process run of netsim's sparse stepper with `scheme`; its per-step cost and the
     cost of one solve with each matrix it factored at its longest step."""
-    from netsim.stepper import Stepper
+    from netsim.engine.stepper import Stepper
 
     st = Stepper(system, scheme=scheme)
     st.run(tr.grid(), tr.stop, tr.rtol, tr.atol)

@@ -18,9 +18,9 @@ from .errors import InputError, SimulationError  # noqa: E402  (light: no numpy)
 
 
 def load(source, overrides=None, probes=None, *, base=None, confine=None):
-    """Load and validate a netlist from a path (or YAML text); see `netsim.netlist.load`
+    """Load and validate a netlist from a path (or YAML text); see `netsim.model.netlist.load`
     (`confine=FOLDER`: every file the netlist names must lie inside FOLDER)."""
-    from .netlist import load as _load
+    from .model.netlist import load as _load
 
     return _load(source, overrides=overrides, probes=probes, base=base, confine=confine)
 
@@ -28,7 +28,7 @@ def load(source, overrides=None, probes=None, *, base=None, confine=None):
 def loads(text, file="<string>", overrides=None, probes=None, *, base=None, confine=None):
     """Load and validate a netlist from YAML text (`base`: the folder its file names are
     relative to; `confine`: the folder they must lie in)."""
-    from .netlist import loads as _loads
+    from .model.netlist import loads as _loads
 
     return _loads(text, file=file, overrides=overrides, probes=probes, base=base, confine=confine)
 
@@ -40,16 +40,16 @@ def simulate(net, analysis=None, probes=None, progress=None):
     ----------
     net : Network
         From `load` or `loads`.
-    analysis : netsim.analyses.Transient, optional
+    analysis : netsim.model.analyses.Transient, optional
         Default: the netlist's own `transient` analysis.
     probes : list of str, optional
         Probe texts to record instead of the netlist's.
     progress : callable, optional
         Called now and then with the simulated time reached (s).
     """
-    from .analyses import resolve_probe
+    from .model.analyses import resolve_probe
     from .errors import InputError as _IE
-    from .transient import simulate_transient
+    from .engine.transient import simulate_transient
 
     tr = analysis if analysis is not None else net.analyses.get("transient")
     if tr is None:
@@ -61,6 +61,6 @@ def simulate(net, analysis=None, probes=None, progress=None):
 
 def plot(res, path):
     """Write the PNG of a transient result (one panel per probe)."""
-    from .plotting import plot_transient
+    from .report.plotting import plot_transient
 
     return plot_transient(res, path)

@@ -1,6 +1,7 @@
 """Errors that the command line turns into exit statuses and `FILE:LINE:COL: error:` lines."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple
 
 _ESCAPES = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
@@ -133,3 +134,17 @@ def missing_dependency(exc: ImportError) -> MissingDependency | None:
         return MissingDependency(f"netsim needs {top}, which is not installed or cannot be imported",
                                  None, f"pip install {CORE[top]}, or reinstall netsim")
     return None
+
+
+@dataclass
+class Note:
+    """One warning: where, what, and what to do."""
+
+    pos: Pos
+    message: str
+    hint: str | None = None
+
+    def line(self) -> str:
+        """The warning as printed on stderr, `FILE:LINE:COL: warning: MESSAGE (hint)`."""
+        text = f"{escape(str(self.pos))}: warning: {escape(self.message)}"
+        return text + (f" ({escape(self.hint)})" if self.hint else "")

@@ -1,8 +1,8 @@
 """The networkx form of the index-1 test, formerly the engine's: the reference that
-`netsim.topology.index_one` (union-find, no graph library) is tested against."""
+`netsim.engine.topology.index_one` (union-find, no graph library) is tested against."""
 import networkx as nx
 
-from netsim.probes import GROUND
+from netsim.model.probes import GROUND
 
 
 def index_one(net) -> bool:

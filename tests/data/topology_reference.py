@@ -10,7 +10,7 @@ variable has nowhere to go). Each is reported in the user's terms, naming nodes 
 from __future__ import annotations
 
 from netsim.errors import SimulationError
-from netsim.probes import GROUND
+from netsim.model.probes import GROUND
 
 
 class TopologyError(SimulationError):

@@ -1,0 +1,486 @@
+"""`netsim dual`: the analogous network of the other domain, written as a normal netlist.
+
+Mobility keeps the topology and maps kind to kind. Impedance swaps A and T kinds and
+replaces the topology by its planar dual: each mesh (face of a planar embedding, found
+with networkx) becomes a node, one face becomes ground, and each element joins the two
+faces it separates. Through an element, the dual's through variable is the original's
+across difference and vice versa, so probes pair one to one; the generated netlist says
+`analog_of`, `map` and `scale`, and `netsim compare` needs nothing more.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+from dataclasses import dataclass, field
+
+from ..errors import InputError
+from ..model.library import analogies, element_types
+from ..model.probes import GROUND
+
+PREFIX = {"capacitor": "C", "inductor": "L", "resistor": "R", "voltage_source": "V",
+          "current_source": "I", "mass": "M", "spring": "K", "damper": "B",
+          "velocity_source": "V", "force_source": "F", "displacement_source": "Y"}
+
+
+@dataclass
+class DualElement:
+    """One element of the dual network, with the text of its value and where it came from."""
+
+    name: str
+    type: str
+    nodes: tuple
+    value: str | None = None        # text of the parameter value
+    waveform: object = None         # YAML-ready waveform (text or dict)
+    origin: str = ""
+
+
+@dataclass
+class Dual:
+    """A dual network ready to be written."""
+
+    source: object
+    analogy: str
+    scale: float
+    domain: str
+    elements: list = field(default_factory=list)
+    probe_map: dict = field(default_factory=dict)   # source probe text -> dual probe text
+    node_map: dict = field(default_factory=dict)    # dual node -> source node (mobility)
+    elem_map: dict = field(default_factory=dict)    # dual element -> source element
+    faces: dict = field(default_factory=dict)       # dual node -> source elements around it
+    unpaired: list = field(default_factory=list)
+    ends: dict = field(default_factory=dict)        # source element -> natural ends of its dual
+
+
+def _table(analogy: str, from_domain: str) -> dict:
+    """type -> (dual type, row of the analogy table), for the direction the source needs."""
+    spec = analogies()[analogy]["elements"]
+    if from_domain == "translational":
+        return {mech: (row["electrical"], row) for mech, row in spec.items()}
+    return {row["electrical"]: (mech, row) for mech, row in spec.items() if not row.get("derivative")}
+
+
+def _conv(analogy: str, signal: str, S: float, to_elec: bool) -> str:
+    """Text of the factor that turns a source signal into the dual's (velocity -> voltage, ...)."""
+    elec = {"mobility": ("V", "A"), "impedance": ("A", "V")}[analogy][signal != "across"]
+    if signal == "across":
+        return f"1 {_u(elec + '*s/m')}" if to_elec else f"1 {_u('m/' + elec + '/s')}"
+    return f"{_num(1 / S)} {_u(elec + '/N')}" if to_elec else f"{_num(S)} {_u('N/' + elec)}"
+
+
+def _qtext(el, raw, unit: str) -> str:
+    """The text of a value with its unit attached when the netlist gave a bare number."""
+    from ..read.values import Values
+
+    if el.in_part:  # part parameters are not in the generated netlist: write the number
+        return f"{el.value!r} {_u(unit)}"
+    q = Values(el.env).quantity(raw, el.pos, el.name)
+    return f"({raw}) * 1 {_u(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
+
+
+def _value(el, dual_type: str, rule: str, S: float) -> str:
+    """The dual element's value: divide (x / S, or x * S back) or invert (S / x)."""
+    et, dt = el.etype, element_types()[dual_type]
+    x = _qtext(el, el.raw[et.param], et.unit)
+    mech_is_source = et.domain == "translational"
+    if rule == "invert":
+        inner = re.fullmatch(r"\(([^()]*) [^()]*\) / \((.*)\)", x)   # S / (S / X) is X
+        if inner and float(inner.group(1)) == S:
+            return inner.group(2)
+        return f"({_num(S)} {_u(dt.unit + '*' + et.unit)}) / ({x})"
+    if mech_is_source:
+        return f"({x}) / ({_num(S)} {_u(et.unit + '/' + dt.unit)})"
+    inner = re.fullmatch(rf"\((.*)\) / \(([^()]*) {re.escape(_u(dt.unit + '/' + et.unit))}\)", x)
+    if inner and float(inner.group(2)) == S:                           # (X / S) * S is X
+        return inner.group(1)
+    return f"({x}) * ({_num(S)} {_u(dt.unit + '/' + et.unit)})"
+
+
+def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
+    """The dual source's waveform: the same shape, its signal converted into the other domain."""
+    from ..read.expr import evaluate
+    from ..read.values import Values
+
+    et = el.etype
+    if el.in_part:
+        raise InputError(f"element {el.name}: the dual of a source inside a part is not supported yet",
+                         el.pos, "write the source at the top level of the netlist")
+    conv = _conv(analogy, row["signal"], S, to_elec)
+    raw = el.raw["waveform"]
+    d_add = row.get("derivative", 0) if to_elec else -row.get("derivative", 0) if _is_displacement(el) else 0
+    if not isinstance(raw, dict):
+        if d_add:
+            raise InputError(f"element {el.name}: a constant displacement has no dual source", el.pos)
+        return f"({_qtext(el, raw, et.unit)}) * {conv}"
+    wave = dict(raw)
+    d = int(wave.pop("derivative", 0)) + d_add
+    if not 0 <= d <= 2:
+        raise InputError(f"element {el.name}: the dual would need derivative {d} of the waveform", el.pos)
+    if d:
+        wave["derivative"] = d
+    old = wave.pop("gain", None)
+    total = evaluate(conv, {})
+    if old is not None:
+        total = total * Values(el.env).quantity(old, raw.where("gain"), f"{el.name} gain")
+    if not (total.dimensionless and abs(float(total.to_base_units().magnitude) - 1) < 1e-12):
+        wave["gain"] = f"({old}) * {conv}" if old is not None else conv
+    return wave
+
+
+def _name(old: str, new_type: str, taken: set) -> str:
+    """A readable dual name: prefix of the new type, or the original name back if it had one."""
+    p = PREFIX[new_type]
+    head, sep, rest = old.partition("_")
+    name = rest if sep and head in PREFIX.values() and rest and rest[0].upper() == p else f"{p}_{old}"
+    name = name.replace(".", "_")
+    base, i = name, 2
+    while name in taken:
+        name, i = f"{base}{i}", i + 1
+    taken.add(name)
+    return name
+
+
+def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
+    """The dual of a loaded network under `analogy` (mobility or impedance), scale S."""
+    doms = set(net.node_domain.values())
+    if len(doms) != 1:
+        raise InputError("dual: the netlist must have exactly one domain", net.where())
+    dom = doms.pop()
+    if dom not in ("translational", "electrical"):
+        raise InputError(f"dual: no analogy is defined for the {dom} domain", net.where())
+    to_elec = dom == "translational"
+    table = _table(analogy, dom)
+    d = Dual(net, analogy, scale, "electrical" if to_elec else "translational")
+    if analogy == "impedance":
+        from .planar import face_nodes
+
+        ends, d.faces = face_nodes(net, table)
+    else:
+        ends = {name: el.nodes for name, el in net.elements.items()}
+    taken: set = set()
+    for el in net.elements.values():
+        new_type, row = table[el.etype.name] if el.etype.name in table else (None, None)
+        if new_type is None:
+            raise InputError(f"element {el.name}: {el.etype.name} has no {analogy} analog", el.pos)
+        if new_type == "velocity_source" and _is_displacement(el):  # back to what it came from
+            new_type, row = "displacement_source", analogies()[analogy]["elements"]["displacement_source"]
+        name = _name(el.name, new_type, taken)
+        nodes = ends[el.name]
+        de = DualElement(name, new_type, nodes, origin=f"{el.name} ({el.etype.name})")
+        if el.etype.param:
+            de.value = _value(el, new_type, row["value"], scale)
+        else:
+            de.waveform = _waveform(el, row, analogy, scale, to_elec)
+        if element_types()[new_type].grounded and GROUND not in de.nodes:
+            raise InputError(f"element {el.name}: its dual {new_type} would join {nodes[0]} and"
+                             f" {nodes[1]}, but a {new_type} is referenced to ground", el.pos,
+                             "no face of this circuit touches every inductor; try --analogy mobility")
+        if element_types()[new_type].grounded and de.nodes[0] == GROUND:
+            de.nodes = (de.nodes[1], GROUND)
+        d.elements.append(de)
+        d.elem_map[name] = el.name
+    if analogy == "mobility":
+        d.node_map = {n: n for n in net.nodes}
+    d.ends = ends
+    _pair_probes(d, net, ends)
+    return d
+
+
+def _is_displacement(el) -> bool:
+    raw = el.raw.get("waveform")
+    return isinstance(raw, dict) and int(raw.get("derivative", 0)) >= 1 and raw.get("shape") != "constant"
+
+
+def _pair_probes(d: Dual, net, ends):
+    """Each probe of the source with the dual probe that measures the same thing."""
+    inv = {v: k for k, v in d.elem_map.items()}
+    if d.analogy == "mobility":
+        for pr in net.probes:
+            ref = pr.ref
+            d.probe_map[pr.text] = (f"{_through(d)}({inv[ref.targets[0]]})" if ref.letter == "f"
+                                    else pr.text)
+        return
+    duals = {n: de for n, de in zip(net.elements, d.elements)}
+    locked: set = set()
+    node_probes = [pr for pr in net.probes if pr.ref.is_node]
+    for pr in node_probes:  # across of nodes <-> through of the dual of an element between them
+        name = _across_element(net, duals, ends, pr.ref.targets, locked)
+        if name is None:
+            d.unpaired.append(pr.text)
+            continue
+        locked.add(name)
+        d.probe_map[pr.text] = f"{_through(d) if pr.ref.letter == 'v' else pr.ref.letter}({inv[name]})"
+    for pr in net.probes:   # through of E <-> across of E*, x(E), a(E) <-> x, a across E*
+        if pr.ref.is_node:
+            continue
+        name = pr.ref.targets[0]
+        a, b = ends[name]
+        letter = "v" if pr.ref.letter == "f" else pr.ref.letter
+        d.probe_map[pr.text] = f"{letter}({a},{b})" if b != GROUND else f"{letter}({a})"
+    d.probe_map = {pr.text: d.probe_map[pr.text] for pr in net.probes if pr.text in d.probe_map}
+
+
+def _across_element(net, duals, ends, targets, locked):
+    """An element whose across is the probed difference, its dual oriented to carry it as +through.
+
+    A passive dual may be turned round (its law does not care); a source or a mass may not.
+    """
+    want = tuple(targets) if len(targets) == 2 else (targets[0], GROUND)
+    grounded = lambda n: element_types()[duals[n].type].grounded  # noqa: E731
+    for kinds in (("A",), ("T", "D"), ("across_source", "through_source")):
+        for name, el in net.elements.items():
+            if el.kind in kinds and el.nodes == want and duals[name].nodes == ends[name] \
+                    and (name in locked or True):
+                return name
+        for name, el in net.elements.items():
+            if el.kind in kinds and el.nodes == want[::-1] and name not in locked \
+                    and el.kind in ("A", "T", "D") and not grounded(name):
+                duals[name].nodes = duals[name].nodes[::-1]      # turn the passive dual round
+                return name
+    return None
+
+
+def _through(d: Dual) -> str:
+    """The through probe letter of the dual's domain (i for current, f for force)."""
+    return "i" if d.domain == "electrical" else "f"
+
+
+def write(d: Dual, out_path: str | None) -> str:
+    """The dual as netlist text (readable, commented)."""
+    src = d.source
+    base = os.path.dirname(os.path.abspath(out_path)) if out_path else os.getcwd()
+    rel = os.path.relpath(os.path.abspath(src.file), base) if not src.file.startswith("<") else src.file
+    table = analogies()[d.analogy]
+    S = d.scale
+    other = "electrical" if d.domain == "electrical" else "translational"
+    L = [f"# {table['title']} of {src.name} ({rel}), written by `netsim dual`.",
+         f"# Impedance scale S = {S:g}; each element says which element of {src.name} it stands for."]
+    if d.faces:
+        L.append("# Nodes are the meshes of the source network:")
+        L += [f"#   {n}: inside {', '.join(v)}" for n, v in d.faces.items()]
+    L += ["netsim: 1", f"name: {dual_name(src.name, d.analogy, S)}",
+          f"title: {json.dumps(f'{src.title} — {d.analogy} analog', ensure_ascii=False)}",
+          f"domain: {other}", f"analog_of: {json.dumps(rel)}"]
+    params = src.doc.get("parameters") or {}
+    if params:
+        changed = overridden(src)
+        L.append(f"parameters:                 # as in {src.name}"
+                 + (" (with the overrides it was loaded with)" if changed else ""))
+        for k, v in params.items():
+            if k in changed:
+                was = " ".join(_flow(v).split())
+                L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
+                         f"   # overridden (the netlist has {was})")
+            else:
+                L.append(f"  {k}: {_flow(v)}")
+    L.append("elements:")
+    ptypes = element_types()
+    for de in d.elements:
+        et = ptypes[de.type]
+        fields = [f"type: {de.type}", f"nodes: [{', '.join(_node(n) for n in de.nodes)}]"]
+        if de.value is not None:
+            fields.append(f"{et.param}: {json.dumps(de.value)}")
+        else:
+            wave = de.waveform
+            if isinstance(wave, dict) and wave.get("shape") == "table" and "file" in wave:
+                wave = {**wave, "file": os.path.relpath(os.path.join(src.base_dir, str(wave["file"])), base)}
+            fields.append(f"waveform: {_flow(wave)}")
+        L.append(f"  {de.name}: {{{', '.join(fields)}}}   # from {de.origin}")
+    L.append("map:                        # this netlist's names -> the source's")
+    if d.analogy == "mobility":
+        L += [f"  {_node(k)}: {_node(v)}" for k, v in d.node_map.items()]
+        L += [f"  {k}: {v}" for k, v in d.elem_map.items()]
+    else:
+        L += [f"  {json.dumps(v)}: {json.dumps(k)}" for k, v in d.probe_map.items()]
+    # keyed by the kind of the *source's* probe, as the contract defines `scale`
+    across, through = {
+        ("mobility", True): (f"1 {_u('m/V/s')}", f"{_num(S)} {_u('N/A')}"),
+        ("mobility", False): (f"1 {_u('V*s/m')}", f"{_num(1 / S)} {_u('A/N')}"),
+        ("impedance", True): (f"1 {_u('m/A/s')}", f"{_num(S)} {_u('N/V')}"),
+        ("impedance", False): (f"{_num(1 / S)} {_u('V/N')}", f"1 {_u('A*s/m')}"),
+    }[(d.analogy, other == "electrical")]
+    L.append(f"scale: {{across: {across}, through: {through}}}   # this value x scale = {src.name}'s")
+    tr = (src.doc.get("analyses") or {}).get("transient")
+    if tr is not None:
+        fields = {k: v for k, v in tr.items() if k != "initial"}
+        init = _initial(d, src)
+        if init:
+            fields["initial"] = init
+        L.append("analyses:")
+        L.append(f"  transient: {_flow(fields)}")
+    L.append("probes:")
+    L += [f"  - {json.dumps(v)}" for v in d.probe_map.values()]
+    return "\n".join(L) + "\n"
+
+
+def dual_name(name: str, analogy: str, scale: float) -> str:
+    """The generated netlist's name: NAME_ANALOGY, and _sS when the scale is not the default 1
+    (so the duals at two scales write two results): `rail2dof_mech_mobility_s100`."""
+    if scale == 1:
+        return f"{name}_{analogy}"
+    short = f"{scale:g}"
+    return f"{name}_{analogy}_s{short if float(short) == scale else repr(float(scale))}"
+
+
+def overridden(net) -> dict:
+    """The parameters whose value is not what the netlist's text gives, because the network
+    was loaded with overrides (`--set`, `load(..., overrides=...)`): name -> text of the value.
+
+    The network keeps the values, not the overrides: each parameter's text is evaluated again
+    over the loaded values of the parameters above it, and compared with its loaded value."""
+    from ..read.values import Values
+
+    raw = net.doc.get("parameters") or {}
+    env, out = {}, {}
+    for k in raw:
+        have = net.parameters.get(k)
+        if have is None:
+            continue
+        try:
+            again = Values(env).quantity(raw[k], net.where(), f"parameter {k}")
+            same = again.units == have.units and again.magnitude == have.magnitude
+        except Exception:   # the netlist's own text need not even be valid when overridden
+            same = False
+        env[k] = have
+        if not same:
+            out[k] = quantity_text(have, net.parameters)
+    return out
+
+
+def quantity_text(q, env=None) -> str:
+    """Text that reads back as exactly the Quantity `q` (`45.0 N·s·m^-1`), short where it can be.
+
+    Units are joined by `·`, so no parameter name in `env` can capture a part of them."""
+    from ..read.expr import evaluate
+    from ..read.units import ureg
+
+    mag = q.magnitude
+    num = repr(mag) if isinstance(mag, int) else repr(float(mag))
+    items = list(q._units.items())
+    if not items:
+        return num
+    reg = ureg()
+
+    def text(symbols: bool) -> str:
+        parts = []
+        for unit, power in items:
+            u = reg.get_symbol(unit) if symbols else unit
+            parts.append(u if power == 1 else f"{u}^{power:g}")
+        return f"{num} {'·'.join(parts)}"
+
+    for symbols in (True, False):
+        t = text(symbols)
+        try:
+            back = evaluate(t, dict(env or {}))
+        except Exception:
+            continue
+        if back.units == q.units and back.magnitude == mag:
+            return t
+    base = q.to_base_units()                  # e.g. an offset unit (°C): SI, as exact as it gets
+    return quantity_text(base, env) if base.units != q.units else text(False)
+
+
+def _initial(d: Dual, src) -> dict:
+    """The source's initial state in the dual's variables, as SI numbers (a bare number is SI)."""
+    tr = src.analyses.get("transient")
+    if tr is None or not tr.initial:
+        return {}
+    inv = {v: k for k, v in d.elem_map.items()}
+    duals = {d.elem_map[de.name]: de for de in d.elements}
+    thr = 1 / d.scale if d.domain == "electrical" else d.scale   # through: force <-> current/S
+    out = {}
+
+    def across(name, value):          # across of E* between its natural ends
+        a, b = d.ends[name]
+        key = f"v({a})" if b == GROUND else f"v({a},{b})"
+        out[key] = out.get(key, 0.0) + value
+
+    def through(name, value):         # through of E*, minding a dual turned round
+        sign = 1.0 if duals[name].nodes == d.ends[name] else -1.0
+        out[f"{_through(d)}({inv[name]})"] = sign * value
+
+    x0 = {}
+    for pr, val, pos in tr.initial:
+        ref = pr.ref
+        if d.analogy == "mobility":
+            if ref.letter == "f" or ref.element:
+                key = f"{_through(d) if ref.letter == 'f' else 'x'}({inv[ref.targets[0]]})"
+                out[key] = val * thr
+            else:
+                out[pr.text] = val
+            continue
+        if ref.letter == "f":                       # a T-kind through: across of its dual
+            across(ref.targets[0], val * thr)
+        elif ref.letter == "v":                     # an A-kind across: through of its dual
+            want = tuple(ref.targets) if len(ref.targets) == 2 else (ref.targets[0], GROUND)
+            name = next(n for n, e in src.elements.items() if e.kind == "A" and set(e.nodes) == set(want))
+            through(name, val if src.elements[name].nodes == want else -val)
+        elif ref.letter == "x" and not ref.element:
+            x0[ref.targets[0]] = val
+        else:
+            raise InputError(f"initial {pr.text}: netsim cannot set its impedance analog", pos)
+    if x0:   # displacements / flux linkages pre-load T-kind elements and offset x probes
+        for name, el in src.elements.items():
+            if el.kind == "T" and set(el.nodes) & set(x0):
+                across(name, (x0.get(el.nodes[0], 0.0) - x0.get(el.nodes[1], 0.0)) / el.p * thr)
+        for pr in src.probes:
+            dual = d.probe_map.get(pr.text, "")
+            if pr.ref.is_node and pr.ref.letter == "x" and dual.startswith("x("):
+                t = pr.ref.targets
+                off = x0.get(t[0], 0.0) - (x0.get(t[1], 0.0) if len(t) == 2 else 0.0)
+                if off:
+                    out[dual] = off
+    return {k: v for k, v in out.items()}
+
+
+def _dual_probe(d: Dual, pr):
+    """The dual probe of a state that is not among the source's probes."""
+    inv = {v: k for k, v in d.elem_map.items()}
+    if d.analogy == "mobility":
+        return f"{_through(d)}({inv[pr.ref.targets[0]]})" if pr.ref.letter == "f" else pr.text
+    if pr.ref.letter == "v":
+        return None
+    if pr.ref.letter == "f":
+        de = next(x for x in d.elements if x.name == inv[pr.ref.targets[0]])
+        a, b = de.nodes
+        return f"v({a})" if b == GROUND else None
+    return None
+
+
+def _u(unit: str) -> str:
+    """A unit written so no parameter name can capture a part of it: `N*s/m` -> `N·s·m^-1`.
+
+    In an expression a word after `*` or `/` may be a parameter; after `·` it is always a unit.
+    """
+    out, sign = [], 1
+    for tok in re.split(r"([*/])", unit.replace(" ", "")):
+        if tok in ("*", "/"):
+            sign = -1 if tok == "/" else 1
+            continue
+        base, _, power = tok.partition("^")
+        p = sign * int(power or 1)
+        out.append(base if p == 1 else f"{base}^{p}")
+    return "·".join(out)
+
+
+def _num(x: float) -> str:
+    """A number as short as it can be written without loss."""
+    return f"{x:.17g}" if float(f"{x:.17g}") == x and len(f"{x:.17g}") < len(repr(x)) else repr(x)
+
+
+def _node(n) -> str:
+    return "ground" if n == GROUND else json.dumps(n) if not str(n).replace("_", "").isalnum() else str(n)
+
+
+def _flow(v) -> str:
+    """A YAML flow rendering of plain data (strings JSON-quoted, which YAML reads back)."""
+    if isinstance(v, dict):
+        key = lambda k: str(k) if re.fullmatch(r"[A-Za-z_][A-Za-z_0-9]*", str(k)) else json.dumps(str(k))  # noqa: E731
+        return "{" + ", ".join(f"{key(k)}: {_flow(x)}" for k, x in v.items()) + "}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_flow(x) for x in v) + "]"
+    if isinstance(v, bool) or v is None:
+        return json.dumps(v)
+    if isinstance(v, (int, float)):
+        return repr(v)
+    return json.dumps(str(v))

@@ -1,0 +1,311 @@
+"""The `netsim` command line: a thin layer over the API, with the contract's exit statuses.
+
+Heavy modules (numpy, scipy, pint, matplotlib) are imported inside the commands, so
+`netsim --help` answers at once.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import time
+
+EXIT_OK, EXIT_MISMATCH, EXIT_INPUT, EXIT_SIM = 0, 1, 2, 3
+# command modules: each has register(subparsers) and keeps heavy imports inside its commands
+PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, with command-line mistakes in netsim's error format (exit 2)."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        self.exit(EXIT_INPUT, f"netsim: error: {message}\n")
+
+
+def overrides(pairs) -> dict:
+    """`--set NAME=VALUE` items -> {NAME: VALUE} (shared by every command that takes --set)."""
+    from ..errors import InputError
+
+    out = {}
+    for item in pairs or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise InputError(f"--set {item!r}: write NAME=VALUE, e.g. --set 'b1=45 N*s/m' (quoted: the shell splits at spaces)")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _resolve(name: str) -> str:
+    from ..analogies.compare import resolve_name
+
+    return resolve_name(name)
+
+
+def check_outputs(net, out_dir: str, plot: str | None) -> None:
+    """Before a run: the results folder, an explicit --plot PNG and the file names derived
+    from the netlist's name can all be written (else an input error, and nothing is run)."""
+    from ..model.results import check_name, check_writable
+
+    from ..report.plotting import image_format
+
+    check_writable(out_dir, folder=True, what="results")
+    check_name(net, out_dir)
+    if plot:
+        image_format(plot)                  # a suffix netsim cannot write: refused at once
+        check_writable(plot, what="the plot")
+
+
+class Progress:
+    """A one-line progress indication on stderr, for runs longer than ~2 s on a terminal."""
+
+    def __init__(self, t_stop: float, enabled: bool):
+        self.t_stop, self.enabled = t_stop, enabled
+        self.start = time.monotonic()
+        self.shown = False
+
+    def __call__(self, t: float):
+        if self.enabled and time.monotonic() - self.start > 2.0:
+            frac = min(max(t / self.t_stop, 0.0), 1.0)
+            sys.stderr.write(f"\rsimulating: t = {t:.4g} s of {self.t_stop:g} s ({100 * frac:3.0f}%)")
+            sys.stderr.flush()
+            self.shown = True
+
+    def done(self):
+        if self.shown:
+            sys.stderr.write("\r" + " " * 60 + "\r")
+            sys.stderr.flush()
+
+
+def cmd_run(args) -> int:
+    """Run every analysis of a netlist; print the summary (or JSON); write CSV and PNG."""
+    import netsim
+    from ..errors import InputError
+
+    net = netsim.load(args.netlist, overrides=overrides(args.set), probes=args.probe or None)
+    if not net.analyses:
+        raise InputError("the netlist has no analyses to run", net.where(),
+                         "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
+    out_dir = args.out
+    check_outputs(net, out_dir, args.plot or None)   # before simulating: fail at once, write nothing
+    for note in getattr(net, "warnings", ()):       # found while reading values (check says them too)
+        print(note.line(), file=sys.stderr)
+    report = {"netlist": net.name, "analyses": {}}
+    for kind, an in net.analyses.items():
+        if kind != "transient":   # ac, transfer_function, modes
+            from .freq import run_analysis
+
+            entry, text = run_analysis(net, kind, an, out_dir, args.plot, args.json)
+            report["analyses"][kind] = entry
+            if not args.json:
+                print(text)
+            continue
+        prog = Progress(an.stop, sys.stderr.isatty())
+        try:
+            res = netsim.simulate(net, an, progress=prog)
+        finally:
+            prog.done()
+        csv_path = res.to_csv(os.path.join(out_dir, f"{net.name}.csv"))
+        entry = {"points": int(len(res.t)), "t_stop": float(an.stop), "probes": res.stats(),
+                 "csv": csv_path, "method": res.method, "seconds": round(float(res.seconds), 4)}
+        report["analyses"]["transient"] = entry
+        if args.plot is not None:
+            png = args.plot or os.path.join(out_dir, f"{net.name}.png")
+            netsim.plot(res, png)
+            entry_png = png
+        else:
+            entry_png = None
+        if not args.json:
+            print(f"{net.title}: transient 0 .. {an.stop:g} s, {len(res.t)} points"
+                  f" ({res.method}, {res.seconds:.2f} s)")
+            print(res.table())
+            print(f"wrote {csv_path}" + (f" and {entry_png}" if entry_png else ""))
+    if args.json:
+        print(json.dumps(report, indent=2))
+    return EXIT_OK
+
+
+def cmd_compare(args) -> int:
+    """Simulate two netlists side by side; exit 0 when every pair is within --tol, else 1."""
+    import netsim
+    from ..analogies.compare import compare, plot_comparison
+
+    if args.b.lower().endswith(".csv"):   # a netlist against measured data
+        from ..studies.measure import compare_measured
+
+        args.a = _resolve(args.a)
+        return compare_measured(args)
+    net_a = netsim.load(_resolve(args.a))
+    net_b = netsim.load(_resolve(args.b))
+    if args.plot is not None:
+        from ..model.results import check_writable
+
+        if args.plot:
+            from ..report.plotting import image_format
+
+            image_format(args.plot)
+            check_writable(args.plot, what="the plot")
+        else:
+            check_writable(args.out, folder=True, what="results")
+            check_writable(os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png"),
+                           what="the plot")
+    prog = Progress(1.0, False)
+    cmp = compare(net_a, net_b, tol=args.tol, progress=prog)
+    for p in cmp.unpaired:
+        print(f"netsim: warning: probe {p} of {net_a.name} has no partner in {net_b.name}",
+              file=sys.stderr)
+    for w in cmp.unit_warnings:
+        from ..errors import escape
+
+        print(f"netsim: warning: {escape(w)}", file=sys.stderr)
+    png = None
+    if args.plot is not None:
+        png = args.plot or os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png")
+        plot_comparison(cmp, png, f"{net_a.title}\nvs {net_b.title}")
+    if args.json:
+        print(json.dumps(cmp.as_dict(), indent=2))
+    else:
+        print(f"{net_a.name} (A) vs {net_b.name} (B), {len(cmp.t)} points, tolerance {args.tol:g}")
+        print(cmp.table())
+        verdict = "every pair within tolerance" if cmp.ok else "some pairs out of tolerance"
+        print(verdict + (f"; wrote {png}" if png else ""))
+    return EXIT_OK if cmp.ok else EXIT_MISMATCH
+
+
+def cmd_dual(args) -> int:
+    """Write the analog netlist of the other domain (stdout, or -o FILE)."""
+    import netsim
+    from ..analogies.dual import build, dual_name, write
+    from ..model.results import atomic_write, check_name, check_writable
+
+    net = netsim.load(args.netlist, overrides=overrides(args.set))
+    check_name(net, os.path.dirname(args.output or "") or ".",
+               len(dual_name(net.name, args.analogy, args.scale)) - len(net.name))
+    if args.output:
+        check_writable(args.output, what="the netlist")
+    d = build(net, args.analogy, args.scale)
+    text = write(d, args.output)
+    netsim.loads(text, file=args.output or "<dual>")   # what we write must load
+    for p in d.unpaired:
+        print(f"netsim: warning: probe {p} has no single {args.analogy} counterpart; left out",
+              file=sys.stderr)
+    if args.output:
+        atomic_write(args.output, lambda fh: fh.write(text), what="the netlist")
+        print(f"wrote {args.output}: {len(d.elements)} elements, {d.analogy} analog of {net.name}"
+              f" at scale {args.scale:g}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
+
+
+def _positive_float(text):
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
+    return v
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="netsim", description="Simulate mechanical and electrical networks written as"
+                " YAML netlists (modified nodal analysis), and their analogs.")
+    from .. import __version__
+
+    p.add_argument("--version", action="version", version=f"netsim {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    r = sub.add_parser("run", help="run a netlist's analyses; print a summary; write CSV (and PNG)")
+    r.add_argument("netlist", help="the netlist file (YAML)")
+    r.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    r.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
+                   help="write a PNG of the probes (default DIR/NAME.png)")
+    r.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
+    r.add_argument("--probe", action="append", metavar="P", help="record this probe (repeatable);"
+                   " replaces the netlist's probes")
+    r.set_defaults(func=cmd_run)
+
+    c = sub.add_parser("compare", help="simulate two netlists side by side and report their correspondence")
+    c.add_argument("a", metavar="A", help="netlist path or name (NAME.yaml or *_NAME.yaml, in netlists/ or here)")
+    c.add_argument("b", metavar="B", help="netlist path or name")
+    c.add_argument("--tol", type=_positive_float, default=1e-6, help="relative tolerance (default 1e-6)")
+    c.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
+                   help="write the overlay plot (default DIR/A_vs_B.png)")
+    c.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    c.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    from .study import add_measured_arguments
+
+    add_measured_arguments(c)   # B may be a measured CSV (Tables IV/V of the paper)
+    c.set_defaults(func=cmd_compare)
+
+    d = sub.add_parser("dual", help="write the analogous netlist of the other domain")
+    d.add_argument("netlist", help="the netlist file (YAML)")
+    d.add_argument("--analogy", choices=("mobility", "impedance"), default="mobility",
+                   help="mobility (force-current, same topology; default) or impedance"
+                   " (force-voltage, planar dual)")
+    d.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
+                   help="impedance scale S of the analogy (default 1; the paper uses 100)")
+    d.add_argument("-o", "--output", metavar="OUT.yaml", help="write here (default: stdout)")
+    d.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="override a parameter (the generated netlist carries the value)")
+    d.set_defaults(func=cmd_dual)
+    import importlib
+
+    for mod in PLUGINS:
+        importlib.import_module(mod).register(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    """Entry point of the console script; returns the exit status."""
+    import gc
+
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")   # BLAS threads made the small dense path 4x slower
+    was = gc.isenabled()
+    gc.disable()   # a short run that builds large acyclic structures: collections only cost
+    try:
+        return _main(argv)
+    finally:
+        if was:
+            gc.enable()
+
+
+def _main(argv) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return EXIT_INPUT
+    from ..errors import NetsimError
+
+    try:
+        return args.func(args)
+    except NetsimError as exc:
+        for line in exc.lines():
+            print(line, file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("netsim: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return EXIT_OK
+    except Exception as exc:  # never a traceback for the user; NETSIM_DEBUG=1 shows it
+        from ..errors import missing_dependency
+
+        missing = missing_dependency(exc) if isinstance(exc, ImportError) else None
+        if missing is not None:   # an optional dependency not installed: say which extra
+            for line in missing.lines():
+                print(line, file=sys.stderr)
+            return missing.exit_code
+        if os.environ.get("NETSIM_DEBUG"):
+            raise
+        print(f"netsim: internal error: {type(exc).__name__}: {exc}"
+              " (please report it; NETSIM_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return EXIT_SIM
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,242 @@
+"""Topology checks on the network graph, before any matrix is built.
+
+A network has no unique solution when a group of nodes has no path to ground (its across
+variables float), when across sources form a loop (they fight), or when through sources
+alone connect a group of nodes to the rest (a cut-set of through sources: the through
+variable has nowhere to go). Each is reported in the user's terms, naming nodes and elements.
+
+The connectivity is worked out with a union-find (small networks) or scipy's
+`connected_components` (large ones); networkx is used only to name the loop in an error
+message, and by `graph` for the callers that want a graph.
+"""
+from __future__ import annotations
+
+from ..errors import SimulationError
+from ..model.probes import GROUND
+
+LARGE = 2000        # elements above which the components come from scipy
+
+
+class TopologyError(SimulationError):
+    """A singular network explained by its topology (exit 3, as the contract lists it)."""
+
+
+def graph(net, skip_kinds=()):
+    """The network as a networkx MultiGraph: nodes, and one edge per element (key = its name)."""
+    import networkx as nx
+
+    g = nx.MultiGraph()
+    g.add_node(GROUND)
+    g.add_nodes_from(net.nodes)
+    for el in net.elements.values():
+        if el.kind not in skip_kinds:
+            g.add_edge(el.nodes[0], el.nodes[1], key=el.name, kind=el.kind)
+    return g
+
+
+def check(net):
+    """Raise TopologyError if the network is singular by its structure."""
+    _across_loops(net)
+    g = _Graph(net)
+    labels = g.labels(lambda kind: kind != "through_source")
+    comp = g.first_floating(labels)
+    if comp is None:
+        return
+    nodes = [n for n in net.nodes if n in comp]
+    sources = [e.name for e in net.elements.values()
+               if e.kind == "through_source" and (set(e.nodes) & comp)]
+    first = net.elements[next(e for e in net.elements if set(net.elements[e].nodes) & comp)]
+    shown = ", ".join(f"'{n}'" for n in nodes)
+    if sources:
+        msg = (f"node(s) {shown} connect to the rest of the network only through the source(s) "
+               f"{', '.join(sources)}: a cut-set of through sources, whose through variable"
+               " has nowhere to go")
+    else:
+        msg = f"node(s) {shown} have no path to ground, so their across variable floats"
+    raise TopologyError(msg, first.pos, _hint(net, nodes))
+
+
+def _hint(net, nodes):
+    doms = {net.node_domain[n] for n in nodes}
+    if doms == {"translational"}:
+        return "add a mass on one of them, or a spring or damper to ground"
+    if doms == {"electrical"}:
+        return "add a resistor to ground (a large one will do)"
+    return "connect them to ground with a passive element"
+
+
+def _across_loops(net):
+    """Across sources in a loop (or in parallel) over-determine the across variables."""
+    uf = UnionFind()
+    for el in _of_kind(net, "across_source"):
+        a, b = el.nodes
+        if not uf.union(a, b):
+            _across_loop_error(net, el)
+
+
+def _across_loop_error(net, culprit):
+    """The loop that `culprit` closes, named as networkx's shortest path through the
+    across sources before it gives it."""
+    import networkx as nx
+
+    forest = nx.Graph()
+    for el in net.elements.values():
+        if el is culprit:
+            break
+        if el.kind == "across_source":
+            forest.add_edge(*el.nodes, name=el.name)
+    a, b = culprit.nodes
+    path = nx.shortest_path(forest, a, b)
+    names = [forest.edges[u, v]["name"] for u, v in zip(path, path[1:])] + [culprit.name]
+    raise TopologyError(
+        f"the across sources {', '.join(names)} form a loop: they fix the same across"
+        " difference twice", culprit.pos,
+        "remove one of them, or put a passive element in series")
+
+
+def index_one(net) -> bool:
+    """True when the network has no loop of across sources and A-kind elements and no
+    cut-set of through sources and T-kind elements: then E·ẋ + G·x = B·u is index 1.
+
+    The same answer as `netsim.engine.stepper.index_one` (networkx), without building a graph."""
+    g = _Graph(net)
+    labels = g.labels(lambda kind: kind == "A")
+    uf = UnionFind()
+    for el in _of_kind(net, "across_source"):
+        a, b = el.nodes
+        if not uf.union(labels[g.index[a]], labels[g.index[b]]):
+            return False
+    labels = g.labels(lambda kind: kind in ("A", "D", "across_source"))
+    return not g.any_apart(labels, lambda kind: kind in ("T", "through_source"))
+
+
+# ---------------------------------------------------------------- connectivity
+
+def _of_kind(net, kind):
+    """The elements of one kind, in order."""
+    from itertools import compress
+    from operator import attrgetter
+
+    els = net.elements.values()
+    return compress(els, map(kind.__eq__, map(attrgetter("etype.kind"), els)))
+
+
+class UnionFind:
+    """Disjoint sets over hashable items (created on first use); check.states uses it too."""
+
+    __slots__ = ("parent",)
+
+    def __init__(self):
+        self.parent = {}
+
+    def find(self, a):
+        parent = self.parent
+        p = parent.setdefault(a, a)
+        while p != a:
+            q = parent[p]
+            parent[a] = q               # path halving
+            a, p = p, q
+        return a
+
+    def union(self, a, b) -> bool:
+        """Join the sets of a and b; False if they were one set already."""
+        ra, rb = self.find(a), self.find(b)
+        if ra == rb:
+            return False
+        self.parent[ra] = rb
+        return True
+
+
+class _Graph:
+    """The network's nodes (ground first, then `net.nodes` in order, then any other element
+    node) as 0..n-1, and its elements' ends and kinds, for component labels: with a
+    union-find for small networks, scipy's connected_components (arrays) for large ones."""
+
+    def __init__(self, net):
+        from itertools import chain
+        from operator import attrgetter
+
+        order = [GROUND] + net.nodes
+        if GROUND in net.nodes:
+            order = [GROUND] + [n for n in net.nodes if n != GROUND]
+        self.order = order
+        self.index = index = dict(zip(order, range(len(order))))
+        self.els = els = list(net.elements.values())
+        ends = list(chain.from_iterable(map(attrgetter("nodes"), els)))
+        self.large = len(els) > LARGE
+        if self.large:
+            import numpy as np
+
+            try:
+                self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
+                                        count=len(ends)).reshape(-1, 2)
+            except KeyError:                            # nodes outside net.nodes
+                self._more_nodes(ends)
+                self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
+                                        count=len(ends)).reshape(-1, 2)
+            kinds = list(map(attrgetter("etype.kind"), els))
+            self.kind_codes = code = {k: j for j, k in enumerate(sorted(set(kinds)))}
+            self.kind_of = np.fromiter(map(code.__getitem__, kinds), dtype=np.int8, count=len(els))
+            self.kinds = kinds
+        else:
+            if not index.keys() >= set(ends):
+                self._more_nodes(ends)
+            self.kinds = list(map(attrgetter("etype.kind"), els))
+            self.ends = list(zip(*[iter(map(index.__getitem__, ends))] * 2))
+
+    def _more_nodes(self, ends):
+        """Number the element nodes that `net.nodes` does not list, after it, in order."""
+        index, order = self.index, self.order
+        for n in ends:
+            if n not in index:
+                index[n] = len(order)
+                order.append(n)
+
+    def mask(self, keep):
+        """The elements whose kind `keep` accepts (a boolean array, for large networks)."""
+        import numpy as np
+
+        m = np.zeros(len(self.els), dtype=bool)
+        for k, c in self.kind_codes.items():
+            if keep(k):
+                m |= self.kind_of == c
+        return m
+
+    def labels(self, keep):
+        """A component label for each node, joining the ends of the elements `keep` accepts."""
+        n = len(self.order)
+        if self.large:
+            import numpy as np
+            import scipy.sparse as sp
+            from scipy.sparse.csgraph import connected_components
+
+            ends = self.ends[self.mask(keep)]
+            adj = sp.coo_matrix((np.ones(len(ends), dtype=np.int32), (ends[:, 0], ends[:, 1])),
+                                shape=(n, n)).tocsr()
+            return connected_components(adj, directed=False)[1]
+        uf = UnionFind()
+        for (a, b), kind in zip(self.ends, self.kinds):
+            if keep(kind):
+                uf.union(a, b)
+        return [uf.find(j) for j in range(n)]
+
+    def first_floating(self, labels):
+        """The nodes of the first component (in node order) without ground, or None."""
+        ground = labels[0]
+        if self.large:
+            apart = (labels != ground).nonzero()[0]
+            if not len(apart):
+                return None
+            return {self.order[j] for j in (labels == labels[apart[0]]).nonzero()[0].tolist()}
+        first = next((j for j, x in enumerate(labels) if x != ground), None)
+        if first is None:
+            return None
+        return {self.order[j] for j, x in enumerate(labels) if x == labels[first]}
+
+    def any_apart(self, labels, which) -> bool:
+        """Whether an element that `which` accepts has its ends in two components."""
+        if self.large:
+            ends = self.ends[self.mask(which)]
+            return bool((labels[ends[:, 0]] != labels[ends[:, 1]]).any())
+        return any(labels[a] != labels[b]
+                   for (a, b), kind in zip(self.ends, self.kinds) if which(kind))

@@ -1,0 +1,110 @@
+"""The fields and checks of the frequency-domain analyses (ac, transfer_function, modes):
+read by the command line, `netsim check` and the JSON Schema alike, so none of them reaches
+up into another (they were in cli_freq.py)."""
+from __future__ import annotations
+
+import math
+
+from ..errors import InputError
+
+AC_KEYS = ("start", "stop", "points", "input", "outputs", "input_as")
+TF_KEYS = ("input", "output", "input_as")
+INPUT_AS = ("drive", "waveform")
+DEFAULT_PER_DECADE = 50
+MAX_AC_POINTS = 1_000_000
+
+
+def where(spec, key, pos):
+    return spec.where(key) if hasattr(spec, "where") else pos
+
+
+def check_fields(spec, allowed, kind):
+    from ..read.values import suggest
+
+    for k in spec:
+        if k not in allowed:
+            where = spec.where_key(k) if hasattr(spec, "where_key") else None
+            raise InputError(f"{kind}: unknown field '{k}'", where, suggest(k, allowed) or
+                             ("it takes no fields" if not allowed else "fields: " + ", ".join(allowed)))
+
+
+def input_as(spec, kind, pos) -> str:
+    """The `input_as` field: "drive" (default) or "waveform", as `netsim tf --input-as`."""
+    v = spec.get("input_as", "drive")
+    if v not in INPUT_AS:
+        raise InputError(f"{kind} input_as: expected drive or waveform, got {v!r}",
+                         where(spec, "input_as", pos), "drive: what the source imposes (a"
+                         " displacement source's velocity); waveform: its own waveform quantity")
+    return v
+
+
+def source_name(spec, key, kind):
+    v = spec[key]
+    if not isinstance(v, (str, int)) or isinstance(v, bool):
+        raise InputError(f"{kind} {key}: expected a source name", where(spec, key, None))
+    return str(v)
+
+
+def points(raw, where) -> tuple:
+    """`points`: (N, total?): a whole number per decade, as SPICE's ``.ac dec N`` (``points: 20``,
+    ``"20 per decade"``), or ``"N total"`` frequencies in all, log-spaced."""
+    text = str(raw).strip().lower()
+    total = text.endswith("total")
+    body = text[:-5].strip() if total else text.replace("per decade", "").replace("/decade", "").strip()
+    if isinstance(raw, bool) or not body.isdigit() or int(body) < (2 if total else 1):
+        raise InputError(f"ac points: expected a whole number of frequencies per decade (points: 20,"
+                         f" SPICE's .ac dec 20) or a total (points: 200 total), got {raw!r}", where)
+    return int(body), total
+
+
+def ac_band(net, spec, pos):
+    """The band as written: {"start", "stop"} in Hz (those given), and points (N, total?);
+    InputError at the field that is wrong. Light: no modes computed (netsim check)."""
+    from ..read.units import DimensionError, frequency_hz
+    from ..read.values import Values
+
+    vals, fr = Values(net.parameters), {}
+    for key in ("start", "stop"):
+        if key in spec:
+            w = where(spec, key, pos)
+            try:
+                fr[key] = frequency_hz(vals.quantity(spec[key], w, f"ac {key}"))
+            except DimensionError as exc:
+                raise InputError(f"ac {key}: expected a frequency in Hz (or rad/s), got {exc.given}",
+                                 w) from None
+            if not (math.isfinite(fr[key]) and fr[key] > 0):
+                raise InputError(f"ac {key}: must be a positive frequency, got {fr[key]:g} Hz", w)
+    if len(fr) == 2:
+        _ordered(fr, spec, pos)
+    return fr, points(spec.get("points", DEFAULT_PER_DECADE), where(spec, "points", pos))
+
+
+def _ordered(fr, spec, pos):
+    if fr["stop"] < fr["start"]:
+        raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
+                         where(spec, "stop", pos), "start == stop is a single frequency")
+
+
+def ac_grid(net, spec, pos, src):
+    """(frequencies in Hz, points per decade or None for a total): start, stop (default: a
+    decade beyond the network's modes and the source's excitation, and at least two decades;
+    start == stop is one frequency) and points."""
+    import numpy as np
+
+    from ..analysis.freq import excitation_frequencies, frequency_range, modes
+
+    fr, (n, total) = ac_band(net, spec, pos)
+    if len(fr) < 2:
+        lo, hi = frequency_range([m.pole for m in modes(net)],
+                                 [f for _, f in excitation_frequencies(src)])
+        fr.setdefault("start", min(lo, fr.get("stop", math.inf) / 100))   # or 2 decades below stop
+        fr.setdefault("stop", max(hi, fr["start"] * 100))
+        _ordered(fr, spec, pos)
+    if fr["stop"] == fr["start"]:
+        return np.array([fr["start"]]), None if total else n
+    decades = math.log10(fr["stop"]) - math.log10(fr["start"])   # no overflow of stop/start
+    count = n if total else max(2, int(math.ceil(decades * n - 1e-9)) + 1)
+    if count > MAX_AC_POINTS:
+        raise InputError(f"ac: {count} frequencies is too many (at most {MAX_AC_POINTS})",
+                         where(spec, "points", pos))
+    return np.geomspace(fr["start"], fr["stop"], count), None if total else n

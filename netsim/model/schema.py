@@ -1,0 +1,240 @@
+"""The JSON Schema (draft 2020-12) of the netlist format, generated from the engine's own tables.
+
+Nothing here is written twice: element types, their parameters and units come from the
+component library (`netsim.model.library.element_types`), parts and their ports from
+`components/parts/`, waveform shapes and their keys from `netsim.model.sources.SHAPES`, top-level
+keys from `netsim.model.netlist.TOP_KEYS`, transient fields and methods from `netsim.model.analyses`, and
+the frequency-domain fields from `netsim.model.freq_spec`. So the schema cannot drift from what
+netsim accepts; `netsim schema` prints it, and ``netsim/netlist.schema.json`` is the same
+text checked in for editors (a test keeps the two equal). In a netlist::
+
+    # yaml-language-server: $schema=netlist.schema.json
+
+The schema checks structure (names, keys, types); units, dimensions and expressions are
+checked by `netsim check`.
+"""
+from __future__ import annotations
+
+import json
+import os
+
+DRAFT = "https://json-schema.org/draft/2020-12/schema"
+SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netlist.schema.json")
+# ground and gnd in any letter case (GND, Ground), and 0, are the reference node
+GROUND = {"anyOf": [{"type": "string", "pattern": "^\\s*([Gg][Rr][Oo][Uu][Nn][Dd]|[Gg][Nn][Dd]|0)\\s*$"},
+                   {"const": 0}], "description": "ground: ground or gnd in any case, or 0"}
+_VALUE = {"$ref": "#/$defs/value"}
+_NAME = {"anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]}
+
+
+def _defs() -> dict:
+    """The shared definitions: value, node, nodes, probe, waveform."""
+    return {
+        "value": {
+            "description": "a number (SI), a value with units (\"400 N/m\", \"25 mm\") or an"
+                           " expression over earlier parameters (\"2*pi*speed\", \"k1/2\")",
+            "anyOf": [{"type": "number"}, {"type": "string", "minLength": 1}],
+        },
+        "node": {"description": "a node name; ground, gnd and 0 are the reference node",
+                 "anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]},
+        "nodes": {"type": "array", "items": {"$ref": "#/$defs/node"}, "minItems": 2, "maxItems": 2,
+                  "description": "[p, n]: the through variable is positive from p to n"},
+        "probe": {"type": "string", "pattern": r"^\s*[vxafi]\s*\(.*\)\s*$",
+                  "description": "v(node), x(node), a(node), f(element), i(element), or a"
+                                 " difference such as v(a,b) (quote it in a flow list)"},
+        "waveform": _waveform(),
+    }
+
+
+def _key_schema(role: str) -> dict:
+    """The schema of one waveform key by its role in `netsim.model.sources.SHAPES`."""
+    if role == "points":
+        pair = {"type": "array", "items": _VALUE, "minItems": 2, "maxItems": 2}
+        return {"type": "array", "items": pair, "minItems": 1,
+                "description": "[[t, value], ...], times not decreasing"}
+    if role == "file":
+        return {"type": "string", "minLength": 1, "description": "CSV file, relative to the netlist"}
+    if role == "column":
+        return {**_NAME, "description": "a header column of the table"}
+    return {**_VALUE, "description": role}
+
+
+def _waveform() -> dict:
+    """A number (constant) or a mapping with `shape:` and that shape's keys."""
+    from .sources import COMMON, SHAPES
+
+    branches = []
+    for shape, keys in SHAPES.items():
+        props = {"shape": {"const": shape}}
+        props.update({k: _key_schema(role) for k, (role, _) in keys.items()})
+        if "gain" in COMMON:
+            props["gain"] = {**_VALUE, "description": "a factor; its unit converts the waveform's"
+                             " unit to the source's"}
+        if "derivative" in COMMON:
+            props["derivative"] = {"enum": [0, 1, 2], "description": "use this exact time"
+                                   " derivative of the waveform"}
+        required = ["shape"] + [k for k, (_, d) in keys.items()
+                                if d is None and not (shape == "table" and k != "file")]
+        branches.append({"if": {"properties": {"shape": {"const": shape}}, "required": ["shape"]},
+                         "then": {"properties": props, "required": required,
+                                  "additionalProperties": False}})
+    mapping = {"type": "object", "required": ["shape"],
+               "properties": {"shape": {"enum": list(SHAPES)}}, "allOf": branches}
+    return {"description": "a number or value (constant), or a mapping with shape: "
+                           + ", ".join(SHAPES),
+            "anyOf": [_VALUE, mapping]}
+
+
+def _element_branch(et) -> dict:
+    """The `if type == NAME then ...` branch of one element type of the library."""
+    props = {"type": {"const": et.name}, "domain": {"const": et.domain}}
+    if et.grounded:
+        props["nodes"] = {"type": "array", "minItems": 1, "maxItems": 2,
+                          "prefixItems": [{"$ref": "#/$defs/node"}, GROUND],
+                          "description": "[node] or [node, ground]: referenced to the inertial frame"}
+    else:
+        props["nodes"] = {"$ref": "#/$defs/nodes"}
+    if et.param:
+        props[et.param] = {**_VALUE, "description": f"{et.param} in {et.unit} (or any unit of"
+                           " that dimension)"}
+        key = et.param
+    else:
+        props["waveform"] = {"$ref": "#/$defs/waveform",
+                             "description": f"what the source imposes, in {et.unit}"}
+        key = "waveform"
+    return {"if": {"properties": {"type": {"const": et.name}}, "required": ["type"]},
+            "then": {"properties": props, "required": ["type", "nodes", key],
+                     "additionalProperties": False,
+                     "description": f"{et.name}: {et.domain}, kind {et.kind}"}}
+
+
+def _part_branch(name: str, part) -> dict:
+    """The `if part == NAME then ...` branch of one part of `components/parts/`."""
+    spec = part.spec
+    ports = [str(p) for p in (spec.get("ports") or [])]
+    pdefs = spec.get("parameters") or {}
+    props = {"type": {"const": "part"}, "part": {"const": name}, "domain": {"type": "string"},
+             "ports": {"type": "object", "properties": {p: {"$ref": "#/$defs/node"} for p in ports},
+                       "required": ports, "additionalProperties": False}}
+    props.update({str(k): {**_VALUE, "description": f"default {v}" if v is not None else "required"}
+                  for k, v in pdefs.items()})
+    required = ["type", "part", "ports"] + [str(k) for k, v in pdefs.items() if v is None]
+    return {"if": {"properties": {"part": {"const": name}}, "required": ["part"]},
+            "then": {"properties": props, "required": required, "additionalProperties": False}}
+
+
+def _element() -> dict:
+    """An element: one of the library's types, or a part instance."""
+    from .library import element_types, parts
+
+    types = element_types()
+    branches = [_element_branch(et) for et in types.values()]
+    lib = parts()
+    part = {"properties": {"part": {"enum": list(lib)}}, "required": ["part", "ports"],
+            "allOf": [_part_branch(n, p) for n, p in lib.items()]}
+    branches.append({"if": {"properties": {"type": {"const": "part"}}, "required": ["type"]},
+                     "then": part})
+    return {"type": "object", "required": ["type"],
+            "properties": {"type": {"enum": list(types) + ["part"]}}, "allOf": branches}
+
+
+def _analyses() -> dict:
+    """The `analyses:` mapping: transient, ac, transfer_function, modes."""
+    from .analyses import ANALYSES, METHODS, TRANSIENT_KEYS
+
+    from .freq_spec import AC_KEYS, TF_KEYS
+    special = {"method": {"enum": list(METHODS)},
+               "initial": {"type": "object", "additionalProperties": _VALUE,
+                           "propertyNames": {"$ref": "#/$defs/probe"},
+                           "description": "initial state in probe syntax, {v(body): 0.1 m/s}"},
+               "points": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "string"}],
+                          "description": "per decade (20, or \"20 per decade\") or a total"
+                                         " (\"200 total\")"},
+               "input_as": {"enum": ["drive", "waveform"],
+                            "description": "drive: what the source imposes (a displacement"
+                                           " source's velocity); waveform: its waveform quantity"},
+               "input": {**_NAME, "description": "a source element"},
+               "output": {"$ref": "#/$defs/probe"},
+               "outputs": {"anyOf": [{"$ref": "#/$defs/probe"},
+                                     {"type": "array", "items": {"$ref": "#/$defs/probe"}}]}}
+
+    def fields(keys, required=()):
+        """An object of `keys` (values by `special`, else a value), nothing else."""
+        obj = {"type": "object", "properties": {k: special.get(k, _VALUE) for k in keys},
+               "additionalProperties": False}
+        if required:
+            obj["required"] = list(required)
+        return obj
+
+    empty = {"anyOf": [{"type": "null"}, {"const": True}]}
+    table = {"transient": fields(TRANSIENT_KEYS, ("stop",)),
+             "ac": {"anyOf": [empty, fields(AC_KEYS)]},
+             "transfer_function": {"anyOf": [empty, fields(TF_KEYS)]},
+             "modes": {"anyOf": [empty, fields(())]}}
+    return {"type": "object", "properties": {k: table.get(k, {}) for k in ANALYSES},
+            "additionalProperties": False}
+
+
+def _top() -> dict:
+    """The properties of the netlist document, one per key of `netsim.model.netlist.TOP_KEYS`."""
+    from .library import domains
+    from .netlist import RESERVED, TOP_KEYS, VERSIONS
+
+    known = {
+        "netsim": {"enum": list(VERSIONS), "description": "format version"},
+        "name": {"type": "string", "pattern": r"^[A-Za-z0-9_][A-Za-z0-9_.+-]*$",
+                 "description": "identifier; names the output files"},
+        "title": {"type": "string"}, "description": {"type": "string"},
+        "domain": {"enum": list(domains()), "description": "default domain of every element"},
+        "parameters": {"type": "object", "additionalProperties": _VALUE,
+                       "propertyNames": {"pattern": r"^[A-Za-z_][A-Za-z_0-9]*$",
+                                         "not": {"enum": sorted(RESERVED)}},
+                       "description": "evaluated in order; expressions may use earlier ones"},
+        "elements": {"type": "object", "minProperties": 1,
+                     "additionalProperties": {"$ref": "#/$defs/element"}},
+        "analyses": _analyses(),
+        "probes": {"type": "array", "items": {"$ref": "#/$defs/probe"}},
+        "analog_of": {"type": "string", "description": "the netlist this one is the analog of"},
+        "map": {"type": "object", "additionalProperties": _NAME,
+                "description": "this netlist's probes, nodes or elements -> the other's"},
+        "scale": {"type": "object", "properties": {"across": _VALUE, "through": _VALUE},
+                  "additionalProperties": False},
+    }
+    missing = [k for k in TOP_KEYS if k not in known]
+    if missing:  # a new top-level key in the engine must get its schema here (a test says so)
+        raise KeyError(f"schema.py does not describe top-level key(s) {', '.join(missing)}")
+    return {k: known[k] for k in TOP_KEYS}
+
+
+def schema() -> dict:
+    """The JSON Schema (draft 2020-12) of a netlist, as a dict."""
+    defs = _defs()
+    defs["element"] = _element()
+    return {
+        "$schema": DRAFT,
+        "$id": "urn:netsim:netlist:1",
+        "title": "netsim netlist, format version 1",
+        "description": "A network of mechanical or electrical elements for netsim; structure"
+                       " only (units and expressions: netsim check).",
+        "type": "object",
+        "required": ["netsim", "elements"],
+        "properties": _top(),
+        "additionalProperties": False,
+        "$defs": defs,
+    }
+
+
+def schema_text() -> str:
+    """The schema as the JSON text `netsim schema` prints (stable: sorted keys, 2 spaces)."""
+    return json.dumps(schema(), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+
+
+def write_schema_file(path: str = SCHEMA_FILE) -> str:
+    """Regenerate ``netsim/netlist.schema.json`` (run after changing the library)."""
+    with open(path, "w", encoding="utf-8") as fh:
+        fh.write(schema_text())
+    return path
+
+
+if __name__ == "__main__":  # python -m netsim.model.schema: regenerate the checked-in file
+    print(write_schema_file())

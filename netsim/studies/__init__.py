@@ -1,0 +1,3 @@
+"""Floor 6, studies: measured data, fitting, parameter sweeps, ride comfort, and the
+value parsers their options share.
+"""

@@ -1,0 +1,540 @@
+"""Simulation against measurement: `netsim compare NETLIST MEASURED.csv`, the paper's Tables IV/V.
+
+A measured CSV has a header row; `name [unit]` headers (netsim's own style) give units,
+otherwise a column is in the SI unit of the probe it is paired with (or a `--unit` says).
+Comment lines start with `#`. The time column is the one named `t` or `time` (any case),
+else the first column whose unit is a time, else the first column if it increases.
+
+The comparison, step by step (each step stated in the report):
+
+1. the simulation runs on the netlist's own output grid (`--set` overrides apply);
+2. the time shift between the two clocks is estimated by cross-correlation
+   (the Pearson coefficient at every lag, averaged over the pairs, refined between samples),
+   unless `--shift` gives it: measured time + shift = simulation time;
+3. the measured signals are interpolated linearly onto the simulation's grid inside the
+   overlap of the two records (never extrapolated), then `--window T0:T1` (simulation
+   time) trims both;
+4. the optional band-pass (zero-phase Butterworth, order 4, on the whole overlap) and detrend
+   (`constant` or `linear`, on the window) are applied to both signals alike;
+5. per pair: RMS measured, RMS simulated, error % = 100·|RMS_m − RMS_s| / RMS_s (as in the
+   paper's Tables IV/V), Pearson correlation, and with `--comfort` Sperling's Wz and ISO 2631-1
+   a_w of acceleration pairs.
+"""
+from __future__ import annotations
+
+import csv
+import os
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..read import csvio
+from ..errors import InputError, Pos
+
+CLI = Pos("<command line>")
+TIME_NAMES = ("t", "time", "times", "timestamp", "zeit", "seconds", "sec")
+_HEADER = re.compile(r"^\s*(.*?)\s*\[\s*(.*?)\s*\]\s*$")
+
+
+@dataclass
+class Measured:
+    """A measured record: time in s, data columns as read with their units."""
+
+    file: str
+    t: np.ndarray
+    columns: dict                              # base name -> ndarray, as read (unit in `units`)
+    units: dict                                # base name -> unit text ("" when none)
+    time_column: str = "t"
+    headers: dict = field(default_factory=dict)  # base name -> header as written
+
+    def column(self, name: str) -> str:
+        """The base name of a column given by base name or full header (any case)."""
+        if name in self.columns:
+            return name
+        for base, head in self.headers.items():
+            if name == head or name.replace(" ", "") == head.replace(" ", ""):
+                return base
+        low = {k.lower(): k for k in self.columns}
+        if name.lower() in low:
+            return low[name.lower()]
+        from ..read.values import suggest
+
+        raise InputError(f"{self.file}: no column '{name}'", Pos(self.file, 1, 1),
+                         suggest(name, list(self.columns)) or "columns: " + ", ".join(self.columns))
+
+    @property
+    def rate(self) -> float:
+        """Median sampling rate in Hz."""
+        return 1.0 / float(np.median(np.diff(self.t))) if self.t.size > 1 else float("nan")
+
+
+def split_header(text: str) -> tuple:
+    """`"acc_z [m/s^2]"` -> ("acc_z", "m/s^2"); no brackets -> (text, "")."""
+    m = _HEADER.match(text)
+    return (m.group(1), m.group(2)) if m else (text.strip(), "")
+
+
+def _number(cell: str, decimal_comma: bool) -> float:
+    """A cell as a float (empty: NaN; a decimal comma where the separator is not a comma)."""
+    cell = cell.strip()
+    if not cell:
+        return float("nan")
+    try:
+        return float(cell)
+    except ValueError:
+        if decimal_comma:
+            return float(cell.replace(",", "."))
+        raise
+
+
+MAX_MEASURED_BYTES = csvio.MAX_BYTES    # a measured CSV is read up to this size (100 MiB)
+
+
+def read_measured(path, time_column: str | None = None, units: dict | None = None) -> Measured:
+    """Read a measured CSV into a `Measured` (time converted to s; data left as read).
+
+    Only a regular file of at most MAX_MEASURED_BYTES is read (a device, a pipe, a folder or
+    a larger file is an InputError), and its numbers go straight into one float array
+    (netsim.read.csvio), so the memory is about that of the numbers.
+
+    Parameters
+    ----------
+    path : str
+        The CSV file: header row, `#` comment lines, `,` `;` or tab separated.
+    time_column : str, optional
+        The time column (base name or full header); default: auto-detected.
+    units : dict, optional
+        Column base name -> unit text, overriding the header's unit.
+    """
+    path = os.fspath(path)
+    pos = Pos(path, 1, 1)
+    try:
+        with csvio.Lines(path, MAX_MEASURED_BYTES, breaks="newline") as lines:
+            try:
+                header, bases, hunits, data = _read_rows(lines, path)
+            except InputError:
+                lines.drain()     # a file that cannot be read or decoded says so first
+                raise
+    except csvio.ReadError as e:
+        if e.kind == "special":
+            msg = f"cannot read measured data: it is {e.detail}, not a regular file"
+        elif e.kind == "big":
+            msg = (f"measured data is larger than {e.detail}, the most netsim reads"
+                   " (netsim.studies.measure.MAX_MEASURED_BYTES)")
+        elif e.kind == "decode":
+            msg = f"cannot read measured data: not UTF-8 text ({e.detail})"
+        else:
+            msg = f"cannot read measured data: {e.strerror}"
+        raise InputError(msg, Pos(path)) from None
+    meas = Measured(path, np.empty(0), {}, {}, headers=dict(zip(bases, header)))
+    for b, u, col in zip(bases, hunits, data.T):
+        meas.columns[b], meas.units[b] = col, u
+    for name, u in (units or {}).items():
+        meas.units[meas.column(name)] = u
+    tname = meas.column(time_column) if time_column else _detect_time(meas)
+    t = meas.columns.pop(tname)
+    tunit = meas.units.pop(tname)
+    meas.headers.pop(tname)
+    meas.time_column = tname
+    ok = np.isfinite(t)
+    t = t[ok] * (_factor(tunit, "s", f"time column '{tname}'", pos) if tunit else 1.0)
+    if not ok.all():               # else the columns stay views of the one array read
+        meas.columns = {k: v[ok] for k, v in meas.columns.items()}
+    if t.size < 2 or np.any(np.diff(t) <= 0):
+        raise InputError(f"time column '{tname}' must increase from row to row", pos,
+                         None if time_column else "name the time column with --time-column")
+    meas.t = t
+    if not meas.columns:
+        raise InputError("the measured CSV has no data column besides time", pos)
+    return meas
+
+
+def _read_rows(lines, path):
+    """Header, base names, header units and the (rows × columns) data of a measured CSV,
+    with the errors of the row-by-row reader, in its order (too few rows first)."""
+    few = InputError("a measured CSV needs a header row and at least two data rows", Pos(path, 1, 1))
+    first = next(lines, None)
+    if first is None:
+        raise few
+    hline, line = first
+    delim = max((",", ";", "\t"), key=line.count) if any(d in line for d in ",;\t") else ","
+    comma = delim != ","
+
+    def fields(lineno, line):
+        try:
+            return csvio.csv_fields(line, delim)
+        except csv.Error as exc:
+            raise InputError(f"cannot read the line as CSV: {exc}", Pos(path, lineno, 1)) from None
+
+    header = [h.strip() for h in fields(hline, line)]
+    bases, hunits = zip(*(split_header(h) for h in header))
+    n = len(header)
+
+    def exact(lineno, line):
+        """One row as the row-by-row reader read it: its values, or its error."""
+        row = fields(lineno, line)
+        if len(row) != n:
+            raise InputError(f"row has {len(row)} fields, the header {n}", Pos(path, lineno, 1))
+        out = []
+        for c, cell in enumerate(row):
+            try:
+                out.append(_number(cell, comma))
+            except ValueError:
+                raise InputError(f"column '{bases[c]}': not a number: {_shown(cell.strip())}",
+                                 Pos(path, lineno, 1)) from None
+        return out
+
+    try:
+        if len(set(bases)) != len(bases):
+            raise InputError("the measured CSV has two columns of the same name", Pos(path, hline, 1))
+        data, _ = csvio.read_rows(lines, delim, range(n), width=n, decimal_comma=comma, exact=exact)
+    except InputError:
+        lines.drain()                    # the error is owed only if the file has rows enough
+        if lines.count < 3:
+            raise few from None
+        raise
+    if data.shape[0] < 2:
+        raise few
+    return header, bases, hunits, data
+
+
+def _shown(cell: str) -> str:
+    """A cell as messages quote it: escaped, at most 40 characters of it."""
+    from ..errors import excerpt
+
+    return "'" + excerpt(cell) + "'"
+
+
+def _detect_time(meas: Measured) -> str:
+    """The time column: named t/time, else in a time unit, else an increasing first column."""
+    for b in meas.columns:
+        if b.lower() in TIME_NAMES:
+            return b
+    for b, u in meas.units.items():
+        if u:
+            try:
+                _factor(u, "s", "", None)
+                return b
+            except InputError:
+                pass
+    first = next(iter(meas.columns))
+    col = meas.columns[first]
+    col = col[np.isfinite(col)]
+    if col.size > 1 and np.all(np.diff(col) > 0):
+        return first
+    raise InputError(f"{meas.file}: cannot tell the time column", Pos(meas.file, 1, 1),
+                     "name it with --time-column")
+
+
+def _factor(unit: str, expected: str, what: str, pos) -> float:
+    """Factor from `unit` to `expected` (InputError when the dimensions differ)."""
+    from ..read.units import DimensionError, Quantity, to_si
+
+    try:
+        return to_si(Quantity(1.0, unit), expected)
+    except DimensionError as exc:
+        raise InputError(f"{what}: unit {unit} does not fit {exc.expected}", pos) from None
+    except ValueError as exc:
+        raise InputError(f"{what}: {exc}", pos) from None
+
+
+@dataclass
+class Aligned:
+    """One probe/column pair on the compared grid (simulation time), after processing."""
+
+    probe: str
+    column: str
+    unit: str
+    t: np.ndarray
+    sim: np.ndarray
+    meas: np.ndarray
+    n_measured: int                  # measured samples inside the compared span
+
+    def stats(self) -> dict:
+        """RMS of each, error % (relative to the simulation, as in the paper), correlation."""
+        rm, rs = _rms(self.meas), _rms(self.sim)
+        d = self.meas - self.sim
+        corr = float(np.corrcoef(self.meas, self.sim)[0, 1]) if self.t.size > 2 else float("nan")
+        return {"probe": self.probe, "column": self.column, "unit": self.unit,
+                "rms_measured": rm, "rms_simulated": rs,
+                "error_pct": 100.0 * abs(rm - rs) / rs if rs > 0 else float("nan"),
+                "correlation": corr, "residual_rms": _rms(d),
+                "max_abs_diff": float(np.max(np.abs(d))), "points": int(self.t.size)}
+
+
+def _rms(x) -> float:
+    """Root mean square (NaN for no samples)."""
+    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
+
+
+class Aligner:
+    """Puts measured columns on a simulation's grid: shift, overlap, window, band-pass, detrend.
+
+    `align(res)` processes any simulation on the same grid the same way; the identification
+    calls it at every step, with trial shifts inside a `margin` (s) that keeps the grid fixed.
+    """
+
+    def __init__(self, measured: Measured, pairs, units: dict, window=(None, None),
+                 detrend: str = "none", bandpass=None):
+        self.m, self.pairs, self.units = measured, list(pairs), units
+        self.window, self.detrend, self.bandpass = window, detrend or "none", bandpass
+        self.shift, self.shift_r, self.shift_given, self.alternatives = 0.0, float("nan"), False, []
+        self._sig, self._span = None, {}
+
+    def signals(self) -> list:
+        """The measured columns of the pairs, in the probes' SI units."""
+        if self._sig is None:
+            self._sig = []
+            for probe, col in self.pairs:
+                u = self.m.units.get(col, "")
+                f = _factor(u, self.units[probe], f"column '{col}' for {probe}", Pos(self.m.file, 1, 1)) if u else 1.0
+                x = self.m.columns[col] * f
+                ok = np.isfinite(x)
+                self._sig.append((self.m.t[ok], x[ok]))
+        return self._sig
+
+    def estimate(self, res, max_shift=None):
+        """Estimate the shift from a simulation result (cross-correlation over all pairs)."""
+        sims = [res[p] for p, _ in self.pairs]
+        from .fit import estimate_shift
+
+        self.shift, self.shift_r, self.alternatives = estimate_shift(res.t, sims, self.signals(), max_shift)
+        self.shift_given = False
+
+    def set_shift(self, shift: float):
+        """Use a given shift (s)."""
+        self.shift, self.shift_given = float(shift), True
+
+    def span(self, t_sim, margin: float = 0.0) -> tuple:
+        """Masks of the compared grid: the overlap (less `margin` each side), then the window in it."""
+        key = (t_sim.size, float(t_sim[-1]), self.shift, margin)
+        if key not in self._span:
+            lo = max([t_sim[0]] + [t[0] + self.shift + margin for t, _ in self.signals()])
+            hi = min([t_sim[-1]] + [t[-1] + self.shift - margin for t, _ in self.signals()])
+            span = (t_sim >= lo - 1e-12) & (t_sim <= hi + 1e-12)
+            w0 = -np.inf if self.window[0] is None else self.window[0]
+            w1 = np.inf if self.window[1] is None else self.window[1]
+            ts = t_sim[span]
+            win = (ts >= w0 - 1e-12) & (ts <= w1 + 1e-12)
+            if win.sum() < 8:
+                raise InputError(f"the records overlap on too few samples ({int(win.sum())}) in simulation"
+                                 f" time {lo:.6g} .. {hi:.6g} s after a shift of {self.shift:+.6g} s", CLI,
+                                 "check --window and the time column, or give --shift")
+            self._span[key] = (span, win)
+        return self._span[key]
+
+    def _filter(self, y, t):
+        """The band-pass of one signal on its own (uniform) time grid, if one was asked for."""
+        if self.bandpass is None:
+            return y
+        from scipy.signal import butter, sosfiltfilt
+
+        fs = 1.0 / float(np.median(np.diff(t)))
+        f1, f2 = self.bandpass
+        if f2 is not None and f2 >= 0.5 * fs:
+            f2 = None
+        if f1 <= 0 and f2 is None:
+            return y
+        kind, wn = (("highpass", f1) if f2 is None else ("lowpass", f2) if f1 <= 0
+                    else ("bandpass", [f1, f2]))
+        sos = butter(4, wn, kind, fs=fs, output="sos")
+        f_low = f1 if f1 > 0 else f2                    # the slowest pole sets the edge transient
+        pad = int(min(y.size - 1, max(3 * (2 * len(sos) + 1), 3 * fs / f_low)))
+        mean = y.mean()
+        return sosfiltfilt(sos, y - mean, padtype="even", padlen=pad) + (mean if f1 <= 0 else 0.0)
+
+    def _detrend(self, y):
+        """Remove the mean or the linear trend, if asked."""
+        if self.detrend == "none":
+            return y
+        from scipy.signal import detrend
+
+        return detrend(y, type=self.detrend)
+
+    def align(self, res, shift: float | None = None, margin: float = 0.0) -> list:
+        """The pairs of a simulation result on the compared grid, both signals processed alike."""
+        shift = self.shift if shift is None else shift
+        span, win = self.span(res.t, margin)
+        ts = res.t[span]
+        t = ts[win]
+        out = []
+        for (probe, col), (tm, x) in zip(self.pairs, self.signals()):
+            m = self._filter(np.interp(ts - shift, tm, x), ts)   # inside the overlap: no extrapolation
+            s = self._filter(res[probe][span], ts)
+            n_meas = int(np.sum((tm + shift >= t[0]) & (tm + shift <= t[-1])))
+            out.append(Aligned(probe, col, self.units[probe], t, self._detrend(s[win]),
+                               self._detrend(m[win]), n_meas))
+        return out
+
+    def at_samples(self, res, shift: float | None = None, margin: float = 0.0) -> list:
+        """The pairs at the measured sample times in the compared span, the simulation interpolated.
+
+        For the identification: the set of samples is fixed by the reference shift and
+        `margin`, trial shifts move only where the (dense, smooth) simulation is read, and
+        the measured noise weighs the same whatever the shift. A band-pass filters each
+        whole record at its own rate.
+        """
+        shift = self.shift if shift is None else shift
+        span, win = self.span(res.t, margin)
+        t = res.t[span][win]
+        out = []
+        for i, ((probe, col), (tm, x)) in enumerate(zip(self.pairs, self.signals())):
+            sel = (tm + self.shift >= t[0] - 1e-12) & (tm + self.shift <= t[-1] + 1e-12)
+            key = ("meas", i)
+            if key not in self._span:
+                self._span[key] = self._filter(x, tm)
+            s = np.interp(tm[sel] + shift, res.t, self._filter(res[probe], res.t))
+            out.append(Aligned(probe, col, self.units[probe], tm[sel] + shift, self._detrend(s),
+                               self._detrend(self._span[key][sel]), int(sel.sum())))
+        return out
+
+    def processing(self) -> dict:
+        """What was done to the signals, for the report."""
+        return {"detrend": self.detrend, "bandpass": list(self.bandpass) if self.bandpass else None,
+                "measured_rate_hz": self.m.rate, "resampling": "linear interpolation inside the overlap",
+                "applied_to": "both signals"}
+
+
+def pair_probes(net, measured: Measured, mapping) -> list:
+    """The (probe, column base name) pairs: `--map`, else columns named like the netlist's probes."""
+    from ..model.analyses import resolve_probe
+
+    if mapping:
+        pairs = [(resolve_probe(net, p, CLI).text, measured.column(c)) for p, c in mapping]
+    else:
+        pairs = []
+        for col in measured.columns:
+            try:
+                pairs.append((resolve_probe(net, col, CLI).text, col))
+            except InputError:
+                continue
+        if not pairs:
+            raise InputError(f"no column of {measured.file} names a probe of {net.name}", CLI,
+                             "pair them with --map PROBE=COLUMN; columns: " + ", ".join(measured.columns))
+    return pairs
+
+
+@dataclass
+class MeasuredComparison:
+    """The report of `netsim compare NETLIST MEASURED.csv`."""
+
+    netlist: str
+    title: str
+    measured: str
+    aligned: list
+    shift: float
+    shift_method: str                 # "cross-correlation" or "given"
+    shift_r: float
+    processing: dict
+    window: tuple
+    comfort: bool = False
+    max_error: float | None = None
+    alternatives: list = field(default_factory=list)   # shifts that correlate as well (periodic)
+
+    def rows(self) -> list:
+        """One dict per pair (with comfort indices of acceleration pairs when asked)."""
+        out = []
+        for a in self.aligned:
+            row = a.stats()
+            if self.comfort and a.unit == "m/s^2":
+                row["comfort"] = _comfort(a)
+            out.append(row)
+        return out
+
+    @property
+    def ok(self) -> bool:
+        """Every error % within --max-error (always true without it)."""
+        return self.max_error is None or all(r["error_pct"] <= self.max_error for r in self.rows())
+
+    def as_dict(self) -> dict:
+        """The `--json` object of the comparison."""
+        t = self.aligned[0].t
+        return {"netlist": self.netlist, "measured": self.measured, "points": int(t.size),
+                "window": [float(t[0]), float(t[-1])],
+                "shift": {"value": self.shift, "method": self.shift_method,
+                          "correlation": None if np.isnan(self.shift_r) else self.shift_r,
+                          "alternatives": self.alternatives},
+                "processing": self.processing, "pairs": self.rows(), "max_error_pct": self.max_error,
+                "ok": self.ok}
+
+    def table(self) -> str:
+        """The paper's Tables IV/V: RMS measured, RMS simulated, error %, plus correlation."""
+        from ..cli.study import measured_table
+
+        return measured_table(self)
+
+
+def _comfort(a: Aligned) -> dict:
+    """Sperling's Wz and ISO 2631-1 a_w of both signals of an acceleration pair."""
+    from .comfort import iso2631_aw, sampling_rate, sperling_wz
+
+    fs = sampling_rate(a.t)
+    out = {}
+    for name, fn, unit in (("Sperling Wz", sperling_wz, ""), ("ISO 2631-1 a_w", iso2631_aw, "m/s^2")):
+        m, s = fn(a.meas, fs), fn(a.sim, fs)
+        out[name] = {"measured": m, "simulated": s, "unit": unit,
+                     "error_pct": 100.0 * abs(m - s) / s if s > 0 else float("nan")}
+    return out
+
+
+def compare_with_measured(net, measured: Measured, mapping=None, shift=None, max_shift=None,
+                          window=(None, None), detrend="none", bandpass=None, comfort=False,
+                          max_error=None, progress=None) -> MeasuredComparison:
+    """Simulate a network and compare its probes with measured columns (see the module text)."""
+    import netsim
+
+    pairs = pair_probes(net, measured, mapping)
+    probes = list(dict.fromkeys(p for p, _ in pairs))
+    res = netsim.simulate(net, probes=probes, progress=progress)
+    units = {p: res.unit(p) for p in probes}
+    al = Aligner(measured, pairs, units, window, detrend, bandpass)
+    if shift is None:
+        al.estimate(res, max_shift)
+    else:
+        al.set_shift(shift)
+    return MeasuredComparison(net.name, net.title, measured.file, al.align(res), al.shift,
+                              "given" if al.shift_given else "cross-correlation", al.shift_r,
+                              al.processing(), window, comfort, max_error, al.alternatives)
+
+
+def compare_measured(args) -> int:
+    """`netsim compare NETLIST MEASURED.csv`: print the Tables IV/V report (or JSON); exit 0/1.
+
+    Reads from `args`: ``a`` (netlist path or name), ``b`` (the CSV), and, each optional,
+    ``map`` (list of PROBE=COLUMN), ``window`` (T0:T1), ``time_column``, ``unit`` (list of
+    COLUMN=UNIT), ``detrend`` (none|constant|linear), ``bandpass`` (F1:F2), ``shift`` (s),
+    ``max_shift`` (s), ``max_error`` (%), ``comfort``, ``set`` (list of NAME=VALUE),
+    ``plot`` (None, "" or a PNG path), ``out`` (DIR), ``json``.
+    Exit status 0, or 1 when an error % exceeds ``--max-error``.
+    """
+    import json
+
+    import netsim
+    from ..cli.study import overrides, parse_bandpass, parse_map, parse_units, parse_window, plot_measured, time_value
+    from ..analogies.compare import resolve_name
+
+    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731  (the lead may wire only some options)
+    net = netsim.load(resolve_name(args.a), overrides=overrides(g("set")))
+    meas = read_measured(args.b, g("time_column"), parse_units(g("unit")))
+    shift = time_value(g("shift"), "--shift") if g("shift") not in (None, "") else None
+    max_shift = time_value(g("max_shift"), "--max-shift") if g("max_shift") not in (None, "") else None
+    cmp = compare_with_measured(net, meas, parse_map(g("map")), shift, max_shift,
+                                parse_window(g("window")), g("detrend") or "none",
+                                parse_bandpass(g("bandpass")), bool(g("comfort")), g("max_error"))
+    png = None
+    if g("plot") is not None:
+        stem = os.path.splitext(os.path.basename(args.b))[0]
+        png = plot_measured(cmp, g("plot") or os.path.join(g("out") or "results", f"{net.name}_vs_{stem}.png"))
+    if g("json"):
+        d = cmp.as_dict()
+        if png:
+            d["plot"] = png
+        print(json.dumps(d, indent=2))
+    else:
+        print(cmp.table())
+        if png:
+            print(f"wrote {png}")
+        if not cmp.ok:
+            print(f"some error % above --max-error {cmp.max_error:g}")
+    return 0 if cmp.ok else 1
