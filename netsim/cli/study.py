@@ -14,6 +14,7 @@ import sys
 import time
 
 from ..errors import InputError, Pos
+from ..tables import table_lines
 
 CLI = Pos("<command line>")
 _NUMBER = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*$")
@@ -92,7 +93,7 @@ def register(sub) -> None:
 
 def overrides(pairs) -> dict:
     """`--set NAME=VALUE` items -> {NAME: VALUE} (the command line's own parser)."""
-    from .main import overrides as _parse
+    from .common import overrides as _parse
 
     return _parse(pairs)
 
@@ -390,10 +391,7 @@ def measured_table(cmp) -> str:
         for k, c in r.get("comfort", {}).items():
             rows.append((f"  {k}", c["unit"], f"{c['measured']:.4g}", f"{c['simulated']:.4g}",
                          f"{c['error_pct']:.2f}", ""))
-    w = [max(len(r[i]) for r in rows) for i in range(6)]
-    tab = ["  ".join(c.ljust(w[i]) if i < 2 else c.rjust(w[i]) for i, c in enumerate(r)) for r in rows]
-    tab.insert(1, "  ".join("-" * x for x in w))
-    return "\n".join(lines + [""] + tab)
+    return "\n".join(lines + [""] + table_lines(rows, left=2))
 
 
 def plot_measured(cmp, path) -> str:

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..tables import table_text
 
 
 @dataclass
@@ -75,11 +76,7 @@ class TransientResult:
         rows = [("probe", "unit", "RMS", "min", "max", "mean")]
         for p, s in self.stats().items():
             rows.append((p, s["unit"], *(f"{s[k]:.6g}" for k in ("rms", "min", "max", "mean"))))
-        widths = [max(len(r[i]) for r in rows) for i in range(6)]
-        lines = ["  ".join(c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(zip(r, widths)))
-                 for r in rows]
-        lines.insert(1, "  ".join("-" * w for w in widths))
-        return "\n".join(lines)
+        return table_text(rows, left=2)
 
     def to_csv(self, path) -> str:
         """Write `t [s],PROBE [unit],...`, via a temporary file renamed into place.

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, Pos, SimulationError
+from ..tables import table_lines
 
 CLI = Pos("<command line>")
 DIFF_STEP = 1e-4
@@ -73,9 +74,7 @@ class FitResult:
             lo, hi = (f"{ci[0]:.6g}", f"{ci[1]:.6g}") if ci else ("n/a", "n/a")
             pm = f"{100 * (ci[1] - v) / abs(v):.2g}" if ci and v else "n/a"
             rows.append((n, u or "-", f"{s:.6g}", f"{v:.6g}", lo, hi, pm))
-        w = [max(len(r[i]) for r in rows) for i in range(7)]
-        out = ["  ".join(c.ljust(w[i]) if i < 2 else c.rjust(w[i]) for i, c in enumerate(r)) for r in rows]
-        out.insert(1, "  ".join("-" * x for x in w))
+        out = table_lines(rows, left=2)
         for sg in self.signals:
             out.append(f"residual RMS {sg['probe']} <- {sg['column']}: {sg['residual_rms']:.4g} {sg['unit']}"
                        f" ({100 * sg['residual_rms'] / sg['rms_measured']:.2f} % of the measured RMS)")
