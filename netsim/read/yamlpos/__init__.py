@@ -33,7 +33,7 @@ from typing import NamedTuple
 
 import yaml
 
-from ..errors import InputError, Pos
+from ...errors import InputError, Pos
 
 MAX_BYTES = int(os.environ.get("NETSIM_MAX_BYTES", 64 * 1024 * 1024))  # a 3e5-element netlist is ~20 MB
 MAX_NODES = 20_000_000
