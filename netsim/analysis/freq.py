@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, Pos, SimulationError
-from .modes import CANCEL_TOL, ZERO_TOL, Mode, _eigs, _reduced, group_modes, modes, on_axis, stages
+from .modes import CANCEL_TOL, ZERO_TOL, Mode, _eigs, group_modes, modes, on_axis, stages
 from .responses import excitation_frequencies, frequency_range, frequency_response, resonances
 
 __all__ = ["TransferFunction", "transfer_function", "pick_source", "sources", "ratio_unit",
@@ -324,7 +324,10 @@ def transfer_function(net, input=None, output=None, *, input_as: str = "drive",
         raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
     src, j = pick_source(net, input, pos)
     probe = _resolve(net, output, pos, src)
-    system, red, pm = _reduced(net, [probe])
+    from ..engine.signals import prepare
+
+    prep = prepare(net, [probe])
+    system, red, pm = prep.system, prep.red, prep.probe_map
     num, den, poles, zeros, acc = _rational(system, red, pm, j)
     label, unit = _drive_label(net, src)
     d = src.etype.derivative

@@ -27,19 +27,6 @@ AXIS_CAP = 1e-7         # ... and so is up to this × |λ| where λ's conditioni
 STATIC_TOL = 1e-8       # a static state: A·y and the across variables below this (scaled)
 
 
-def _reduced(net, probes):
-    """Topology check, assembly with `probes`, exact reduction, probe map."""
-    from ..engine.assemble import assemble
-    from ..engine.reduce import reduce_system
-    from ..engine.topology import check
-    from ..engine.transient import ProbeMap
-
-    check(net)
-    system = assemble(net, probes)
-    red = reduce_system(system.E, system.G, system.B, system.names)
-    return system, red, ProbeMap(system, red)
-
-
 def _eigs(A):
     """Eigenvalues of A with those within ZERO_TOL of the largest (or of ‖A‖) put at exactly 0
     and the real parts that are rounding of an imaginary-axis pole at exactly 0 (`on_axis`);
@@ -140,8 +127,10 @@ def group_modes(poles) -> list:
 
 def modes(net) -> list:
     """The natural modes of a network (every source at rest), slowest first."""
-    system, red, _pm = _reduced(net, [])
-    return group_modes(_eigs(moving_part(red.A, red.T[:system.n_nodes]))[0])
+    from ..engine.signals import prepare
+
+    p = prepare(net, [])
+    return group_modes(_eigs(moving_part(p.red.A, p.red.T[:p.system.n_nodes]))[0])
 
 
 def stages(net) -> list:

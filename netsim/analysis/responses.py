@@ -26,12 +26,10 @@ class Sweep:
     """
 
     def __init__(self, net, j, probes, input_as="drive", derivative=0):
-        from ..engine.assemble import assemble
         from ..engine.reduce import _ruiz
-        from ..engine.topology import check
+        from ..engine.signals import prepare
 
-        check(net)
-        sy = assemble(net, probes)
+        sy = prepare(net, probes, reduce=False).system
         self.E, self.G = sy.E.toarray(), sy.G.toarray()
         self.dr, self.dc = _ruiz(self.E, self.G)
         self.b = sy.B.toarray()[:, j] * self.dr

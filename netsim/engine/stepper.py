@@ -24,6 +24,7 @@ import time as _time
 import numpy as np
 
 from ..errors import SimulationError
+from .signals import Inputs
 from .linsolve import Factored, Pencil, _ordering, cache_limit, solver_name
 
 PILOT = 128              # steps of the fixed-step pass that measures the scales
@@ -37,8 +38,6 @@ class Stepper:
     """Integrates one assembled (index-1) system; `run(grid, t_stop, rtol, atol)` → probes."""
 
     def __init__(self, system, progress=None, scheme="radau"):
-        from .transient import Inputs
-
         self.s = system
         # the unknowns in reverse Cuthill–McKee order once and for all, so that banded
         # solves need no gather and scatter of every right-hand side

@@ -8,133 +8,19 @@ quick pilot run that measures the scales of the states and probes.
 """
 from __future__ import annotations
 
-import heapq
 import itertools
 import time as _time
 
 import numpy as np
 
 from ..errors import SimulationError
+from .signals import Inputs, ProbeMap, prepare
 
 PILOT_RTOL = 1e-4
 MAX_EXPO_STATES = 150   # `auto` integrates up to this many states exponentially (expo.py)
 STIFF = 2e4          # |λ|max · t_stop above which an explicit method would be stability-bound
 SCIPY_MIN_RTOL = 100 * np.finfo(float).eps   # the least rtol scipy's solvers take
 METHOD_NAMES = {"dop853": "DOP853", "radau": "Radau", "bdf": "BDF", "lsoda": "LSODA"}
-
-
-class Inputs:
-    """The drives u_k(t) and their exact derivatives, stacked by order."""
-
-    def __init__(self, waves):
-        self.waves = list(waves)
-
-    def at(self, t, order, left=False):
-        """u⁽ᵒʳᵈᵉʳ⁾(t): shape (nu,) for scalar t, (nu, len(t)) for an array."""
-        if np.ndim(t) == 0:
-            return np.array([w(float(t), order, left) for w in self.waves], dtype=float)
-        t = np.asarray(t, float)
-        return np.array([np.broadcast_to(w(t, order, left), t.shape) for w in self.waves],
-                        dtype=float).reshape(len(self.waves), t.size)
-
-    def impulses(self, t, depth=2):
-        """Jumps at t of the inputs' antiderivatives, orders -1 .. -depth: (depth, nu).
-
-        An input that is a waveform's derivative (a displacement source's velocity) carries a
-        Dirac impulse Δw·δ where the waveform itself jumps by Δw; others carry none."""
-        from ..model.waveforms import Derived
-
-        out = np.zeros((depth, len(self.waves)))
-        for j, w in enumerate(self.waves):
-            if isinstance(w, Derived):
-                for d in range(depth):
-                    out[d, j] = w.antijump(float(t), -1 - d)
-        return out
-
-    def has_impulses(self, t_stop) -> bool:
-        """Does any input carry a Dirac impulse (or its derivative) inside (0, t_stop)?
-        Only a waveform's derivative can, at its own breakpoints: checked there, a chunk of
-        them at a time."""
-        from ..model.waveforms import Derived
-
-        for w in self.waves:
-            if not isinstance(w, Derived):
-                continue
-            for chunk in w.breakpoint_chunks(t_stop):
-                chunk = chunk[(chunk > 0) & (chunk < t_stop)]
-                if chunk.size and any(np.any(w.antijump(chunk, -1 - d)) for d in range(2)):
-                    return True
-        return False
-
-    def iter_breakpoints(self, t_stop):
-        """Every input's breakpoints in (0, t_stop), merged in order (heapq.merge) as they
-        are read, never all at once; points closer than rounding (1e-13 × t_stop) to the
-        one before count once."""
-        its = [w.iter_breakpoints(t_stop) for w in self.waves]
-        merged = its[0] if len(its) == 1 else heapq.merge(*its)
-        tol = 1e-13 * t_stop
-        last = None
-        for b in merged:
-            if b >= t_stop:
-                break
-            if b > 0 and (last is None or b - last > tol):
-                yield b
-                last = b
-
-    def breakpoint_chunks(self, t_stop, size=1 << 16):
-        """iter_breakpoints() as float arrays of at most `size`."""
-        it = self.iter_breakpoints(t_stop)
-        while True:
-            chunk = np.fromiter(itertools.islice(it, size), float)
-            if not chunk.size:
-                return
-            yield chunk
-
-    def breakpoints(self, t_stop):
-        """iter_breakpoints() as a list (the integrators read them lazily)."""
-        return list(self.iter_breakpoints(t_stop))
-
-    def snap(self, grid, t_stop):
-        """analyses.snap of the grid onto every breakpoint, a chunk of breakpoints at a time
-        (only the stretch of the sorted grid around each chunk is looked at)."""
-        from ..model.analyses import snap
-
-        grid = np.array(grid, float)
-        if grid.size > 1 and np.any(grid[1:] < grid[:-1]):
-            return snap(grid, self.breakpoints(t_stop))
-        for chunk in self.breakpoint_chunks(t_stop):
-            # a grid time snaps within 4 ulps of the larger of the two: 8 ulps of the point
-            lo = np.searchsorted(grid, chunk[0] - 8 * np.spacing(abs(chunk[0])), "left")
-            hi = np.searchsorted(grid, chunk[-1] + 8 * np.spacing(abs(chunk[-1])), "right")
-            if hi > lo:
-                grid[lo:hi] = snap(grid[lo:hi], chunk)
-        return grid
-
-
-class ProbeMap:
-    """probe(t) = Py·y + Σ_k Pk[k]·u⁽ᵏ⁾(t), built from x = T·y + Σ W_k u⁽ᵏ⁾ and ẋ."""
-
-    def __init__(self, system, red):
-        Cx, Cd, Du = (m.toarray() for m in (system.Cx, system.Cd, system.Du))
-        T, A = red.T, red.A
-        self.Py = Cx @ T + Cd @ T @ red.A if A.size else Cx @ T
-        K = len(red.Bk)
-        m, nu = Du.shape
-        Pk = [np.zeros((m, nu)) for _ in range(K + 1)]
-        for k in range(K):
-            Pk[k] += Cx @ red.Wk[k] + Cd @ T @ red.Bk[k]
-            Pk[k + 1] += Cd @ red.Wk[k]
-        Pk[0] += Du
-        if system.Du1 is not None:
-            Pk[1] += system.Du1.toarray()
-        self.Pk = [(k, P) for k, P in enumerate(Pk) if np.any(P)]
-
-    def values(self, Y, t, inputs: Inputs):
-        """Probe values for states Y (r × m) at times t (m,)."""
-        out = self.Py @ Y if Y.size else np.zeros((self.Py.shape[0], len(t)))
-        for k, P in self.Pk:
-            out = out + P @ inputs.at(t, k)
-        return out
 
 
 class Integrator:
@@ -368,15 +254,13 @@ def _sparse(net, system, method, t_stop) -> bool:
 
 def simulate_transient(net, tr, probes=None, progress=None):
     """Run one transient analysis of a network; returns a results.TransientResult."""
-    from .assemble import assemble
-    from .reduce import reduce_system
     from ..model.results import TransientResult
-    from .topology import check, index_one
+    from .topology import index_one
 
     t0 = _time.perf_counter()
     refuse_many_segments(net, tr.stop)
-    check(net)
-    system = assemble(net, probes, tr.initial)
+    prep = prepare(net, probes, tr.initial, reduce=False)
+    system = prep.system
     grid = tr.grid()
     # a sample within ulps of a breakpoint is evaluated just after it (right-continuity),
     # while its time keeps its exact decimal value
@@ -384,7 +268,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
     sparse = _sparse(net, system, tr.method, tr.stop)
     red = None
     if not sparse:
-        red = reduce_system(system.E, system.G, system.B, system.names)
+        red = prep.reduced().red
         # between the exponential integrator's reach and the sparse threshold, an index-1
         # network is also best served by radau5 (scipy's DOP853 on the reduced ODE missed
         # rtol 1e-4 by 26x on a 100-mass chain, taking 12x as long)

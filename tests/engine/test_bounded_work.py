@@ -367,7 +367,7 @@ def _waves(rng):
 
 
 def test_merged_lazy_breakpoints_are_the_old_list():
-    from netsim.engine.transient import Inputs
+    from netsim.engine.signals import Inputs
 
     rng = np.random.default_rng(5)
     for _ in range(300):
@@ -382,7 +382,7 @@ def test_merged_lazy_breakpoints_are_the_old_list():
 
 def test_snapping_a_chunk_at_a_time_is_snapping_onto_the_whole_list():
     from netsim.model.analyses import snap
-    from netsim.engine.transient import Inputs
+    from netsim.engine.signals import Inputs
 
     rng = np.random.default_rng(6)
     for _ in range(100):
@@ -402,7 +402,8 @@ def test_snapping_a_chunk_at_a_time_is_snapping_onto_the_whole_list():
 def test_segments_are_slices_of_the_sorted_grid():
     """A stretch's output times are a slice (a view), not a mask of the whole grid built for
     every stretch (was: work of output points × segments); the same partition."""
-    from netsim.engine.transient import Inputs, Integrator
+    from netsim.engine.signals import Inputs
+    from netsim.engine.transient import Integrator
 
     from netsim.engine.assemble import assemble
     from netsim.engine.reduce import reduce_system
@@ -425,7 +426,7 @@ def test_segments_are_slices_of_the_sorted_grid():
 def test_impulses_of_a_long_displacement_pulse_train_in_bounded_memory():
     """has_impulses() of 10⁶ breakpoints reads them a chunk at a time (was: a sorted set of
     all of them, and one Python call per point)."""
-    from netsim.engine.transient import Inputs
+    from netsim.engine.signals import Inputs
     from netsim.model.waveforms import Derived, Pulse
 
     smooth = Derived(Pulse(0.0, 1.0, rise=1e-7, fall=1e-7, width=2e-7, period=1e-6), 1)
