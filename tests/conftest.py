@@ -1,0 +1,103 @@
+"""Shared test data: the project's folders, its netlists, and the two ways tests run netsim.
+
+Plain module constants (``from conftest import ROOT, OTHERS``: pytest puts tests/ on sys.path
+for this file) and the same as fixtures (``root``, ``netlists``, ``examples``, ``data_dir``,
+``others_dir``) for tests that prefer arguments. netsim is run either in-process
+(`run`: `netsim.cli.main` with its output captured) or as the real command line
+(`run_netsim`: ``python -m netsim`` in a subprocess, on the netsim under test).
+"""
+from __future__ import annotations
+
+import contextlib
+import importlib.util
+import io
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]          # the repository (a checkout)
+NETLISTS = ROOT / "netlists"                        # the netlists the project ships
+EXAMPLES = NETLISTS / "examples"                    # the teaching examples
+COMPONENTS = ROOT / "components"                    # the component library, as data
+DATA = ROOT / "tests" / "data"                      # reference implementations and synthetic data
+OTHERS = ROOT / "tests" / "others"                  # netlists written from the spec by another user
+# the folder holding the netsim under test: this checkout for an editable install, site-packages
+# for a wheel (found without importing netsim, so that no test pays for its imports here)
+PKG_ROOT = Path(importlib.util.find_spec("netsim").origin).resolve().parents[1]
+
+SHIPPED_NETLISTS = sorted(NETLISTS.glob("**/*.yaml"))
+OTHER_NETLISTS = sorted(OTHERS.glob("*.yaml"))
+
+
+def netsim_env(**extra: str) -> dict:
+    """The environment for a netsim subprocess: this one, with the netsim under test first on
+    PYTHONPATH, without NETSIM_DEBUG (which turns internal errors into tracebacks), plus `extra`."""
+    env = dict(os.environ, **extra)
+    env.pop("NETSIM_DEBUG", None)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (str(PKG_ROOT), os.environ.get("PYTHONPATH")) if p)
+    return env
+
+
+def run_netsim(args, cwd=None, timeout=120, env=None, **kw) -> subprocess.CompletedProcess:
+    """`python -m netsim ARGS` in a subprocess (text output captured); a run longer than
+    `timeout` seconds fails the test. `env` defaults to `netsim_env()`; `kw` goes to
+    `subprocess.run` (e.g. preexec_fn for a memory limit)."""
+    cmd = [sys.executable, "-m", "netsim", *map(str, args)]
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=timeout,
+                              env=netsim_env() if env is None else env, **kw)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"netsim {' '.join(cmd[3:])} did not finish within {timeout} s")
+
+
+@contextlib.contextmanager
+def _inside(folder):
+    """The working directory set to `folder` for the block (contextlib.chdir is Python 3.11+)."""
+    before = os.getcwd()
+    os.chdir(folder)
+    try:
+        yield
+    finally:
+        os.chdir(before)
+
+
+def run(args, cwd=None) -> tuple:
+    """`netsim.cli.main(ARGS)` in-process, in the folder `cwd` if given: (status, stdout, stderr)."""
+    from netsim.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.ExitStack() as stack:
+        if cwd is not None:
+            stack.enter_context(_inside(cwd))
+        stack.enter_context(contextlib.redirect_stdout(out))
+        stack.enter_context(contextlib.redirect_stderr(err))
+        status = main([str(a) for a in args])
+    return status, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="session")
+def root() -> Path:
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def netlists() -> Path:
+    return NETLISTS
+
+
+@pytest.fixture(scope="session")
+def examples() -> Path:
+    return EXAMPLES
+
+
+@pytest.fixture(scope="session")
+def data_dir() -> Path:
+    return DATA
+
+
+@pytest.fixture(scope="session")
+def others_dir() -> Path:
+    return OTHERS
