@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import InputError, Pos
 from ..model.probes import GROUND, is_ground, parse_probe
+from ..tables import table_text
 
 
 def resolve_name(name: str, root: str = ".") -> str:
@@ -93,10 +94,7 @@ class Comparison:
         for p in self.pairs:
             rows.append((f"{p.a} <-> {p.b}", f"{p.rms_a:.6g}", f"{p.rms_b:.6g}",
                          f"{p.max_abs_diff:.3g}", f"{p.rel_diff:.3g}", "ok" if p.ok else "NO"))
-        w = [max(len(r[i]) for r in rows) for i in range(6)]
-        out = ["  ".join(c.ljust(w[i]) if i == 0 else c.rjust(w[i]) for i, c in enumerate(r)) for r in rows]
-        out.insert(1, "  ".join("-" * x for x in w))
-        return "\n".join(out)
+        return table_text(rows)
 
 
 def _is_analog_of(analog, other) -> bool:
@@ -367,31 +365,3 @@ def compare(net_a, net_b, tol: float = 1e-6, progress=None) -> Comparison:
     return Comparison(net_a.name, net_b.name, ra.t, out, A, B, [p[0].unit for p in pairs],
                       unpaired, tol, warnings)
 
-
-def plot_comparison(cmp: Comparison, path, title: str = "") -> str:
-    """The paper's Fig. 7: each pair overlaid (A solid, B dashed), the difference beneath."""
-    from ..report.plotting import _pyplot, image_format, save, si_axis, wrap
-
-    image_format(path)   # refuse a bad suffix before drawing
-    plt = _pyplot()
-    n = len(cmp.pairs)
-    width = 8.0
-    fig, axes = plt.subplots(2 * n, 1, sharex=True, figsize=(width, 0.8 + 2.4 * n), squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 1] * n}, layout="constrained")
-    for i, (p, a, b, u) in enumerate(zip(cmp.pairs, cmp.a_values, cmp.b_values, cmp.units)):
-        top, bot = axes[2 * i, 0], axes[2 * i + 1, 0]
-        top.plot(cmp.t, a, "-", lw=1.6, label=f"{cmp.a_name}: {p.a}")
-        top.plot(cmp.t, b, "--", lw=1.4, label=f"{cmp.b_name}: {p.b}" + (f" × {p.factor:g}" if p.factor != 1 else ""))
-        top.set_ylabel(p.a)
-        si_axis(top.yaxis, u)
-        top.legend(loc="upper right", fontsize=7)
-        top.grid(True, alpha=0.3)
-        bot.plot(cmp.t, a - b, "-", lw=1.0, color="tab:red")
-        bot.set_ylabel("A − B", fontsize=8)
-        si_axis(bot.yaxis, u)
-        bot.tick_params(axis="y", labelsize=7)
-        bot.grid(True, alpha=0.3)
-    axes[-1, 0].set_xlabel("t")
-    si_axis(axes[-1, 0].xaxis, "s")
-    fig.suptitle(wrap(title or f"{cmp.a_name} vs {cmp.b_name}", 10, width - 0.4), fontsize=10)
-    return save(fig, path)

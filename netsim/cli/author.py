@@ -186,7 +186,7 @@ def cmd_check(args) -> int:
     import netsim
     from ..report.check import explain
 
-    from .main import overrides as _overrides
+    from .common import overrides as _overrides
 
     from ..model.results import check_name
 

@@ -12,6 +12,7 @@ import math
 import os
 
 from ..errors import InputError, Pos
+from ..tables import table_lines
 
 CLI = Pos("<command line>")
 # the analyses' fields and checks live below the command line (check and schema read them)
@@ -45,7 +46,7 @@ def cmd_tf(args) -> int:
     import netsim
     from ..analysis.freq import transfer_function
 
-    from .main import overrides
+    from .common import overrides
 
     net = netsim.load(args.netlist, overrides=overrides(args.set))
     an = net.analyses.get("transfer_function")
@@ -132,9 +133,7 @@ def modes_table(mode_list) -> list:
                 "unstable": "UNSTABLE (right half-plane)"}[m.kind]
         mult = f" (×{m.multiplicity})" if m.multiplicity > 1 else ""
         rows.append((_c(m.pole).replace(" + ", " ± ") + mult, f"{m.frequency_hz:.5g}", zeta, tau, kind))
-    w = [max(len(r[i]) for r in rows) for i in range(4)]
-    return ["    " + "  ".join([r[0].ljust(w[0])] + [r[i].rjust(w[i]) for i in (1, 2, 3)] + [r[4]])
-            for r in rows]
+    return table_lines(rows, rule=False, indent="    ", free_last=True)
 
 
 def _mode_summary(mode_list, stage_list) -> list:

@@ -11,7 +11,8 @@ import os
 import sys
 import time
 
-EXIT_OK, EXIT_MISMATCH, EXIT_INPUT, EXIT_SIM = 0, 1, 2, 3
+from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, overrides
+
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
 PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study")
 
@@ -22,19 +23,6 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):
         self.print_usage(sys.stderr)
         self.exit(EXIT_INPUT, f"netsim: error: {message}\n")
-
-
-def overrides(pairs) -> dict:
-    """`--set NAME=VALUE` items -> {NAME: VALUE} (shared by every command that takes --set)."""
-    from ..errors import InputError
-
-    out = {}
-    for item in pairs or []:
-        name, sep, value = item.partition("=")
-        if not sep or not name.strip():
-            raise InputError(f"--set {item!r}: write NAME=VALUE, e.g. --set 'b1=45 N*s/m' (quoted: the shell splits at spaces)")
-        out[name.strip()] = value.strip()
-    return out
 
 
 def _resolve(name: str) -> str:
@@ -129,10 +117,11 @@ def cmd_run(args) -> int:
 def cmd_compare(args) -> int:
     """Simulate two netlists side by side; exit 0 when every pair is within --tol, else 1."""
     import netsim
-    from ..analogies.compare import compare, plot_comparison
+    from ..analogies.compare import compare
+    from ..report.compare_plot import plot_comparison
 
     if args.b.lower().endswith(".csv"):   # a netlist against measured data
-        from ..studies.measure import compare_measured
+        from .study import compare_measured
 
         args.a = _resolve(args.a)
         return compare_measured(args)
@@ -212,9 +201,9 @@ def _positive_float(text):
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="netsim", description="Simulate mechanical and electrical networks written as"
                 " YAML netlists (modified nodal analysis), and their analogs.")
-    from .. import __version__
+    import netsim   # the public API's version (this module is the edge above the facade)
 
-    p.add_argument("--version", action="version", version=f"netsim {__version__}")
+    p.add_argument("--version", action="version", version=f"netsim {netsim.__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     r = sub.add_parser("run", help="run a netlist's analyses; print a summary; write CSV (and PNG)")
     r.add_argument("netlist", help="the netlist file (YAML)")

@@ -115,7 +115,8 @@ def test_draw_format_follows_suffix(tmp_path, capsys, fmt):
 
 
 def test_compare_plot_format_follows_suffix(tmp_path):
-    from netsim.analogies.compare import compare, plot_comparison
+    from netsim.analogies.compare import compare
+    from netsim.report.compare_plot import plot_comparison
 
     net = netsim.load(str(RC))
     cmp = compare(net, net)
@@ -239,7 +240,8 @@ def test_long_probe_names_and_units_not_clipped(tmp_path, saved):
 def test_compare_plot_prefixes_and_layout(tmp_path, saved):
     from matplotlib.ticker import EngFormatter
 
-    from netsim.analogies.compare import compare, plot_comparison
+    from netsim.analogies.compare import compare
+    from netsim.report.compare_plot import plot_comparison
 
     net = netsim.load(str(RC))
     cmp = compare(net, net)
