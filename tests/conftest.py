@@ -4,7 +4,9 @@ Plain module constants (``from conftest import ROOT, OTHERS``: pytest puts tests
 for this file) and the same as fixtures (``root``, ``netlists``, ``examples``, ``data_dir``,
 ``others_dir``) for tests that prefer arguments. netsim is run either in-process
 (`run`: `netsim.cli.main` with its output captured) or as the real command line
-(`run_netsim`: ``python -m netsim`` in a subprocess, on the netsim under test).
+(`run_netsim`: ``python -m netsim`` in a subprocess, on the netsim under test). The reference
+tests share `simulate`, the accuracy measure (`rel_err`, `check_probe`, `TOL`) and the damped
+oscillator's closed form (`damped_free`).
 """
 from __future__ import annotations
 
@@ -101,3 +103,57 @@ def data_dir() -> Path:
 @pytest.fixture(scope="session")
 def others_dir() -> Path:
     return OTHERS
+
+
+# ---------------------------------------------------------------- references in closed form
+#
+# The reference tests (tests/engine/test_closed_forms.py, test_sign_conventions.py,
+# test_reduction_closed_forms.py, test_netlists_by_others.py) judge a probe by the spec's
+# accuracy measure: its largest error over the run relative to the reference's peak.
+
+TOL = 1e-7      # of the reference's peak: the netlists ask rtol 1e-9, the spec promises ~rtol × peak
+
+def simulate(netlist, **kw):
+    """Load a netlist (a Path, or YAML text) and run its transient analysis."""
+    import netsim
+
+    if isinstance(netlist, Path):
+        return netsim.simulate(netsim.load(str(netlist), **kw))
+    return netsim.simulate(netsim.loads(netlist, file="inline.yaml", **kw))
+
+
+def rel_err(got, ref) -> float:
+    """max |got − ref| / max |ref| (the spec's accuracy measure)."""
+    import numpy as np
+
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    assert got.shape == ref.shape
+    peak = np.abs(ref).max()
+    assert peak > 0
+    return float(np.abs(got - ref).max() / peak)
+
+
+def check_probe(res, probe, ref, tol=TOL) -> float:
+    """Assert that probe `probe` of the result `res` is within `tol` of the reference's peak."""
+    err = rel_err(res[probe], ref)
+    assert err < tol, f"{probe}: error {err:.3g} of peak (tolerance {tol:g})"
+    return err
+
+
+def damped_free(t, m, k, b, x0, v0) -> tuple:
+    """Closed form of m x'' + b x' + k x = 0 (underdamped) from x(0) = x0, x'(0) = v0:
+    (x, v, a) at the times t."""
+    import math
+
+    import numpy as np
+
+    wn = math.sqrt(k / m)
+    z = b / (2 * math.sqrt(k * m))
+    s = z * wn
+    wd = wn * math.sqrt(1 - z * z)
+    A, B = x0, (v0 + s * x0) / wd
+    env = np.exp(-s * t)
+    x = env * (A * np.cos(wd * t) + B * np.sin(wd * t))
+    v = env * ((B * wd - s * A) * np.cos(wd * t) - (A * wd + s * B) * np.sin(wd * t))
+    a = -(k * x + b * v) / m
+    return x, v, a
