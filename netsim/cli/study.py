@@ -1,5 +1,6 @@
-"""Command line of the studies: `netsim sweep`, `netsim fit`, and the options that `netsim compare`
-takes with a measured CSV (`add_measured_arguments`); the parsers of their option values.
+"""Command line of the studies: `netsim sweep`, `netsim fit`, and `netsim compare NETLIST
+MEASURED.csv` (with the options `add_measured_arguments` adds): they parse argv, call the
+studies (netsim.studies; the option values are read by netsim.studies.options) and print.
 
 `register(sub)` adds ``sweep`` and ``fit`` to the main parser's subparsers. Only argparse is
 imported here: numpy, scipy, dask and matplotlib load inside the commands.
@@ -9,16 +10,10 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import sys
-import time
 
-from ..errors import InputError, Pos
-from ..tables import table_lines
-
-CLI = Pos("<command line>")
-_NUMBER = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*$")
-_LEADING = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*(.*?)\s*$")
+from ..errors import InputError
+from .common import CLI, overrides
 
 
 def add_measured_arguments(p, compare: bool = True) -> None:
@@ -91,140 +86,11 @@ def register(sub) -> None:
     f.set_defaults(func=cmd_fit)
 
 
-def overrides(pairs) -> dict:
-    """`--set NAME=VALUE` items -> {NAME: VALUE} (the command line's own parser)."""
-    from .common import overrides as _parse
-
-    return _parse(pairs)
-
-
-def param_unit(net, name: str) -> str:
-    """The SI unit of a parameter, in which a bare number is taken (as `--set` takes it):
-    ``N/m`` for ``k: 0.8 kN/m``, ``N*s/m`` for ``c: 2*zeta*sqrt(k*m)``, ``rad/s`` for
-    ``speed: 74 rpm``; "" for a plain number."""
-    from ..read.units import si_unit
-
-    return si_unit(net.parameters[name])
-
-
-def value_in(text: str, unit: str, what: str) -> float:
-    """A value text in a parameter's SI unit `unit`: a bare number is SI already, a value
-    with a unit is converted (``0.8 kN/m`` -> 800 for ``N/m``)."""
-    from ..read.expr import evaluate
-    from ..read.units import DimensionError, RangeError, to_si
-
-    text = text.strip()
-    if _NUMBER.match(text):
-        return float(text)
-    try:
-        q = evaluate(text, {})
-    except Exception:
-        raise InputError(f"{what}: cannot read {text!r}", CLI, "write a number, or a number"
-                         " with a unit such as 45 N*s/m") from None
-    try:
-        if not unit:
-            return float(q.to_base_units().magnitude) if hasattr(q, "units") else float(q)
-        return to_si(q, unit)
-    except DimensionError as exc:
-        raise InputError(f"{what}: {text} does not fit the parameter's unit {exc.expected}", CLI) from None
-    except (RangeError, OverflowError) as exc:
-        raise InputError(f"{what}: {text}: {exc}", CLI) from None
-
-
-def split_items(items) -> list:
-    """Split repeated/comma-separated CLI items, keeping commas inside parentheses."""
-    out = []
-    for item in items or []:
-        depth, cur = 0, ""
-        for ch in item:
-            depth += ch == "("
-            depth -= ch == ")"
-            if ch == "," and depth == 0:
-                out.append(cur.strip())
-                cur = ""
-            else:
-                cur += ch
-        if cur.strip():
-            out.append(cur.strip())
-    return out
-
-
-def parse_map(items) -> list:
-    """`["a(body)=acc_z", ...]` -> [("a(body)", "acc_z"), ...]."""
-    pairs = []
-    for item in split_items(items):
-        probe, sep, col = item.partition("=")
-        if not sep or not probe.strip() or not col.strip():
-            raise InputError(f"--map {item!r}: write PROBE=COLUMN, e.g. --map \"a(body)=acc_z\"", CLI)
-        pairs.append((probe.strip(), col.strip()))
-    return pairs
-
-
-def parse_units(items) -> dict:
-    """`["acc_z=g_n"]` -> {"acc_z": "g_n"}."""
-    out = {}
-    for item in split_items(items):
-        col, sep, unit = item.partition("=")
-        if not sep or not col.strip():
-            raise InputError(f"--unit {item!r}: write COLUMN=UNIT, e.g. --unit acc_z=m/s^2", CLI)
-        out[col.strip()] = unit.strip()
-    return out
-
-
-def time_value(text, what: str) -> float | None:
-    """A time in s from `1.5` or `1500 ms` (None for empty text)."""
-    from ..read.expr import evaluate
-    from ..read.units import DimensionError, to_si
-
-    text = str(text).strip() if text is not None else ""
-    if not text:
-        return None
-    try:
-        return float(text)
-    except ValueError:
-        pass
-    try:
-        return to_si(evaluate(text, {}), "s")
-    except DimensionError:
-        raise InputError(f"{what}: {text!r} is not a time", CLI) from None
-    except Exception:
-        raise InputError(f"{what}: cannot read {text!r}", CLI, "write e.g. 1.5 or 1500 ms") from None
-
-
-def parse_window(text) -> tuple:
-    """`"T0:T1"` (s, or with time units; either side may be empty) -> (t0 or None, t1 or None)."""
-    if not text:
-        return (None, None)
-    lo, sep, hi = text.partition(":")
-    if not sep:
-        raise InputError(f"--window {text!r}: write T0:T1, e.g. --window 1:6", CLI)
-    a, b = time_value(lo, "--window"), time_value(hi, "--window")
-    if a is not None and b is not None and b <= a:
-        raise InputError(f"--window {text!r}: T1 must be after T0", CLI)
-    return (a, b)
-
-
-def parse_bandpass(text) -> tuple | None:
-    """`"F1:F2"` in Hz (F1 empty or 0: low-pass; F2 empty: high-pass) -> (f1, f2) or None."""
-    if not text:
-        return None
-    lo, sep, hi = text.partition(":")
-    try:
-        f1 = float(lo) if lo.strip() else 0.0
-        f2 = float(hi) if hi.strip() else None
-    except ValueError:
-        raise InputError(f"--bandpass {text!r}: write F1:F2 in Hz, e.g. 0.2:30", CLI) from None
-    if not sep or f1 < 0 or (f2 is not None and f2 <= f1) or (f1 == 0 and f2 is None):
-        raise InputError(f"--bandpass {text!r}: write F1:F2 in Hz with 0 <= F1 < F2", CLI)
-    return (f1, f2)
-
-
-
-
 def cmd_sweep(args) -> int:
     """`netsim sweep`: run (or resume) a sweep; print its summary (or JSON); exit 0, 3 if all failed."""
-    from ..studies import sweep as sw
     from ..analogies.compare import resolve_name
+    from ..studies import sweep as sw
+    from ..studies.options import parse_window
 
     plan = sw.build(resolve_name(args.netlist), args.vary, args.metric, args.samples, args.method,
                     args.seed, overrides(args.set), parse_window(args.window))
@@ -332,10 +198,74 @@ def _edges(c):
 
 
 def cmd_fit(args) -> int:
-    """`netsim fit`: estimate the free parameters; print the estimates (or JSON)."""
-    from ..studies.fit import cli
+    """`netsim fit NETLIST MEASURED.csv --free ...`: print the estimates table (or JSON); exit 0."""
+    from ..analogies.compare import resolve_name
+    from ..studies.fit import fit
+    from ..studies.measure import MeasuredComparison, read_measured
+    from ..studies.options import parse_bandpass, parse_map, parse_units, parse_window, time_value
 
-    return cli(args)
+    netlist = resolve_name(args.netlist)
+    meas = read_measured(args.measured, args.time_column, parse_units(args.unit))
+    res = fit(netlist, meas, args.free, parse_map(args.map), overrides(args.set),
+              time_value(args.shift, "--shift"), time_value(args.max_shift, "--max-shift"),
+              parse_window(args.window), args.detrend, parse_bandpass(args.bandpass), args.max_evals)
+    png = None
+    if args.plot is not None:
+        cmp = MeasuredComparison(res.netlist, f"{res.netlist} fitted: " + ", ".join(
+            f"{n} = {v:.4g}" for n, v in zip(res.names, res.values)), meas.file, res.aligned,
+            res.shift, res.shift_method, float("nan"), {}, (None, None))
+        png = plot_measured(cmp, args.plot or os.path.join(args.out, f"{res.netlist}_fit.png"))
+    if args.json:
+        d = res.as_dict()
+        d["plot"] = png
+        print(json.dumps(d, indent=2))
+    else:
+        print(f"{res.netlist}: least-squares fit of {', '.join(res.names)} to {os.path.basename(meas.file)}")
+        print(res.table())
+        if png:
+            print(f"wrote {png}")
+    return 0
+
+
+def compare_measured(args) -> int:
+    """`netsim compare NETLIST MEASURED.csv`: print the Tables IV/V report (or JSON); exit 0/1.
+
+    Reads from `args`: ``a`` (netlist path or name), ``b`` (the CSV), and, each optional,
+    ``map`` (list of PROBE=COLUMN), ``window`` (T0:T1), ``time_column``, ``unit`` (list of
+    COLUMN=UNIT), ``detrend`` (none|constant|linear), ``bandpass`` (F1:F2), ``shift`` (s),
+    ``max_shift`` (s), ``max_error`` (%), ``comfort``, ``set`` (list of NAME=VALUE),
+    ``plot`` (None, "" or a PNG path), ``out`` (DIR), ``json``.
+    Exit status 0, or 1 when an error % exceeds ``--max-error``.
+    """
+    import netsim
+    from ..analogies.compare import resolve_name
+    from ..studies.measure import compare_with_measured, read_measured
+    from ..studies.options import parse_bandpass, parse_map, parse_units, parse_window, time_value
+
+    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731  (the caller may wire only some options)
+    net = netsim.load(resolve_name(args.a), overrides=overrides(g("set")))
+    meas = read_measured(args.b, g("time_column"), parse_units(g("unit")))
+    shift = time_value(g("shift"), "--shift") if g("shift") not in (None, "") else None
+    max_shift = time_value(g("max_shift"), "--max-shift") if g("max_shift") not in (None, "") else None
+    cmp = compare_with_measured(net, meas, parse_map(g("map")), shift, max_shift,
+                                parse_window(g("window")), g("detrend") or "none",
+                                parse_bandpass(g("bandpass")), bool(g("comfort")), g("max_error"))
+    png = None
+    if g("plot") is not None:
+        stem = os.path.splitext(os.path.basename(args.b))[0]
+        png = plot_measured(cmp, g("plot") or os.path.join(g("out") or "results", f"{net.name}_vs_{stem}.png"))
+    if g("json"):
+        d = cmp.as_dict()
+        if png:
+            d["plot"] = png
+        print(json.dumps(d, indent=2))
+    else:
+        print(cmp.table())
+        if png:
+            print(f"wrote {png}")
+        if not cmp.ok:
+            print(f"some error % above --max-error {cmp.max_error:g}")
+    return 0 if cmp.ok else 1
 
 
 class Progress:
@@ -364,34 +294,6 @@ class Progress:
             self.last = (10 * self.done) // self.total
             self.stream.write(text + "\n")
         self.stream.flush()
-
-
-def measured_table(cmp) -> str:
-    """The report of a `MeasuredComparison`: the paper's Tables IV/V plus correlation."""
-    import numpy as np
-
-    t = cmp.aligned[0].t
-    p = cmp.processing
-    how = (f"estimated by cross-correlation (r = {cmp.shift_r:.4f})"
-           if cmp.shift_method == "cross-correlation" else "given")
-    bp = "none" if not p["bandpass"] else (f"{p['bandpass'][0]:g}..{p['bandpass'][1]:g} Hz"
-                                           if p["bandpass"][1] else f"high-pass {p['bandpass'][0]:g} Hz")
-    lines = [f"{cmp.title} (simulated) vs {os.path.basename(cmp.measured)} (measured):"
-             f" {t.size} points, t = {t[0]:.6g} .. {t[-1]:.6g} s (simulation time)",
-             f"time shift {cmp.shift:+.6g} s, {how}: measured t {cmp.shift:+.6g} s = simulation t"
-             + (f"\n  (periodic: {', '.join(f'{s:+.4g}' for s in cmp.alternatives)} s correlate as well;"
-                " the longest overlap is taken; --shift or --max-shift decides)" if cmp.alternatives else ""),
-             f"processing (both signals): detrend {p['detrend']}, band-pass {bp}; measured at"
-             f" {p['measured_rate_hz']:.6g} Hz, interpolated linearly onto the"
-             f" {1 / float(np.median(np.diff(t))):.6g} Hz simulation grid, never extrapolated"]
-    rows = [("signal", "unit", "RMS measured", "RMS simulated", "error %", "correlation")]
-    for r in cmp.rows():
-        rows.append((f"{r['probe']} <- {r['column']}", r["unit"], f"{r['rms_measured']:.6g}",
-                     f"{r['rms_simulated']:.6g}", f"{r['error_pct']:.2f}", f"{r['correlation']:.4f}"))
-        for k, c in r.get("comfort", {}).items():
-            rows.append((f"  {k}", c["unit"], f"{c['measured']:.4g}", f"{c['simulated']:.4g}",
-                         f"{c['error_pct']:.2f}", ""))
-    return "\n".join(lines + [""] + table_lines(rows, left=2))
 
 
 def plot_measured(cmp, path) -> str:

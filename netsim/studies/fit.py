@@ -10,7 +10,7 @@ differently at each sub-sample shift and bias the fitted shift, and the paramete
 `scipy.optimize.least_squares` (trust-region reflective) works on the ratios value/start
 (kept positive for a positive start), with finite differences of relative step 1e-4 (well
 above the simulation's accuracy). The time shift is estimated by cross-correlation with the
-starting values (`estimate_shift`, also used by `compare`), then fitted with the parameters
+starting values (`align.estimate_shift`, also used by `compare`), then fitted with the parameters
 (a damping also moves the phase) within ± 20 output steps; the set of samples is the
 overlap less those 20 steps at each end, so it stays fixed, and trial shifts cost no
 simulation. `--shift` fixes the shift.
@@ -28,10 +28,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, Pos, SimulationError
+from ..errors import InputError, SimulationError
 from ..tables import table_lines
-
-CLI = Pos("<command line>")
+from .align import rms
+from .options import CLI
 DIFF_STEP = 1e-4
 SHIFT_MARGIN = 20       # the fitted shift stays within ± this many output steps of its estimate
 
@@ -84,103 +84,9 @@ class FitResult:
         return "\n".join(out)
 
 
-def estimate_shift(t_sim, sims, meas, max_shift=None, min_overlap=0.5) -> tuple:
-    """Time shift (measured t + shift = simulation t) maximising the Pearson correlation.
-
-    Parameters
-    ----------
-    t_sim : ndarray
-        Simulation times (uniform step; a shorter last step is left out).
-    sims : list of ndarray
-        Simulated signals on `t_sim`.
-    meas : list of (ndarray, ndarray)
-        The paired measured signals as (times, values), in the order of `sims`.
-    max_shift : float, optional
-        Largest |shift| considered (s).
-    min_overlap : float
-        Smallest overlap considered, as a fraction of the shorter record.
-
-    Returns
-    -------
-    (shift, r, others)
-        The shift in s (refined between grid steps), the mean correlation there, and the other
-        shifts that correlate as well (one period of a periodic excitation apart); of those the
-        one with the longest overlap is chosen.
-    """
-    dt = float(t_sim[1] - t_sim[0])
-    S = t_sim.size - (abs((t_sim[-1] - t_sim[-2]) - dt) > 1e-9 * dt)
-    t0, t1 = meas[0][0][0], meas[0][0][-1]
-    tm = t0 + dt * np.arange(int(np.floor((t1 - t0) / dt + 1e-9)) + 1)
-    M = tm.size
-    if M < 8 or S < 8:
-        raise InputError("the records are too short to estimate a time shift", CLI, "give --shift")
-    nfft = 1 << int(np.ceil(np.log2(M + S)))
-    lags = np.arange(-(M - 1), S)
-    j0, j1 = np.maximum(0, -lags), np.minimum(M, S - lags)
-    n = (j1 - j0).astype(float)
-    total = np.zeros(lags.size)
-    for s, (t_m, m) in zip(sims, meas):
-        s = np.asarray(s[:S], float)
-        mu = np.interp(tm, t_m, m)
-        s, mu = s - s.mean(), mu - mu.mean()           # better conditioned sums
-        c = np.fft.irfft(np.fft.rfft(s, nfft) * np.conj(np.fft.rfft(mu, nfft)), nfft)
-        sms = c[lags % nfft]                           # Σ_j m[j]·s[j+lag]
-        Pm, Pm2 = np.concatenate([[0], np.cumsum(mu)]), np.concatenate([[0], np.cumsum(mu * mu)])
-        Ps, Ps2 = np.concatenate([[0], np.cumsum(s)]), np.concatenate([[0], np.cumsum(s * s)])
-        sm, sm2 = Pm[j1] - Pm[j0], Pm2[j1] - Pm2[j0]
-        ss, ss2 = Ps[j1 + lags] - Ps[j0 + lags], Ps2[j1 + lags] - Ps2[j0 + lags]
-        den = np.sqrt(np.maximum(n * sm2 - sm * sm, 0) * np.maximum(n * ss2 - ss * ss, 0))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            total += np.where(den > 0, (n * sms - sm * ss) / den, 0.0)
-    r = total / len(sims)
-    shifts = t_sim[0] + lags * dt - tm[0]
-    ok = n >= min_overlap * min(M, S)
-    if max_shift is not None:
-        ok &= np.abs(shifts) <= max_shift + 0.5 * dt
-    if not ok.any():
-        raise InputError("no time shift gives enough overlap of the two records", CLI,
-                         "check the time column, or give --shift")
-    r = np.where(ok, r, -np.inf)
-    peaks = np.flatnonzero((r >= np.roll(r, 1)) & (r >= np.roll(r, -1)) & np.isfinite(r))
-    best = float(r[peaks].max()) if peaks.size else float(r.max())
-    # a periodic excitation correlates alike one period apart: take the longest overlap of those
-    ties = peaks[r[peaks] >= best - max(1e-3, 0.05 * (1.0 - best))] if peaks.size else [int(np.argmax(r))]
-    k = int(max(ties, key=lambda i: (n[i], r[i])))
-    others = sorted(float(shifts[i]) for i in ties if i != k)
-    shift, rk = _refine(t_sim[:S], sims, meas, float(shifts[k]), dt, float(r[k]))
-    return shift, rk, others
-
-
-def _refine(t_sim, sims, meas, s0: float, dt: float, r0: float) -> tuple:
-    """Refine a shift between grid steps: the mean correlation's maximum in [s0 − dt, s0 + dt].
-
-    The simulation (dense, smooth) is interpolated at the measured sample times, so the noise
-    in the measured samples weighs the same whatever the trial shift.
-    """
-    from scipy.optimize import minimize_scalar
-
-    lo, hi = t_sim[0] - s0 + 1.01 * dt, t_sim[-1] - s0 - 1.01 * dt   # in measured time
-    data = []
-    for s, (tm, m) in zip(sims, meas):
-        sel = (tm >= lo) & (tm <= hi)
-        if sel.sum() < 8:
-            return s0, r0
-        data.append((np.asarray(s[: t_sim.size], float), tm[sel], m[sel]))
-
-    def neg_r(shift):
-        """Minus the mean correlation at a trial shift."""
-        return -float(np.mean([np.corrcoef(np.interp(tm + shift, t_sim, s), m)[0, 1] for s, tm, m in data]))
-
-    opt = minimize_scalar(neg_r, bounds=(s0 - dt, s0 + dt), method="bounded",
-                          options={"xatol": 1e-4 * dt})
-    if not opt.success or -opt.fun < -neg_r(s0):
-        return s0, -neg_r(s0)
-    return float(opt.x), float(-opt.fun)
-
-
 def parse_free(net, items) -> list:
     """`["b1,k1=350"]` -> [(name, unit, start)] with start in the parameter's unit."""
-    from ..cli.study import param_unit, split_items, value_in
+    from .options import param_unit, split_items, value_in
     from ..read.units import to_si
     from ..read.values import suggest
 
@@ -227,7 +133,8 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
     from scipy.optimize import least_squares
 
     import netsim
-    from .measure import Aligner, pair_probes
+    from .align import Aligner
+    from .measure import pair_probes
 
     fixed = dict(fixed or {})
     net0 = netsim.load(netlist, overrides=fixed or None)
@@ -263,7 +170,7 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
         al.set_shift(shift)
     dt = float(res0.t[1] - res0.t[0])
     margin = SHIFT_MARGIN * dt if shift is None else 0.0
-    weights = [1.0 / max(_rms(a.meas), 1e-300) for a in al.at_samples(res0, margin=margin)]
+    weights = [1.0 / max(rms(a.meas), 1e-300) for a in al.at_samples(res0, margin=margin)]
     cache = {tuple(x0): res0}
     free_shift = shift is None
 
@@ -284,11 +191,6 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
     best = cache[tuple(sol.x[:len(spec)])]
     shift_hat = al.shift + float(sol.x[-1]) * dt if free_shift else al.shift
     return _result(net0, spec, scale, sol, al, best, margin, dt, evals[0], shift_hat)
-
-
-def _rms(v) -> float:
-    """Root mean square."""
-    return float(np.sqrt(np.mean(np.square(v))))
 
 
 def _result(net, spec, scale, sol, al, best, margin, dt, evals, shift) -> FitResult:
@@ -314,8 +216,8 @@ def _result(net, spec, scale, sol, al, best, margin, dt, evals, shift) -> FitRes
             with np.errstate(invalid="ignore", divide="ignore"):
                 corr = (cov / np.outer(sd, sd)).round(6).tolist()
     signals = [{"probe": a.probe, "column": a.column, "unit": a.unit,
-                "residual_rms": _rms(a.sim - a.meas), "rms_measured": _rms(a.meas)} for a in aligned]
-    rr = signals[0]["residual_rms"] if len(signals) == 1 else _rms(r)
+                "residual_rms": rms(a.sim - a.meas), "rms_measured": rms(a.meas)} for a in aligned]
+    rr = signals[0]["residual_rms"] if len(signals) == 1 else rms(r)
     if not math.isfinite(rr):
         raise SimulationError("the fit produced no finite residual")
     k = len(spec)
@@ -323,35 +225,3 @@ def _result(net, spec, scale, sol, al, best, margin, dt, evals, shift) -> FitRes
                      [float(v) for v in vals[:k]], ci[:k], rr, signals, shift,
                      "fitted" if free_shift else "given", ci[k] if free_shift else None,
                      n, evals, corr, sol.message, aligned)
-
-
-def cli(args) -> int:
-    """`netsim fit NETLIST MEASURED.csv --free ...`: the estimates table, or `--json`."""
-    import json
-    import os
-
-    from ..cli.study import overrides, parse_bandpass, parse_map, parse_units, parse_window, plot_measured, time_value
-    from ..analogies.compare import resolve_name
-    from .measure import MeasuredComparison, read_measured
-
-    netlist = resolve_name(args.netlist)
-    meas = read_measured(args.measured, args.time_column, parse_units(args.unit))
-    res = fit(netlist, meas, args.free, parse_map(args.map), overrides(args.set),
-              time_value(args.shift, "--shift"), time_value(args.max_shift, "--max-shift"),
-              parse_window(args.window), args.detrend, parse_bandpass(args.bandpass), args.max_evals)
-    png = None
-    if args.plot is not None:
-        cmp = MeasuredComparison(res.netlist, f"{res.netlist} fitted: " + ", ".join(
-            f"{n} = {v:.4g}" for n, v in zip(res.names, res.values)), meas.file, res.aligned,
-            res.shift, res.shift_method, float("nan"), {}, (None, None))
-        png = plot_measured(cmp, args.plot or os.path.join(args.out, f"{res.netlist}_fit.png"))
-    if args.json:
-        d = res.as_dict()
-        d["plot"] = png
-        print(json.dumps(d, indent=2))
-    else:
-        print(f"{res.netlist}: least-squares fit of {', '.join(res.names)} to {os.path.basename(meas.file)}")
-        print(res.table())
-        if png:
-            print(f"wrote {png}")
-    return 0

@@ -29,10 +29,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..read import csvio
 from ..errors import InputError, Pos
+from ..read import csvio
+from ..tables import table_lines
+from .align import Aligner, unit_factor
+from .options import CLI
 
-CLI = Pos("<command line>")
 TIME_NAMES = ("t", "time", "times", "timestamp", "zeit", "seconds", "sec")
 _HEADER = re.compile(r"^\s*(.*?)\s*\[\s*(.*?)\s*\]\s*$")
 
@@ -138,7 +140,7 @@ def read_measured(path, time_column: str | None = None, units: dict | None = Non
     meas.headers.pop(tname)
     meas.time_column = tname
     ok = np.isfinite(t)
-    t = t[ok] * (_factor(tunit, "s", f"time column '{tname}'", pos) if tunit else 1.0)
+    t = t[ok] * (unit_factor(tunit, "s", f"time column '{tname}'", pos) if tunit else 1.0)
     if not ok.all():               # else the columns stay views of the one array read
         meas.columns = {k: v[ok] for k, v in meas.columns.items()}
     if t.size < 2 or np.any(np.diff(t) <= 0):
@@ -214,7 +216,7 @@ def _detect_time(meas: Measured) -> str:
     for b, u in meas.units.items():
         if u:
             try:
-                _factor(u, "s", "", None)
+                unit_factor(u, "s", "", None)
                 return b
             except InputError:
                 pass
@@ -225,175 +227,6 @@ def _detect_time(meas: Measured) -> str:
         return first
     raise InputError(f"{meas.file}: cannot tell the time column", Pos(meas.file, 1, 1),
                      "name it with --time-column")
-
-
-def _factor(unit: str, expected: str, what: str, pos) -> float:
-    """Factor from `unit` to `expected` (InputError when the dimensions differ)."""
-    from ..read.units import DimensionError, Quantity, to_si
-
-    try:
-        return to_si(Quantity(1.0, unit), expected)
-    except DimensionError as exc:
-        raise InputError(f"{what}: unit {unit} does not fit {exc.expected}", pos) from None
-    except ValueError as exc:
-        raise InputError(f"{what}: {exc}", pos) from None
-
-
-@dataclass
-class Aligned:
-    """One probe/column pair on the compared grid (simulation time), after processing."""
-
-    probe: str
-    column: str
-    unit: str
-    t: np.ndarray
-    sim: np.ndarray
-    meas: np.ndarray
-    n_measured: int                  # measured samples inside the compared span
-
-    def stats(self) -> dict:
-        """RMS of each, error % (relative to the simulation, as in the paper), correlation."""
-        rm, rs = _rms(self.meas), _rms(self.sim)
-        d = self.meas - self.sim
-        corr = float(np.corrcoef(self.meas, self.sim)[0, 1]) if self.t.size > 2 else float("nan")
-        return {"probe": self.probe, "column": self.column, "unit": self.unit,
-                "rms_measured": rm, "rms_simulated": rs,
-                "error_pct": 100.0 * abs(rm - rs) / rs if rs > 0 else float("nan"),
-                "correlation": corr, "residual_rms": _rms(d),
-                "max_abs_diff": float(np.max(np.abs(d))), "points": int(self.t.size)}
-
-
-def _rms(x) -> float:
-    """Root mean square (NaN for no samples)."""
-    return float(np.sqrt(np.mean(np.square(x)))) if len(x) else float("nan")
-
-
-class Aligner:
-    """Puts measured columns on a simulation's grid: shift, overlap, window, band-pass, detrend.
-
-    `align(res)` processes any simulation on the same grid the same way; the identification
-    calls it at every step, with trial shifts inside a `margin` (s) that keeps the grid fixed.
-    """
-
-    def __init__(self, measured: Measured, pairs, units: dict, window=(None, None),
-                 detrend: str = "none", bandpass=None):
-        self.m, self.pairs, self.units = measured, list(pairs), units
-        self.window, self.detrend, self.bandpass = window, detrend or "none", bandpass
-        self.shift, self.shift_r, self.shift_given, self.alternatives = 0.0, float("nan"), False, []
-        self._sig, self._span = None, {}
-
-    def signals(self) -> list:
-        """The measured columns of the pairs, in the probes' SI units."""
-        if self._sig is None:
-            self._sig = []
-            for probe, col in self.pairs:
-                u = self.m.units.get(col, "")
-                f = _factor(u, self.units[probe], f"column '{col}' for {probe}", Pos(self.m.file, 1, 1)) if u else 1.0
-                x = self.m.columns[col] * f
-                ok = np.isfinite(x)
-                self._sig.append((self.m.t[ok], x[ok]))
-        return self._sig
-
-    def estimate(self, res, max_shift=None):
-        """Estimate the shift from a simulation result (cross-correlation over all pairs)."""
-        sims = [res[p] for p, _ in self.pairs]
-        from .fit import estimate_shift
-
-        self.shift, self.shift_r, self.alternatives = estimate_shift(res.t, sims, self.signals(), max_shift)
-        self.shift_given = False
-
-    def set_shift(self, shift: float):
-        """Use a given shift (s)."""
-        self.shift, self.shift_given = float(shift), True
-
-    def span(self, t_sim, margin: float = 0.0) -> tuple:
-        """Masks of the compared grid: the overlap (less `margin` each side), then the window in it."""
-        key = (t_sim.size, float(t_sim[-1]), self.shift, margin)
-        if key not in self._span:
-            lo = max([t_sim[0]] + [t[0] + self.shift + margin for t, _ in self.signals()])
-            hi = min([t_sim[-1]] + [t[-1] + self.shift - margin for t, _ in self.signals()])
-            span = (t_sim >= lo - 1e-12) & (t_sim <= hi + 1e-12)
-            w0 = -np.inf if self.window[0] is None else self.window[0]
-            w1 = np.inf if self.window[1] is None else self.window[1]
-            ts = t_sim[span]
-            win = (ts >= w0 - 1e-12) & (ts <= w1 + 1e-12)
-            if win.sum() < 8:
-                raise InputError(f"the records overlap on too few samples ({int(win.sum())}) in simulation"
-                                 f" time {lo:.6g} .. {hi:.6g} s after a shift of {self.shift:+.6g} s", CLI,
-                                 "check --window and the time column, or give --shift")
-            self._span[key] = (span, win)
-        return self._span[key]
-
-    def _filter(self, y, t):
-        """The band-pass of one signal on its own (uniform) time grid, if one was asked for."""
-        if self.bandpass is None:
-            return y
-        from scipy.signal import butter, sosfiltfilt
-
-        fs = 1.0 / float(np.median(np.diff(t)))
-        f1, f2 = self.bandpass
-        if f2 is not None and f2 >= 0.5 * fs:
-            f2 = None
-        if f1 <= 0 and f2 is None:
-            return y
-        kind, wn = (("highpass", f1) if f2 is None else ("lowpass", f2) if f1 <= 0
-                    else ("bandpass", [f1, f2]))
-        sos = butter(4, wn, kind, fs=fs, output="sos")
-        f_low = f1 if f1 > 0 else f2                    # the slowest pole sets the edge transient
-        pad = int(min(y.size - 1, max(3 * (2 * len(sos) + 1), 3 * fs / f_low)))
-        mean = y.mean()
-        return sosfiltfilt(sos, y - mean, padtype="even", padlen=pad) + (mean if f1 <= 0 else 0.0)
-
-    def _detrend(self, y):
-        """Remove the mean or the linear trend, if asked."""
-        if self.detrend == "none":
-            return y
-        from scipy.signal import detrend
-
-        return detrend(y, type=self.detrend)
-
-    def align(self, res, shift: float | None = None, margin: float = 0.0) -> list:
-        """The pairs of a simulation result on the compared grid, both signals processed alike."""
-        shift = self.shift if shift is None else shift
-        span, win = self.span(res.t, margin)
-        ts = res.t[span]
-        t = ts[win]
-        out = []
-        for (probe, col), (tm, x) in zip(self.pairs, self.signals()):
-            m = self._filter(np.interp(ts - shift, tm, x), ts)   # inside the overlap: no extrapolation
-            s = self._filter(res[probe][span], ts)
-            n_meas = int(np.sum((tm + shift >= t[0]) & (tm + shift <= t[-1])))
-            out.append(Aligned(probe, col, self.units[probe], t, self._detrend(s[win]),
-                               self._detrend(m[win]), n_meas))
-        return out
-
-    def at_samples(self, res, shift: float | None = None, margin: float = 0.0) -> list:
-        """The pairs at the measured sample times in the compared span, the simulation interpolated.
-
-        For the identification: the set of samples is fixed by the reference shift and
-        `margin`, trial shifts move only where the (dense, smooth) simulation is read, and
-        the measured noise weighs the same whatever the shift. A band-pass filters each
-        whole record at its own rate.
-        """
-        shift = self.shift if shift is None else shift
-        span, win = self.span(res.t, margin)
-        t = res.t[span][win]
-        out = []
-        for i, ((probe, col), (tm, x)) in enumerate(zip(self.pairs, self.signals())):
-            sel = (tm + self.shift >= t[0] - 1e-12) & (tm + self.shift <= t[-1] + 1e-12)
-            key = ("meas", i)
-            if key not in self._span:
-                self._span[key] = self._filter(x, tm)
-            s = np.interp(tm[sel] + shift, res.t, self._filter(res[probe], res.t))
-            out.append(Aligned(probe, col, self.units[probe], tm[sel] + shift, self._detrend(s),
-                               self._detrend(self._span[key][sel]), int(sel.sum())))
-        return out
-
-    def processing(self) -> dict:
-        """What was done to the signals, for the report."""
-        return {"detrend": self.detrend, "bandpass": list(self.bandpass) if self.bandpass else None,
-                "measured_rate_hz": self.m.rate, "resampling": "linear interpolation inside the overlap",
-                "applied_to": "both signals"}
 
 
 def pair_probes(net, measured: Measured, mapping) -> list:
@@ -459,10 +292,30 @@ class MeasuredComparison:
                 "ok": self.ok}
 
     def table(self) -> str:
-        """The paper's Tables IV/V: RMS measured, RMS simulated, error %, plus correlation."""
-        from ..cli.study import measured_table
-
-        return measured_table(self)
+        """The report: how the records were aligned and processed, then the paper's Tables
+        IV/V (RMS measured, RMS simulated, error %) plus the correlation of each pair."""
+        t = self.aligned[0].t
+        p = self.processing
+        how = (f"estimated by cross-correlation (r = {self.shift_r:.4f})"
+               if self.shift_method == "cross-correlation" else "given")
+        bp = "none" if not p["bandpass"] else (f"{p['bandpass'][0]:g}..{p['bandpass'][1]:g} Hz"
+                                               if p["bandpass"][1] else f"high-pass {p['bandpass'][0]:g} Hz")
+        lines = [f"{self.title} (simulated) vs {os.path.basename(self.measured)} (measured):"
+                 f" {t.size} points, t = {t[0]:.6g} .. {t[-1]:.6g} s (simulation time)",
+                 f"time shift {self.shift:+.6g} s, {how}: measured t {self.shift:+.6g} s = simulation t"
+                 + (f"\n  (periodic: {', '.join(f'{s:+.4g}' for s in self.alternatives)} s correlate as well;"
+                    " the longest overlap is taken; --shift or --max-shift decides)" if self.alternatives else ""),
+                 f"processing (both signals): detrend {p['detrend']}, band-pass {bp}; measured at"
+                 f" {p['measured_rate_hz']:.6g} Hz, interpolated linearly onto the"
+                 f" {1 / float(np.median(np.diff(t))):.6g} Hz simulation grid, never extrapolated"]
+        rows = [("signal", "unit", "RMS measured", "RMS simulated", "error %", "correlation")]
+        for r in self.rows():
+            rows.append((f"{r['probe']} <- {r['column']}", r["unit"], f"{r['rms_measured']:.6g}",
+                         f"{r['rms_simulated']:.6g}", f"{r['error_pct']:.2f}", f"{r['correlation']:.4f}"))
+            for k, c in r.get("comfort", {}).items():
+                rows.append((f"  {k}", c["unit"], f"{c['measured']:.4g}", f"{c['simulated']:.4g}",
+                             f"{c['error_pct']:.2f}", ""))
+        return "\n".join(lines + [""] + table_lines(rows, left=2))
 
 
 def _comfort(a: Aligned) -> dict:
@@ -496,45 +349,3 @@ def compare_with_measured(net, measured: Measured, mapping=None, shift=None, max
     return MeasuredComparison(net.name, net.title, measured.file, al.align(res), al.shift,
                               "given" if al.shift_given else "cross-correlation", al.shift_r,
                               al.processing(), window, comfort, max_error, al.alternatives)
-
-
-def compare_measured(args) -> int:
-    """`netsim compare NETLIST MEASURED.csv`: print the Tables IV/V report (or JSON); exit 0/1.
-
-    Reads from `args`: ``a`` (netlist path or name), ``b`` (the CSV), and, each optional,
-    ``map`` (list of PROBE=COLUMN), ``window`` (T0:T1), ``time_column``, ``unit`` (list of
-    COLUMN=UNIT), ``detrend`` (none|constant|linear), ``bandpass`` (F1:F2), ``shift`` (s),
-    ``max_shift`` (s), ``max_error`` (%), ``comfort``, ``set`` (list of NAME=VALUE),
-    ``plot`` (None, "" or a PNG path), ``out`` (DIR), ``json``.
-    Exit status 0, or 1 when an error % exceeds ``--max-error``.
-    """
-    import json
-
-    import netsim
-    from ..cli.study import overrides, parse_bandpass, parse_map, parse_units, parse_window, plot_measured, time_value
-    from ..analogies.compare import resolve_name
-
-    g = lambda k, d=None: getattr(args, k, d)  # noqa: E731  (the lead may wire only some options)
-    net = netsim.load(resolve_name(args.a), overrides=overrides(g("set")))
-    meas = read_measured(args.b, g("time_column"), parse_units(g("unit")))
-    shift = time_value(g("shift"), "--shift") if g("shift") not in (None, "") else None
-    max_shift = time_value(g("max_shift"), "--max-shift") if g("max_shift") not in (None, "") else None
-    cmp = compare_with_measured(net, meas, parse_map(g("map")), shift, max_shift,
-                                parse_window(g("window")), g("detrend") or "none",
-                                parse_bandpass(g("bandpass")), bool(g("comfort")), g("max_error"))
-    png = None
-    if g("plot") is not None:
-        stem = os.path.splitext(os.path.basename(args.b))[0]
-        png = plot_measured(cmp, g("plot") or os.path.join(g("out") or "results", f"{net.name}_vs_{stem}.png"))
-    if g("json"):
-        d = cmp.as_dict()
-        if png:
-            d["plot"] = png
-        print(json.dumps(d, indent=2))
-    else:
-        print(cmp.table())
-        if png:
-            print(f"wrote {png}")
-        if not cmp.ok:
-            print(f"some error % above --max-error {cmp.max_error:g}")
-    return 0 if cmp.ok else 1

@@ -95,7 +95,7 @@ class Metric:
 
 def parse_vary(net, text: str, need_count: bool = True) -> Vary:
     """`NAME=START:STOP:COUNT` or `NAME=V1,V2,...` -> Vary (values in the parameter's SI unit)."""
-    from ..cli.study import param_unit, value_in
+    from .options import param_unit, value_in
     from ..read.values import suggest
 
     name, sep, spec = text.partition("=")

@@ -18,10 +18,11 @@ import numpy as np
 import pytest
 
 import netsim
-from netsim.cli.study import add_measured_arguments, parse_bandpass, parse_map, parse_window
+from netsim.cli.study import add_measured_arguments, compare_measured
 from netsim.errors import InputError
-from netsim.studies.fit import estimate_shift
-from netsim.studies.measure import Aligner, compare_measured, compare_with_measured, read_measured
+from netsim.studies.align import Aligner, estimate_shift
+from netsim.studies.measure import compare_with_measured, read_measured
+from netsim.studies.options import parse_bandpass, parse_map, parse_window
 
 HERE = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("synthetic", HERE / "data" / "synthetic.py")
@@ -250,7 +251,7 @@ def test_aligner_at_samples_fixed_set(measured, table2):
                                                (0.11717, 0.15773, 25.71), (0.12749, 0.15773, 19.17)])
 def test_error_pct_is_the_papers(rms_m, rms_s, paper):
     """The paper's Tables IV/V: error % = |RMS measured − RMS theoretical| / RMS theoretical."""
-    from netsim.studies.measure import Aligned
+    from netsim.studies.align import Aligned
 
     t = np.arange(0, 6, 0.001)
     unit = np.sqrt(2) * np.sin(2 * np.pi * 1.2333 * t)
