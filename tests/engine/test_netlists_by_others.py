@@ -1,42 +1,26 @@
-"""Netlists in tests/others/, written from the spec alone as another user would write them
-(other node names, units such as `794 g`, `0.4 N/mm`, `57530 g/s`, `kΩ`; ground as `gnd` and `0`;
-integer node names; force and current pulses; `initial` conditions; `sine` with
-`frequency: 20 rad/s`; a CSV table; block-list probes and quoted `"v(a,b)"`), each against a
-closed form or an independent scipy `solve_ivp` reference of its equations of motion written here
-by hand (DOP853, rtol 1e-12, integrated piecewise between the waveforms' corners).
-The netlists ask rtol 1e-9; the tolerance is TOL = 1e-7 of each probe's peak (the brief asks 1e-4 or
-better).
+"""The netlists in tests/others/, written from the spec alone by someone who is not netsim's author,
+each run and checked against an independent reference of its own equations of motion.
+
+What they exercise is what such a writer does differently from the project's own netlists:
+other node names and integer nodes (`1`, `"2"`); ground written `gnd`, `0` and `"0"`; units such
+as `794 g`, `0.4 N/mm`, `57530 g/s`, `kΩ`; per-element domains; force and current pulses (SPICE
+shape); `initial` conditions given as expressions and on a spring's force; `sine` with
+`frequency: 20 rad/s` (Ω = 20 rad/s, not 20 Hz); a waveform read from a CSV table
+(tests/others/base_profile.csv); textbook parameter names (m, k, c); block-list probes and quoted
+`"v(a,b)"`. The references are closed forms or scipy's `solve_ivp` (DOP853, rtol 1e-12) of the
+equations written here by hand, integrated piecewise between the waveforms' corners, never netsim.
+The netlists ask rtol 1e-9; the tolerance is TOL = 1e-7 of each probe's peak (the brief asked 1e-4
+or better).
 """
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-import netsim
-
-HERE = Path(__file__).resolve().parents[1]
-OTHERS = HERE / "others"
-ROOT = HERE.parent
-TOL = 1e-7
-
-
-def run(name, **kw):
-    return netsim.simulate(netsim.load(str(OTHERS / name), **kw))
-
-
-def rel_err(got, ref):
-    got, ref = np.asarray(got, float), np.asarray(ref, float)
-    return float(np.abs(got - ref).max() / np.abs(ref).max())
-
-
-def check(res, probe, ref, tol=TOL):
-    err = rel_err(res[probe], ref)
-    assert err < tol, f"{probe}: error {err:.3g} of peak (tolerance {tol:g})"
-    return err
+from conftest import NETLISTS, OTHERS, TOL, check_probe, damped_free, rel_err, simulate
 
 
 def integrate(rhs, t, y0, corners=()):
@@ -86,7 +70,7 @@ def test_rail_in_grams():
     domains, ground `gnd`, mass nodes [wagon, gnd]. Reference: the paper's eqs. (1)–(2) by solve_ivp with
     the crank-slider y(t) − y(0) and its exact ẏ; and the project's netlists/rail2dof_mech.yaml (same
     model, every other 1 ms sample). Tolerance 1e-7 of peak against both."""
-    res = run("rail_in_grams.yaml")
+    res = simulate(OTHERS / "rail_in_grams.yaml")
     m1, m2, k, b, R, l, w = 0.794, 0.748, 400.0, 57.53, 0.025, 0.084, 74 * 2 * math.pi / 60
 
     def rail(t):
@@ -104,13 +88,13 @@ def test_rail_in_grams():
     t = res.t
     x1, x2, v1, v2 = integrate(rhs, t, [0, 0, 0, 0])
     y, yd = rail(t)
-    check(res, "v(wagon)", v1)
-    check(res, "x(wagon)", x1)
-    check(res, "a(wagon)", (k * (x2 - x1) + b * (v2 - v1)) / m1)
-    check(res, "v(wagon,truck)", v1 - v2)
-    check(res, "x(track)", y)
-    check(res, "f(primary_spring)", k * (y - x2))
-    mech = netsim.simulate(netsim.load(str(ROOT / "netlists" / "rail2dof_mech.yaml")))
+    check_probe(res, "v(wagon)", v1)
+    check_probe(res, "x(wagon)", x1)
+    check_probe(res, "a(wagon)", (k * (x2 - x1) + b * (v2 - v1)) / m1)
+    check_probe(res, "v(wagon,truck)", v1 - v2)
+    check_probe(res, "x(track)", y)
+    check_probe(res, "f(primary_spring)", k * (y - x2))
+    mech = simulate(NETLISTS / "rail2dof_mech.yaml")
     assert np.allclose(mech.t[::2], t, rtol=0, atol=1e-12)
     for mine, theirs in [("v(wagon)", "v(body)"), ("x(wagon)", "x(body)"), ("a(wagon)", "a(body)"),
                          ("x(track)", "x(rail)"), ("f(primary_spring)", "f(K2)")]:
@@ -126,7 +110,7 @@ def test_two_mass_hammer_integer_nodes_force_pulse():
     (SPICE shape, 50 N, period 0.5 s) pushing into node 2. Reference: solve_ivp of
     m1 x1'' = −ka x1 − ca v1 + kb(x2 − x1) + cb(v2 − v1), m2 x2'' = F − kb(x2 − x1) − cb(v2 − v1),
     integrated between the pulse's corners. Tolerance 1e-7 of peak."""
-    res = run("two_mass_hammer.yaml")
+    res = simulate(OTHERS / "two_mass_hammer.yaml")
     m1, m2, ka, ca, kb, cb = 2.0, 0.5, 2000.0, 4.0, 800.0, 3.0
     P = dict(low=0.0, high=50.0, delay=10e-3, rise=1e-3, fall=2e-3, width=5e-3, period=0.5)
     F = lambda t: float(spice_pulse(t, **P))  # noqa: E731
@@ -140,46 +124,35 @@ def test_two_mass_hammer_integer_nodes_force_pulse():
     x1, x2, v1, v2 = integrate(rhs, t, [0, 0, 0, 0], pulse_corners(t[-1], **{k: P[k] for k in
                                                                         ("delay", "rise", "fall", "width", "period")}))
     Ft = spice_pulse(t, **P)
-    check(res, "x(1)", x1)
-    check(res, "x(2)", x2)
-    check(res, "v(2)", v2)
-    check(res, "v(2,1)", v2 - v1)
-    check(res, "f(k_a)", -ka * x1)
-    check(res, "f(hammer)", Ft)
-    check(res, "a(2)", (Ft - kb * (x2 - x1) - cb * (v2 - v1)) / m2)
+    check_probe(res, "x(1)", x1)
+    check_probe(res, "x(2)", x2)
+    check_probe(res, "v(2)", v2)
+    check_probe(res, "v(2,1)", v2 - v1)
+    check_probe(res, "f(k_a)", -ka * x1)
+    check_probe(res, "f(hammer)", Ft)
+    check_probe(res, "a(2)", (Ft - kb * (x2 - x1) - cb * (v2 - v1)) / m2)
 
 
 # ------------------------------------------------------------------ forced_sdof_rad_s.yaml
-
-def damped_free(t, m, k, b, x0, v0):
-    """Closed form of m x'' + b x' + k x = 0 (underdamped) from x0, v0."""
-    wn, z = math.sqrt(k / m), b / (2 * math.sqrt(k * m))
-    s, wd = z * wn, wn * math.sqrt(1 - z * z)
-    B = (v0 + s * x0) / wd
-    e = np.exp(-s * t)
-    x = e * (x0 * np.cos(wd * t) + B * np.sin(wd * t))
-    v = e * ((B * wd - s * x0) * np.cos(wd * t) - (x0 * wd + s * B) * np.sin(wd * t))
-    return x, v
-
 
 def test_forced_sdof_frequency_in_rad_per_s():
     """others/forced_sdof_rad_s.yaml: force sine F0 = 10 N with `frequency: 20 rad/s` (so Ω = 20 rad/s,
     i.e. 20/(2π) Hz — not 20 Hz) and `delay: 100 ms`, on m 1 kg, k 900 N/m, b 3 N·s/m. Reference: the
     closed form from rest at t = 0.1 s: x = Im(F0 e^{jΩs}/(k − mΩ² + jbΩ)) plus the damped free response
     that cancels it at s = 0 (s = t − 0.1 s). Tolerance 1e-7 of peak."""
-    res = run("forced_sdof_rad_s.yaml")
+    res = simulate(OTHERS / "forced_sdof_rad_s.yaml")
     m, k, b, F0, W, d = 1.0, 900.0, 3.0, 10.0, 20.0, 0.1
     t = res.t
     s = np.clip(t - d, 0, None)
     H = F0 / (k - m * W * W + 1j * b * W)
     xp, vp = (H * np.exp(1j * W * s)).imag, (1j * W * H * np.exp(1j * W * s)).imag
-    xh, vh = damped_free(s, m, k, b, -H.imag, -(1j * W * H).imag)
+    xh, vh, _ = damped_free(s, m, k, b, -H.imag, -(1j * W * H).imag)
     x = np.where(t >= d, xp + xh, 0.0)
     v = np.where(t >= d, vp + vh, 0.0)
-    check(res, "x(body)", x)
-    check(res, "v(body)", v)
-    check(res, "f(Shaker)", np.where(t >= d, F0 * np.sin(W * s), 0.0))
-    check(res, "f(Spring)", k * x)
+    check_probe(res, "x(body)", x)
+    check_probe(res, "v(body)", v)
+    check_probe(res, "f(Shaker)", np.where(t >= d, F0 * np.sin(W * s), 0.0))
+    check_probe(res, "f(Spring)", k * x)
     # the steady-state amplitude: |H| = 10/500 = 20 mm at 20 rad/s; 20 Hz would give ≈ 0.6 mm
     late = t > 3.0
     assert np.abs(res["x(body)"][late]).max() == pytest.approx(abs(H), rel=0.05)  # transient ~1 %
@@ -193,7 +166,7 @@ def test_initial_state_released():
     = 3 N, x probes start at x0, f(Kg) = 3 N + k·x(bottom). Reference: solve_ivp of
     ma a_top = −f(Kc) − b v_top, mb a_bot = f(Kc) − f(Kg), f(Kc) = 200(x_top − x_bot),
     f(Kg) = 3 + 600 x_bot. Tolerance 1e-7 of peak."""
-    res = run("initial_state.yaml")
+    res = simulate(OTHERS / "initial_state.yaml")
     ma, mb, kc, kg, b, fg0 = 1.5, 0.5, 200.0, 600.0, 0.9, 3.0
 
     def rhs(t, z):
@@ -208,12 +181,12 @@ def test_initial_state_released():
     assert res["f(Kc)"][0] == pytest.approx(3.0, rel=1e-12)
     assert res["f(Kg)"][0] == pytest.approx(3.0, rel=1e-12)
     assert res["v(top)"][0] == pytest.approx(-0.2, rel=1e-12)
-    check(res, "x(top)", xt)
-    check(res, "x(bottom)", xb)
-    check(res, "x(top,bottom)", xt - xb)
-    check(res, "v(top)", vt)
-    check(res, "f(Kc)", kc * (xt - xb))
-    check(res, "f(Kg)", fg0 + kg * xb)
+    check_probe(res, "x(top)", xt)
+    check_probe(res, "x(bottom)", xb)
+    check_probe(res, "x(top,bottom)", xt - xb)
+    check_probe(res, "v(top)", vt)
+    check_probe(res, "f(Kc)", kc * (xt - xb))
+    check_probe(res, "f(Kg)", fg0 + kg * xb)
 
 
 # ------------------------------------------------------------------ rlc_integer_nodes.yaml
@@ -223,7 +196,7 @@ def test_rlc_integer_nodes_current_pulse():
     0, "0" and gnd, 4.7 kΩ with the Ω sign, a current pulse pushing into node 1. Reference: solve_ivp of
     C2 v1' = I − v1/Rp − iL, L iL' = v1 − v3 − Rs iL, C1 v3' = iL, between the pulse's corners.
     Tolerance 1e-7 of peak."""
-    res = run("rlc_integer_nodes.yaml")
+    res = simulate(OTHERS / "rlc_integer_nodes.yaml")
     Rs, Rp, L, C1, C2 = 4.7e3, 10e3, 0.33, 220e-9, 47e-9
     P = dict(low=0.0, high=2e-3, delay=0.2e-3, rise=50e-6, fall=50e-6, width=1e-3, period=4e-3)
     I = lambda t: float(spice_pulse(t, **P))  # noqa: E731
@@ -235,11 +208,11 @@ def test_rlc_integer_nodes_current_pulse():
     t = res.t
     v1, iL, v3 = integrate(rhs, t, [0, 0, 0], pulse_corners(t[-1], **{k: P[k] for k in
                                                                    ("delay", "rise", "fall", "width", "period")}))
-    check(res, "v(1)", v1)
-    check(res, "v(3)", v3)
-    check(res, "v(1,3)", v1 - v3)
-    check(res, "i(L1)", iL)
-    check(res, "i(Iin)", spice_pulse(t, **P))
+    check_probe(res, "v(1)", v1)
+    check_probe(res, "v(3)", v3)
+    check_probe(res, "v(1,3)", v1 - v3)
+    check_probe(res, "i(L1)", iL)
+    check_probe(res, "i(Iin)", spice_pulse(t, **P))
     assert res.unit("v(1,3)") == "V" and res.unit("i(Iin)") == "A"
 
 
@@ -250,7 +223,7 @@ def test_table_base_motion():
     `t [ms],y [mm]`, a `#` comment line) drives a 12 kg seat through 8 kN/m || 150 N·s/m. Reference: the
     table as a piecewise-linear y(t) (held after its last point), ẏ piecewise constant, and solve_ivp of
     m x'' = k(y − x) + b(ẏ − x') between the table's points. Tolerance 1e-7 of peak."""
-    res = run("table_base.yaml")
+    res = simulate(OTHERS / "table_base.yaml")
     m, k, b = 12.0, 8000.0, 150.0
     tt = np.array([0, 100, 150, 200, 260, 300]) * 1e-3
     yy = np.array([0, 0, 8, 8, -4, 0]) * 1e-3
@@ -270,11 +243,11 @@ def test_table_base_motion():
     t = res.t
     x, v = integrate(rhs, t, [0, 0], tt)
     y, yd = y_of(t), yd_of(t)
-    check(res, "x(floor)", y)
-    check(res, "v(floor)", yd)
-    check(res, "x(s)", x)
-    check(res, "a(s)", (k * (y - x) + b * (yd - v)) / m)
-    check(res, "f(cushion)", k * (y - x))
+    check_probe(res, "x(floor)", y)
+    check_probe(res, "v(floor)", yd)
+    check_probe(res, "x(s)", x)
+    check_probe(res, "a(s)", (k * (y - x) + b * (yd - v)) / m)
+    check_probe(res, "f(cushion)", k * (y - x))
 
 
 # ------------------------------------------------------------------ shaker_rad_s.yaml
@@ -284,7 +257,7 @@ def test_shaker_velocity_source_rad_per_s():
     rad/s` (Ω = 20 rad/s) on node top (ground gnd), a damper to the 4 kg load, held by 1.6 kN/m to ground
     written 0. Reference: solve_ivp of m x'' = b(v_top − x') − k x; f(link) = b(v_top − v_load) and
     f(table) = −f(link) (spec §5). Tolerance 1e-7 of peak."""
-    res = run("shaker_rad_s.yaml")
+    res = simulate(OTHERS / "shaker_rad_s.yaml")
     V0, W, b, k, m = 0.05, 20.0, 25.0, 1600.0, 4.0
 
     def rhs(t, z):
@@ -294,12 +267,12 @@ def test_shaker_velocity_source_rad_per_s():
     t = res.t
     x, v = integrate(rhs, t, [0, 0])
     vt = V0 * np.sin(W * t)
-    check(res, "v(top)", vt)
-    check(res, "x(top)", V0 / W * (1 - np.cos(W * t)))
-    check(res, "v(load)", v)
-    check(res, "v(top,load)", vt - v)
-    check(res, "f(link)", b * (vt - v))
-    check(res, "f(table)", -b * (vt - v))
+    check_probe(res, "v(top)", vt)
+    check_probe(res, "x(top)", V0 / W * (1 - np.cos(W * t)))
+    check_probe(res, "v(load)", v)
+    check_probe(res, "v(top,load)", vt - v)
+    check_probe(res, "f(link)", b * (vt - v))
+    check_probe(res, "f(table)", -b * (vt - v))
 
 
 # ------------------------------------------------------------------ sdof_plain_names.yaml
@@ -309,7 +282,7 @@ def test_sdof_plain_parameter_names():
     Spec §5: "inside an expression a number may be followed by a unit (k1 + 500 N/m) ... parameters may
     be called m2, ms or K": the unit after 800 is N/m, whatever parameters exist. Reference: the damped
     free response from x0 = 10 mm, v0 = 0 (m 2 kg, k 800 N/m, c 4 N·s/m). Tolerance 1e-7 of peak."""
-    res = run("sdof_plain_names.yaml")
-    x, v = damped_free(res.t, 2.0, 800.0, 4.0, 0.01, 0.0)
-    check(res, "x(x1)", x)
-    check(res, "v(x1)", v)
+    res = simulate(OTHERS / "sdof_plain_names.yaml")
+    x, v, _ = damped_free(res.t, 2.0, 800.0, 4.0, 0.01, 0.0)
+    check_probe(res, "x(x1)", x)
+    check_probe(res, "v(x1)", v)
