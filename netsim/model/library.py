@@ -1,8 +1,10 @@
 """The component library: domains, element types and parts, read from `components/` as data.
 
-The engine knows only the element *kinds* (A, T, D and the two source kinds); which
-element type of which domain has which kind, parameter and unit is written here, in
-YAML files, so a new domain is a new file.
+The engine knows only the element *kinds* (`netsim.model.kinds`); which element type of
+which domain has which kind, parameter, unit and ports is written in YAML files, so a new
+domain is a new file. A type's `nodes:` lists its terminals, two per port (``[p, n]``: one
+port); a type of several ports names them and their domains with `ports:` (a mapping
+port name -> domain, in the order of `nodes:`), which no type of today's library needs.
 """
 from __future__ import annotations
 
@@ -12,14 +14,23 @@ from functools import lru_cache
 from pathlib import Path
 
 from ..errors import InputError, Pos
+from .kinds import KINDS
 
-KINDS = ("A", "T", "D", "across_source", "through_source")
-PASSIVE = ("A", "T", "D")
+
+@dataclass(frozen=True)
+class PortType:
+    """One port of an element type: its name ('' for the one port of a two-terminal type),
+    its two terminals as the library names them (``("p", "n")``) and its domain."""
+
+    name: str
+    nodes: tuple
+    domain: str
 
 
 @dataclass(frozen=True)
 class ElementType:
-    """One element type of a domain: its kind, its parameter and how the kind's p follows from it."""
+    """One element type of a domain: its kind, its parameter, how the kind's p follows from
+    it, and its ports."""
 
     name: str
     domain: str
@@ -29,7 +40,12 @@ class ElementType:
     reciprocal: bool = False       # p = 1/param (spring, damper) instead of p = param
     grounded: bool = False         # second node must be ground (a mass)
     derivative: int = 0            # a source driven by this derivative of its waveform
-    ports: tuple = ("p", "n")
+    ports: tuple = ()              # PortType per port, in the order of the netlist's nodes
+
+    @property
+    def terminals(self) -> tuple:
+        """The terminal names of every port in order: what `nodes:` lists (``("p", "n")``)."""
+        return tuple(t for port in self.ports for t in port.nodes)
 
 
 @dataclass(frozen=True)
@@ -44,6 +60,7 @@ class Domain:
     types: dict = field(default_factory=dict)
     through_integral: dict = field(default_factory=dict)
     through_rate: dict = field(default_factory=dict)
+    file: str = ""                 # the domain file it was read from
 
     def probe_unit(self, letter: str, element: bool = False) -> str:
         """ASCII unit of a probe letter (v, x, a, f/i) in this domain; `element` for x(E), a(E)."""
@@ -79,6 +96,7 @@ def components_dir() -> Path:
 
 
 def _load_domain(path: Path) -> Domain:
+    """One domain file: its variables and its element types."""
     from ..read.yamlpos import load_file
 
     doc = load_file(str(path))
@@ -93,10 +111,25 @@ def _load_domain(path: Path) -> Domain:
             name=tname, domain=name, kind=kind, param=param.get("name"),
             unit=str(param.get("unit", spec.get("unit", ""))),
             reciprocal=spec.get("p") == "reciprocal", grounded=bool(spec.get("grounded")),
-            derivative=int(spec.get("derivative", 0)), ports=tuple(spec.get("nodes", ("p", "n"))),
+            derivative=int(spec.get("derivative", 0)), ports=_ports(tname, spec, name),
         )
     return Domain(name, dict(doc["across"]), dict(doc["through"]), dict(doc["integral"]),
-                  dict(doc["rate"]), types, dict(doc["through_integral"]), dict(doc["through_rate"]))
+                  dict(doc["rate"]), types, dict(doc["through_integral"]), dict(doc["through_rate"]),
+                  str(path))
+
+
+def _ports(tname: str, spec, domain: str) -> tuple:
+    """The ports of a type: its `nodes:` two by two, in `domain` (or in the domains its
+    `ports:` mapping names, one per pair); the count must be what its kind has."""
+    terminals = tuple(str(t) for t in spec.get("nodes", ("p", "n")))
+    named = spec.get("ports") or {"": domain}
+    want = KINDS[spec["kind"]].ports
+    if len(terminals) != 2 * len(named) or len(named) != want:
+        where = spec.where("nodes") if "nodes" in spec else spec.pos
+        raise InputError(f"element type '{tname}': a {spec['kind']} kind has {want} port(s),"
+                         f" {2 * want} nodes; it lists {len(terminals)}", where)
+    return tuple(PortType(str(pname), terminals[2 * k: 2 * k + 2], str(pdom))
+                 for k, (pname, pdom) in enumerate(named.items()))
 
 
 @lru_cache(maxsize=None)
@@ -118,12 +151,26 @@ def analogies() -> dict:
     return dict(load_file(str(components_dir() / "analogies.yaml")))
 
 
-def element_types() -> dict[str, ElementType]:
-    """Every element type of every domain, by type name (names are unique across domains)."""
-    out = {}
+@lru_cache(maxsize=None)
+def _all_types() -> dict:
+    """Every element type by name; a name two domain files define is an InputError."""
+    out: dict = {}
     for dom in domains().values():
-        out.update(dom.types)
+        for tname, et in dom.types.items():
+            if tname in out:
+                first = domains()[out[tname].domain].file
+                raise InputError(f"element type '{tname}' is defined twice: in {first}"
+                                 f" ({out[tname].domain}) and in {dom.file} ({dom.name});"
+                                 " element type names are unique across the library",
+                                 Pos(dom.file, 1, 1))
+            out[tname] = et
     return out
+
+
+def element_types() -> dict[str, ElementType]:
+    """Every element type of every domain, by type name (names are unique across domains:
+    a name that two domain files define is an InputError naming both)."""
+    return dict(_all_types())
 
 
 @lru_cache(maxsize=None)
