@@ -91,6 +91,7 @@ def cmd_sweep(args) -> int:
     from ..analogies.compare import resolve_name
     from ..studies import sweep as sw
     from ..studies.options import parse_window
+    from .progress import sweep_progress
 
     plan = sw.build(resolve_name(args.netlist), args.vary, args.metric, args.samples, args.method,
                     args.seed, overrides(args.set), parse_window(args.window))
@@ -100,7 +101,9 @@ def cmd_sweep(args) -> int:
         for v in plan.varies:
             print(f"sweep: {v.describe(sampled=bool(args.samples))}", file=sys.stderr)
     try:
-        out = sw.run(plan, args.out, args.jobs, args.scheduler, args.dask, args.resume, not args.quiet)
+        out = sw.run(plan, args.out, args.jobs, args.scheduler, args.dask, args.resume,
+                     sweep_progress(len(plan.points), not args.quiet),
+                     lambda line: print(line, file=sys.stderr))
     except sw.Interrupted as exc:
         print(f"\nnetsim: interrupted: {exc.kept} of {len(plan.points)} points are in {exc.csv};"
               " the same command with --resume completes the sweep", file=sys.stderr)
@@ -266,34 +269,6 @@ def compare_measured(args) -> int:
         if not cmp.ok:
             print(f"some error % above --max-error {cmp.max_error:g}")
     return 0 if cmp.ok else 1
-
-
-class Progress:
-    """Progress of a sweep on stderr: a live line on a terminal, a line per 10 % otherwise."""
-
-    def __init__(self, total: int, done: int, enabled: bool = True, stream=None):
-        self.total, self.done, self.failed = total, done, 0
-        self.stream = stream or sys.stderr
-        self.enabled, self.tty = enabled, self.stream.isatty()
-        self.t0, self.start_done, self.last = time.monotonic(), done, -1
-
-    def __call__(self, row: dict):
-        """Count one finished point and show the progress."""
-        self.done += 1
-        self.failed += row.get("status") == "error"
-        if not self.enabled:
-            return
-        el = time.monotonic() - self.t0
-        rate = (self.done - self.start_done) / el if el > 0 else 0.0
-        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-        text = (f"sweep: {self.done}/{self.total} points" + (f", {self.failed} failed" if self.failed else "")
-                + f", {el:.0f} s" + (f", ~{eta:.0f} s left" if self.done < self.total else ""))
-        if self.tty:
-            self.stream.write("\r" + text.ljust(70) + ("\n" if self.done >= self.total else ""))
-        elif (10 * self.done) // self.total != self.last:
-            self.last = (10 * self.done) // self.total
-            self.stream.write(text + "\n")
-        self.stream.flush()
 
 
 def plot_measured(cmp, path) -> str:

@@ -96,7 +96,7 @@ class Metric:
 def parse_vary(net, text: str, need_count: bool = True) -> Vary:
     """`NAME=START:STOP:COUNT` or `NAME=V1,V2,...` -> Vary (values in the parameter's SI unit)."""
     from .options import param_unit, value_in
-    from ..read.values import suggest
+    from ..read.spelling import suggest
 
     name, sep, spec = text.partition("=")
     name = name.strip()
@@ -132,7 +132,7 @@ def parse_vary(net, text: str, need_count: bool = True) -> Vary:
 def parse_metric(net, text: str) -> Metric:
     """`FUNCTION PROBE` -> Metric, checked against the network."""
     from ..model.analyses import resolve_probe
-    from ..read.values import suggest
+    from ..read.spelling import suggest
 
     func, _, probe = text.strip().partition(" ")
     func = func.lower()
@@ -723,7 +723,7 @@ class Outcome:
 
 
 def run(sweep: Sweep, out_dir: str = "results", jobs: int | None = None, scheduler: str | None = None,
-        dask: bool = False, resume: bool = False, progress: bool = True) -> Outcome:
+        dask: bool = False, resume: bool = False, progress=None, note=None) -> Outcome:
     """Run a planned sweep; returns the Outcome. Raises `Interrupted` on SIGINT/SIGTERM.
 
     Parameters
@@ -741,11 +741,16 @@ def run(sweep: Sweep, out_dir: str = "results", jobs: int | None = None, schedul
         Start a Dask LocalCluster and run there.
     resume : bool
         Keep the rows already in the results file and run only the missing points.
+    progress : callable, optional
+        Called as ``progress(done, failed)`` after each point finishes: the points finished
+        so far (those kept from before included) and how many of this run's failed.
+    note : callable, optional
+        Called with each warning or note about the results file (``FILE:LINE: warning: ...``)
+        as soon as it is known, before any point runs; they are also in `Outcome.warnings`.
     """
     import signal
     import threading
 
-    from ..cli.study import Progress
     from ..model.results import atomic_write, check_writable
 
     jobs = jobs or cores()
@@ -783,8 +788,8 @@ def run(sweep: Sweep, out_dir: str = "results", jobs: int | None = None, schedul
         elif sc.torn is not None:
             said.append(f"{res.path}:{sc.torn.number}: note: the only row is cut short (the sweep was"
                         " stopped while writing it) and is dropped: the sweep starts anew")
-    for line in said:
-        print(line, file=sys.stderr)
+    for line in said if note else ():
+        note(line)
     if keep:
         res.open(fresh=False)
     else:
@@ -793,9 +798,8 @@ def run(sweep: Sweep, out_dir: str = "results", jobs: int | None = None, schedul
         res.start()
         atomic_write(plan_path, lambda fh: json.dump(plan, fh), what="the sweep plan")
     todo = [i for i in range(len(sweep.points)) if i not in done]
-    prog = Progress(len(sweep.points), len(done), progress)
     rows = dict(done)
-    failed = sum(r.get("status") == "error" for r in done.values())
+    failed = before = sum(r.get("status") == "error" for r in done.values())
 
     def on_row(row):
         """Record one finished point: its row on disk, the count, the progress."""
@@ -805,7 +809,8 @@ def run(sweep: Sweep, out_dir: str = "results", jobs: int | None = None, schedul
         res.write(row)
         rows[row["point"]] = row
         failed += row["status"] == "error"
-        prog(row)
+        if progress:
+            progress(len(rows), failed - before)
 
     def on_signal(signum, frame):
         """Turn SIGINT/SIGTERM into `Interrupted` in the main thread."""
