@@ -9,7 +9,8 @@ from __future__ import annotations
 import os
 import sys
 
-from ..report.check import KIND_TITLES, Report, fmt   # light: no numpy, pint or networkx at import
+from ..report.check import KIND_TITLES, Report   # light: no numpy, pint or networkx at import
+from ..report.si import fmt
 
 
 def register(sub) -> None:

@@ -26,14 +26,12 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError, Note, Pos  # noqa: F401  (Note: check.Note, the warning)
 from ..engine.topology import UnionFind
+from .si import fmt
 
 SUSPICIOUS = 1000.0     # a value this many times away from its type's median is suspicious
 STIFF_RATIO = 1e4       # time scales spanning more than this make the system stiff
 KIND_TITLES = {"A": "A, across stores", "T": "T, through stores", "D": "D, dissipators",
                "across_source": "across sources", "through_source": "through sources"}
-_PREFIXES = [(1e9, "G"), (1e6, "M"), (1e3, "k"), (1.0, ""), (1e-3, "m"), (1e-6, "u"),
-             (1e-9, "n"), (1e-12, "p")]
-_PREFIXABLE = {"F", "H", "ohm", "V", "A", "s", "Hz", "g"}
 # keys whose values are names or files, never expressions over parameters
 _NOT_VALUES = {"type", "nodes", "part", "ports", "shape", "file", "domain", "method", "input",
                "output", "outputs", "derivative"}
@@ -48,20 +46,6 @@ class Report:
     states: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
     topology: object = None          # the TopologyError, if the network is singular
-
-
-def fmt(value: float, unit: str) -> str:
-    """A value with its unit, with an SI prefix for simple units (``7.94 mF``, ``400 N/m``)."""
-    if value is None:
-        return "?"
-    if unit == "kg" and 0 < abs(value) < 1e-3:
-        return fmt(value * 1e3, "g")
-    if unit in _PREFIXABLE and value != 0 and math.isfinite(value):
-        for scale, pre in _PREFIXES:
-            if abs(value) >= scale * 0.9999999:
-                return f"{value / scale:.4g} {pre}{unit}"
-        return f"{value / 1e-12:.4g} p{unit}"
-    return f"{value:.4g} {unit}".rstrip()
 
 
 def where(net, el, key=None) -> Pos:

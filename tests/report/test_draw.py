@@ -9,7 +9,8 @@ import pytest
 
 import netsim
 from netsim.cli.main import main
-from netsim.report.draw import layout, symbol
+from netsim.report.draw_layout import layout
+from netsim.report.draw_symbols import symbol
 
 REPO = Path(__file__).resolve().parents[2]
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"

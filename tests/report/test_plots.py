@@ -261,7 +261,8 @@ def _drawing_boxes(net, saved, tmp_path, single=True):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle
 
-    from netsim.report.draw import draw_file, label_of
+    from netsim.report.draw import draw_file
+    from netsim.report.draw_labels import label_of
 
     draw_file(net, str(tmp_path / "d.png"), with_source=not single)
     fig, r = saved[-1]

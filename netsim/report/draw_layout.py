@@ -1,0 +1,182 @@
+"""Where the nodes of a network drawing go: chains on a line, else a planar or a spring layout,
+spread until every label and every element that hangs from a node to ground has room.
+
+networkx (imported when a layout is asked for) gives a general network its shape: a chain
+of nodes is drawn as a straight line (from the end nearest a source), a planar network with
+`planar_layout`, anything else with a seeded `spring_layout`. The room a label needs comes
+from `netsim.report.draw_labels`, the width of a symbol from `netsim.report.draw_symbols`.
+"""
+from __future__ import annotations
+
+import math
+
+from ..model import kinds
+from ..model.probes import GROUND
+from .draw_labels import GAP, LABEL_OFF, NODE_FS, label_of, label_size, text_size
+from .draw_symbols import half_width, is_mechanical, sign_reach
+
+SPACING = 4.0          # shortest distance between neighbouring nodes
+DROP_MIN = 1.6         # shortest distance between elements that hang from one node to ground
+DROP_DEPTH = 4.6       # from a node to below the ground symbols of its drops
+
+
+def parallel_groups(net) -> dict:
+    """Elements between two nodes, grouped by their pair of nodes."""
+    out = {}
+    for el in net.elements.values():
+        a, b = el.nodes
+        if GROUND not in (a, b):
+            out.setdefault(frozenset((a, b)), []).append(el)
+    return out
+
+
+def ground_drops(net) -> dict:
+    """node -> (the elements that hang from it to ground, their x offsets under the node,
+    the left and the right end of the group with its labels, relative to the node)."""
+    groups = {}
+    for el in net.elements.values():
+        a, b = el.nodes
+        if GROUND in (a, b) and a != b:
+            groups.setdefault(b if a == GROUND else a, []).append(el)
+    out = {}
+    for node, group in groups.items():
+        lefts, rights = [], []
+        for el in group:      # the label to the right of each symbol, signs to its left
+            mech = is_mechanical(el)
+            half = half_width(el, mech)
+            lefts.append(max(half, sign_reach(el, mech)))
+            rights.append(max(half, LABEL_OFF + label_size(label_of(el))[0]))
+        offs = [0.0]
+        for i in range(1, len(group)):
+            offs.append(offs[-1] + max(DROP_MIN, rights[i - 1] + GAP + lefts[i]))
+        c = (offs[0] + offs[-1]) / 2
+        offs = [o - c for o in offs]
+        out[node] = (group, offs, offs[0] - lefts[0], offs[-1] + rights[-1])
+    return out
+
+
+def _edge_need(group, a, b) -> float:
+    """Shortest length of the edge a-b that leaves room for its elements' labels: beside
+    the node names for an element on the edge, inside the bracket for a parallel one."""
+    names = max(text_size(str(a), NODE_FS, True)[0], text_size(str(b), NODE_FS, True)[0])
+    need = SPACING
+    for i, el in enumerate(group):
+        w = label_size(label_of(el))[0]
+        if len(group) > 1:
+            need = max(need, (w + 2 * GAP) / 0.6)
+        if i - (len(group) - 1) / 2 == 0:
+            need = max(need, w + names + 2 * GAP)
+    return need
+
+
+def needs_of(nets):
+    """Pair groups and drops of each (net, node map) in `nets`, for the spacing functions."""
+    return [(parallel_groups(n), ground_drops(n), m) for n, m in nets]
+
+
+def _gap_need(needs, a, b) -> float:
+    """Distance that node b must keep to the right of node a in a chain, in every network
+    of `needs` (the network laid out, and its analogs through their node maps)."""
+    need = SPACING
+    for pairs, drops, m in needs:
+        ma, mb = (a, b) if m is None else (m.get(a), m.get(b))
+        group = pairs.get(frozenset((ma, mb)))
+        if group:
+            need = max(need, _edge_need(group, ma, mb))
+        right = drops[ma][3] if ma in drops else 0.0
+        left = -drops[mb][2] if mb in drops else 0.0
+        if ma in drops or mb in drops:
+            need = max(need, right + GAP + left)
+    return need
+
+
+def _extent(needs, n) -> tuple:
+    """Left and right reach of node n's drops (with labels), over every network of `needs`."""
+    lo, hi = 0.0, 0.0
+    for _, drops, m in needs:
+        k = n if m is None else m.get(n)
+        if k in drops:
+            lo, hi = min(lo, drops[k][2]), max(hi, drops[k][3])
+    return lo, hi
+
+
+def layout(net, also=()) -> dict:
+    """Positions (x, y) of the non-ground nodes: chains on a line, else planar or spring
+    layout; spread so that labels and the elements that hang from nodes keep apart.
+
+    `also`: (network, {node of net: node of network}) of analogs drawn at the same positions,
+    whose labels need room too.
+    """
+    import networkx as nx
+
+    g = nx.Graph()
+    g.add_nodes_from(net.nodes)
+    for el in net.elements.values():
+        a, b = el.nodes
+        if GROUND not in (a, b):
+            g.add_edge(a, b)
+    needs = needs_of([(net, None)] + list(also))
+    src_nodes = {n for el in net.elements.values() if el.kind in kinds.SOURCES for n in el.nodes}
+    pos, x0 = {}, 0.0
+    comps = sorted(nx.connected_components(g), key=lambda c: min(net.nodes.index(n) for n in c))
+    for comp in comps:
+        sub = g.subgraph(comp)
+        order = sorted(comp, key=net.nodes.index)
+        if all(d <= 2 for _, d in sub.degree()) and sub.number_of_edges() == len(comp) - 1:
+            ends = [n for n in order if sub.degree(n) <= 1]
+            start = next((n for n in ends if n in src_nodes), ends[0])
+            chain = [start] + [v for _, v in nx.dfs_edges(sub, start)]
+            local, x = {}, 0.0
+            for i, n in enumerate(chain):
+                if i:
+                    x += _gap_need(needs, chain[i - 1], n)
+                local[n] = (x, 0.0)
+        else:
+            try:
+                raw = nx.planar_layout(sub) if nx.check_planarity(sub)[0] else None
+            except nx.NetworkXException:
+                raw = None
+            if raw is None:
+                raw = nx.spring_layout(sub, seed=1)
+            local = _spread(_normalise(raw, sub), sub, needs)
+        lo = min(p[0] + _extent(needs, n)[0] for n, p in local.items())
+        hi = max(p[0] + _extent(needs, n)[1] for n, p in local.items())
+        for n, (x, y) in local.items():
+            pos[n] = (x - lo + x0, y)
+        x0 += hi - lo + SPACING
+    return pos
+
+
+def _normalise(raw: dict, sub) -> dict:
+    """Scale a networkx layout so that the shortest edge is SPACING long."""
+    lengths = [math.dist(raw[a], raw[b]) for a, b in sub.edges()] or [1.0]
+    s = SPACING / max(min(lengths), 1e-9)
+    return {n: (float(p[0]) * s, float(p[1]) * s) for n, p in raw.items()}
+
+
+def _spread(local: dict, sub, needs) -> dict:
+    """Enlarge a general layout until every edge has room for its labels and no two nodes'
+    drops (elements hanging to ground, with their labels) reach into each other."""
+    f = 1.0
+    for a, b in sub.edges():
+        L = max(math.dist(local[a], local[b]), 1e-9)
+        for pairs, _, m in needs:
+            ma, mb = (a, b) if m is None else (m.get(a), m.get(b))
+            group = pairs.get(frozenset((ma, mb)))
+            if group:
+                f = max(f, _edge_need(group, ma, mb) / L)
+    nodes = list(local)
+    for i, u in enumerate(nodes):
+        for v in nodes[i + 1:]:
+            (xu, yu), (xv, yv) = local[u], local[v]
+            if xu > xv:
+                u, v, (xu, yu), (xv, yv) = v, u, (xv, yv), (xu, yu)
+            eu, ev = _extent(needs, u), _extent(needs, v)
+            if eu == (0.0, 0.0) and ev == (0.0, 0.0):
+                continue
+            across = eu[1] + GAP - ev[0]           # needed between u (left) and v (right)
+            fx = across / (xv - xu) if xv - xu > 1e-9 else math.inf
+            fy = DROP_DEPTH / abs(yv - yu) if abs(yv - yu) > 1e-9 else math.inf
+            f = max(f, min(fx, fy))
+    f = min(f, 20.0)
+    return {n: (x * f, y * f) for n, (x, y) in local.items()}
