@@ -30,7 +30,7 @@ one that kills the interpreter, is reported too, and the worker restarts after i
 Options (environment variables): NETSIM_FUZZ_CASES=N cases of each kind (default 200
 netlists and 1000 YAML texts, ~20 s in all; try 5000), NETSIM_FUZZ_SEED=S another set of cases,
 NETSIM_FUZZ_CLI=N command-line cases (default 6). One case, with its input and the full
-traceback: `python tests/test_fuzz.py netlist 1234` (or `yaml 1234`).
+traceback: `python tests/cli/test_fuzz.py netlist 1234` (or `yaml 1234`).
 """
 from __future__ import annotations
 
@@ -53,6 +53,7 @@ import time
 import traceback
 from pathlib import Path
 
+# not conftest's ROOT: this file also runs as a script (the worker, one case), without pytest
 REPO = Path(__file__).resolve().parents[2]
 SEEDS = sorted(glob.glob(str(REPO / "netlists" / "**" / "*.yaml"), recursive=True)
                + glob.glob(str(REPO / "tests" / "others" / "*.yaml")))
@@ -661,7 +662,7 @@ def _src() -> Path:
 def _report(failures: list) -> str:
     out = [f"{len(failures)} failing case(s)"]
     for f in failures[:8]:
-        out.append(f"--- {f['kind']} case {f['case']} (python tests/test_fuzz.py {f['kind']} {f['case']};"
+        out.append(f"--- {f['kind']} case {f['case']} (python tests/cli/test_fuzz.py {f['kind']} {f['case']};"
                    f" NETSIM_FUZZ_SEED={SEED}): {f.get('what', '')}")
         out.append(str(f.get("error", ""))[-3000:])
         if f.get("stderr"):

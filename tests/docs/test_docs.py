@@ -3,11 +3,11 @@ from __future__ import annotations
 
 import re
 import shlex
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from conftest import ROOT
+
 CONTRACT = ROOT.parent / "shared" / "spec" / "netlist-format.md"
 
 

@@ -17,12 +17,12 @@ import shutil
 import stat
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
-TUTORIAL = REPO / "docs" / "tutorial.md"
+from conftest import ROOT, netsim_env
+
+TUTORIAL = ROOT / "docs" / "tutorial.md"
 SAVE = re.compile(r"[Ss]ave\s+(?:this|it)(?:\s+[\w -]+?)?\s+as\s+`([^`]+)`")
 STATUS = re.compile(r"#.*exit status (\d+)")
 TIMING = re.compile(r"\(\w+, \d+\.\d+ s\)")
@@ -74,17 +74,13 @@ def test_tutorial_is_parsed():
 def ran(tmp_path_factory):
     """Every step run once, in order, in a temporary copy of the project."""
     root = tmp_path_factory.mktemp("tutorial")
-    shutil.copytree(REPO / "netlists", root / "netlists")
+    shutil.copytree(ROOT / "netlists", root / "netlists")
     bindir = root / ".bin"
     bindir.mkdir()
     wrapper = bindir / "netsim"
     wrapper.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m netsim "$@"\n')
     wrapper.chmod(wrapper.stat().st_mode | stat.S_IEXEC)
-    env = dict(os.environ)
-    env.pop("NETSIM_DEBUG", None)
-    env["PATH"] = f"{bindir}{os.pathsep}{env.get('PATH', '')}"
-    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
-    env["MPLBACKEND"] = "Agg"
+    env = netsim_env(PATH=f"{bindir}{os.pathsep}{os.environ.get('PATH', '')}", MPLBACKEND="Agg")
     done = []
     for step in parse(TUTORIAL.read_text(encoding="utf-8")):
         if step[0] == "save":

@@ -19,9 +19,8 @@ import numpy as np
 import pytest
 
 import netsim
+from conftest import EXAMPLES, NETLISTS
 
-ROOT = Path(__file__).resolve().parents[2]
-EXAMPLES = ROOT / "netlists" / "examples"
 NGSPICE = shutil.which("ngspice")
 TOL = 1e-4
 
@@ -187,7 +186,7 @@ def test_rail_mobility_analog_vs_ngspice(tmp_path):
     for p in ["v(body)", "v(bogie)", "v(rail)", "i(L1)", "i(L2)"]:
         compare(res, p, spice, p)
     compare(res, "i(V1)", spice, "i(B1)")
-    mech = netsim.simulate(netsim.load(str(ROOT / "netlists" / "rail2dof_mech.yaml")))
+    mech = netsim.simulate(netsim.load(str(NETLISTS / "rail2dof_mech.yaml")))
     for pe, pm, sc in [("v(body)", "v(body)", 1.0), ("v(bogie)", "v(bogie)", 1.0), ("i(L2)", "f(K2)", S),
                        ("i(V1)", "f(Y)", S)]:
         err = np.abs(sc * res[pe] - mech[pm]).max() / np.abs(mech[pm]).max()

@@ -20,8 +20,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-ROOT = Path(__file__).resolve().parents[2]
-NETLIST = ROOT / "netlists" / "rail2dof_mech.yaml"
+from conftest import NETLISTS, ROOT
+
+NETLIST = NETLISTS / "rail2dof_mech.yaml"
 PROBES = ["v(body)", "a(body)", "x(body)", "v(bogie)", "x(bogie)", "x(rail)", "v(rail)", "f(K2)", "f(Y)"]
 UNITS = ["m/s", "m/s^2", "m", "m/s", "m", "m", "m/s", "N", "N"]
 

@@ -23,8 +23,9 @@ from pathlib import Path
 
 import pytest
 
+from conftest import netsim_env
+
 MARK = "#<-"
-REPO = Path(__file__).resolve().parents[2]
 
 
 # ---------------------------------------------------------------- netlist building blocks
@@ -535,18 +536,11 @@ class Result:
     seconds: float
 
 
-def _env():
-    env = dict(os.environ)
-    env.pop("NETSIM_DEBUG", None)
-    env["PYTHONPATH"] = str(REPO) + os.pathsep + env.get("PYTHONPATH", "")
-    return env
-
-
 def run_netlist(path: str, out: Path, args=(), cwd: Path | None = None, timeout=120):
     cmd = [sys.executable, "-m", "netsim", "run", path, "--out", str(out), *args]
     t0 = time.monotonic()
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=_env(), timeout=timeout)
+        p = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=netsim_env(), timeout=timeout)
         status, stdout, stderr = p.returncode, p.stdout, p.stderr
     except subprocess.TimeoutExpired as exc:
         status = None

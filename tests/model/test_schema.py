@@ -2,7 +2,6 @@
 accepting every netlist the project ships (and rejecting structural mistakes)."""
 from __future__ import annotations
 
-import glob
 import json
 import os
 from pathlib import Path
@@ -12,15 +11,14 @@ import yaml
 
 jsonschema = pytest.importorskip("jsonschema")
 
+from conftest import OTHER_NETLISTS, ROOT, SHIPPED_NETLISTS  # noqa: E402
 from netsim.cli.main import main  # noqa: E402
 from netsim.model.library import element_types, parts  # noqa: E402
 from netsim.model.netlist import TOP_KEYS  # noqa: E402
 from netsim.model.schema import SCHEMA_FILE, schema, schema_text  # noqa: E402
 from netsim.model.sources import SHAPES  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[2]
-NETLISTS = sorted(glob.glob(str(REPO / "netlists" / "**" / "*.yaml"), recursive=True)
-                  + glob.glob(str(REPO / "tests" / "others" / "**" / "*.yaml"), recursive=True))
+NETLISTS = [str(p) for p in SHIPPED_NETLISTS + OTHER_NETLISTS]
 
 
 def plain(path_or_text):
@@ -42,7 +40,7 @@ def test_schema_is_draft_2020_12(validator):
 
 
 def test_checked_in_file_is_current():
-    """netsim/netlist.schema.json is what `netsim schema` prints (regenerate: python -m netsim.model.schema)."""
+    """netsim/model/netlist.schema.json is what `netsim schema` prints (regenerate: python -m netsim.model.schema)."""
     with open(SCHEMA_FILE, encoding="utf-8") as fh:
         assert fh.read() == schema_text(), "run `python -m netsim.model.schema` to regenerate it"
 
@@ -71,7 +69,7 @@ def test_in_sync_with_the_library():
     assert shapes == list(SHAPES)
 
 
-@pytest.mark.parametrize("path", NETLISTS, ids=[os.path.relpath(p, REPO) for p in NETLISTS])
+@pytest.mark.parametrize("path", NETLISTS, ids=[os.path.relpath(p, ROOT) for p in NETLISTS])
 def test_every_netlist_validates(validator, path):
     errors = [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(plain(path))]
     assert not errors, "\n".join(errors)
