@@ -1,9 +1,11 @@
 """Modified nodal analysis: stamp every element into sparse `E·ẋ + G·x = B·u(t)`.
 
-Unknowns are the across variable of every non-ground node, the through variable of every
-T-kind element and every across source, and the integral (displacement, flux linkage) of
-every node that an x-probe reads. Rows are KCL at each node, the T-kind laws, the across
-source constraints and ẋ = v for the integrals. Probes are linear maps of x, ẋ and u.
+Unknowns are the across variable of every non-ground node, the own unknowns of each
+element's kind (the through variable of a T kind or an across source), and the integral
+(displacement, flux linkage) of every node or element that an x-probe reads. Each kind's
+stamp, per port, is written once in `netsim.model.kinds`; this module only numbers the
+unknowns and lays the stamps out as arrays, kind by kind. Probes are linear maps of x, ẋ
+and u, read from each kind's through variable.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from ..model.kinds import ACROSS_STORE, DX, KINDS, THROUGH_STORE, U, X, coefficient
 from ..model.probes import GROUND
 
 
@@ -63,30 +66,46 @@ class _Triplets:
         return sp.csr_matrix((v, (r, c)), shape=shape)
 
 
-def _stamp_two_terminal(T, a, b, c):
-    """The conductance-like stamp of elements between nodes a and b (arrays, -1 = ground)."""
-    T.add_arrays(np.concatenate([a, b, a, b]), np.concatenate([a, b, b, a]),
-                 np.concatenate([c, c, -c, -c]))
+def _locals(els, kind, node_ix, var, col) -> dict:
+    """Index arrays of the local names of `kind`'s stamp for the elements `els` (all of that
+    kind): ``p0``, ``n0``, ... the nodes of each port (-1: ground), ``j0``, ... its own
+    unknowns, ``u`` its column of B."""
+    out = {}
+    for k in range(kind.ports):
+        for end, name in ((0, f"p{k}"), (1, f"n{k}")):
+            out[name] = np.fromiter((node_ix.get(el.ports[k].nodes[end], -1) for el in els),
+                                    dtype=np.int64, count=len(els))
+    for m, name in enumerate(kind.unknowns):
+        out[name] = np.fromiter((var[el.name] + m for el in els), dtype=np.int64, count=len(els))
+    if kind.drive:
+        out["u"] = np.fromiter((col[el.name] for el in els), dtype=np.int64, count=len(els))
+    return out
 
 
-def assemble(net, probes=None, initial=()) -> System:
-    """Stamp the network; `probes` default to the netlist's, `initial` is [(Probe, value, pos)]."""
+def _stamp(mats: dict, els, kind, node_ix, var, col):
+    """Every entry of `kind.stamp` for all the elements `els` of that kind, as arrays."""
+    ix = _locals(els, kind, node_ix, var, col)
+    p = np.array([np.nan if el.value is None else el.p for el in els], dtype=float)
+    for e in kind.stamp:
+        val = np.broadcast_to(coefficient(e.coef, p), p.shape)
+        mats[e.matrix].add_arrays(ix[e.row], ix[e.col], val)
+
+
+def _unknowns(net, probes, initial, names):
+    """Number the unknowns after the node across variables: each element's own unknowns (its
+    kind's, e.g. a T kind's through variable) and drives, then the integrals x(node) and
+    x(E) that probes and initial values read. Returns (var, col, inputs, integ, e_integ)."""
     from ..model.waveforms import Derived
 
-    probes = list(net.probes if probes is None else probes)
-    node_ix = {n: i for i, n in enumerate(net.nodes)}
-    names = [f"v({n})" for n in net.nodes]
-    idx = len(names)
-    var = {}       # element name -> index of its through variable (T kind, across sources)
+    var = {}       # element name -> index of its first own unknown
     col = {}       # source element name -> column of B
     inputs = []
     for el in net.elements.values():
-        kind = el.etype.kind
-        if kind in ("T", "across_source"):
-            var[el.name] = idx
-            names.append(f"f({el.name})")
-            idx += 1
-        if kind in ("across_source", "through_source"):
+        kind = KINDS[el.etype.kind]
+        if kind.unknowns:
+            var[el.name] = len(names)
+            names += [f"f({el.name})"] + [f"f({el.name}#{m})" for m in range(1, len(kind.unknowns))]
+        if kind.drive:
             col[el.name] = len(inputs)
             d = el.etype.derivative
             inputs.append(Derived(el.waveform, derivative=d) if d else el.waveform)
@@ -96,67 +115,66 @@ def assemble(net, probes=None, initial=()) -> System:
     for pr in wanted:
         for n in pr.ref.targets:
             if n != GROUND and n not in integ:
-                integ[n] = idx
+                integ[n] = len(names)
                 names.append(f"x({n})")
-                idx += 1
     e_integ = {}   # element -> index of the integral of its through variable (x(E) probes)
-    for pr in list(probes) + [pr for pr, _, _ in initial]:  # noqa: B007
+    for pr in list(probes) + [pr for pr, _, _ in initial]:
         if pr.ref.element and pr.ref.letter == "x" and pr.ref.targets[0] not in e_integ:
-            e_integ[pr.ref.targets[0]] = idx
+            e_integ[pr.ref.targets[0]] = len(names)
             names.append(f"x({pr.ref.targets[0]})")
-            idx += 1
-    n = idx
+    return var, col, inputs, integ, e_integ
+
+
+def _through_terms(el, node_ix, var, col):
+    """The element's through variable (its first port's) as (space, index, value) triples;
+    index None for ground."""
+    kind = KINDS[el.etype.kind]
+    out = []
+    for t in kind.through[0]:
+        if t.space == U:
+            j = col[el.name]
+        elif t.local[0] in "pn":
+            node = el.ports[int(t.local[1:])].nodes[t.local[0] == "n"]
+            j = None if node == GROUND else node_ix[node]
+        else:
+            j = var[el.name] + kind.unknowns.index(t.local)
+        out.append((t.space, j, coefficient(t.coef, el.p)))
+    return out
+
+
+def assemble(net, probes=None, initial=()) -> System:
+    """Stamp the network; `probes` default to the netlist's, `initial` is [(Probe, value, pos)]."""
+    probes = list(net.probes if probes is None else probes)
+    node_ix = {n: i for i, n in enumerate(net.nodes)}
+    names = [f"v({n})" for n in net.nodes]
+    var, col, inputs, integ, e_integ = _unknowns(net, probes, initial, names)
+    n = len(names)
     E, G, B = _Triplets(), _Triplets(), _Triplets()
+    mats = {"E": E, "G": G, "B": B}
 
     def ni(node):
         return node_ix.get(node) if node != GROUND else None
 
-    els = list(net.elements.values())
-    kind = np.array([el.etype.kind for el in els], dtype=object)
-    ia = np.array([node_ix.get(el.nodes[0], -1) for el in els], dtype=np.int64)
-    ib = np.array([node_ix.get(el.nodes[1], -1) for el in els], dtype=np.int64)
-    pv = np.array([np.nan if el.value is None else el.p for el in els], dtype=float)
-    for k, T, coef in (("A", E, pv), ("D", G, 1.0 / np.where(kind == "D", pv, 1.0))):
-        sel = kind == k
-        _stamp_two_terminal(T, ia[sel], ib[sel], coef[sel])
-    for k in ("T", "across_source"):
-        sel = np.flatnonzero(kind == k)
-        j = np.array([var[els[i].name] for i in sel], dtype=np.int64)
-        a, b, one = ia[sel], ib[sel], np.ones(sel.size)
-        G.add_arrays(a, j, one)
-        G.add_arrays(b, j, -one)
-        if k == "T":
-            E.add_arrays(j, j, pv[sel])
-            G.add_arrays(j, a, -one)
-            G.add_arrays(j, b, one)
-        else:
-            G.add_arrays(j, a, one)
-            G.add_arrays(j, b, -one)
-            B.add_arrays(j, np.array([col[els[i].name] for i in sel], dtype=np.int64), one)
-    sel = np.flatnonzero(kind == "through_source")   # drives its through variable from p to n
-    kcol = np.array([col[els[i].name] for i in sel], dtype=np.int64)
-    B.add_arrays(ia[sel], kcol, -np.ones(sel.size))
-    B.add_arrays(ib[sel], kcol, np.ones(sel.size))
+    by_kind: dict = {}
+    for el in net.elements.values():
+        by_kind.setdefault(el.etype.kind, []).append(el)
+    for k, els in by_kind.items():
+        _stamp(mats, els, KINDS[k], node_ix, var, col)
     for node, j in integ.items():
         E.add(j, j, 1.0)
         G.add(j, node_ix[node], -1.0)
     for name, q in e_integ.items():  # q̇ = through variable of the element
-        el = net.elements[name]
-        a, b = ni(el.nodes[0]), ni(el.nodes[1])
         E.add(q, q, 1.0)
-        if el.kind == "A":
-            E.add(q, a, -el.p)
-            E.add(q, b, el.p)
-        elif el.kind == "D":
-            G.add(q, a, -1.0 / el.p)
-            G.add(q, b, 1.0 / el.p)
-        elif el.kind in ("T", "across_source"):
-            G.add(q, var[name], -1.0)
-        else:
-            B.add(q, col[name], 1.0)
+        for space, j, c in _through_terms(net.elements[name], node_ix, var, col):
+            if space == U:
+                B.add(q, j, c)
+            else:
+                (E if space == DX else G).add(q, j, -c)
 
     m = len(probes)
     Cx, Cd, Du, Du1 = _Triplets(), _Triplets(), _Triplets(), _Triplets()
+    value_of = {X: Cx, DX: Cd, U: Du}     # probe = Cx·x + Cd·ẋ + Du·u (+ Du1·u̇)
+    rate_of = {X: Cd, U: Du1}             # its rate (an ẋ term has none: analyses refuses)
     for r, pr in enumerate(probes):
         ref = pr.ref
         if ref.element:
@@ -164,14 +182,9 @@ def assemble(net, probes=None, initial=()) -> System:
             if ref.letter == "x":
                 Cx.add(r, e_integ[el.name], 1.0)
                 continue
-            a, b = ni(el.nodes[0]), ni(el.nodes[1])   # a(E): rate of the through variable
-            if el.kind == "D":
-                Cd.add(r, a, 1.0 / el.p)
-                Cd.add(r, b, -1.0 / el.p)
-            elif el.kind in ("T", "across_source"):
-                Cd.add(r, var[el.name], 1.0)
-            elif el.kind == "through_source":
-                Du1.add(r, col[el.name], 1.0)
+            for space, j, c in _through_terms(el, node_ix, var, col):   # a(E)
+                if space in rate_of:
+                    rate_of[space].add(r, j, c)
             continue
         if ref.is_node:
             signs = (1.0, -1.0)[: len(ref.targets)]
@@ -185,18 +198,8 @@ def assemble(net, probes=None, initial=()) -> System:
                 else:
                     Cx.add(r, integ[node], s)
             continue
-        el = net.elements[ref.targets[0]]
-        a, b = ni(el.nodes[0]), ni(el.nodes[1])
-        if el.kind == "A":
-            Cd.add(r, a, el.p)
-            Cd.add(r, b, -el.p)
-        elif el.kind == "D":
-            Cx.add(r, a, 1.0 / el.p)
-            Cx.add(r, b, -1.0 / el.p)
-        elif el.kind in ("T", "across_source"):
-            Cx.add(r, var[el.name], 1.0)
-        else:
-            Du.add(r, col[el.name], 1.0)
+        for space, j, c in _through_terms(net.elements[ref.targets[0]], node_ix, var, col):
+            value_of[space].add(r, j, c)
 
     x0 = np.zeros(n)
     xinit = {}
@@ -207,8 +210,8 @@ def assemble(net, probes=None, initial=()) -> System:
             xinit[pr.ref.targets[0]] = value
             if pr.ref.targets[0] in integ:
                 x0[integ[pr.ref.targets[0]]] = value
-    for el in net.elements.values():  # initial displacements pre-load the T-kind elements
-        if el.kind == "T" and any(nd in xinit for nd in el.nodes):
+    for el in net.elements.values():  # initial displacements pre-load the through stores
+        if KINDS[el.kind].state == THROUGH_STORE and any(nd in xinit for nd in el.nodes):
             x0[var[el.name]] = (xinit.get(el.nodes[0], 0.0) - xinit.get(el.nodes[1], 0.0)) / el.p
     for pr, value, _ in initial:
         if pr.ref.letter == "v" and len(pr.ref.targets) == 1:
@@ -221,13 +224,14 @@ def assemble(net, probes=None, initial=()) -> System:
     touched = (net.elements.values() if pairs else   # else only x(E) integrals need fixing
                [net.elements[name] for name in e_integ])
     for el in touched:
-        if el.kind != "A":
+        if KINDS[el.kind].state != ACROSS_STORE:
             continue
         a_, b_ = ni(el.nodes[0]), ni(el.nodes[1])
         now = (x0[a_] if a_ is not None else 0.0) - (x0[b_] if b_ is not None else 0.0)
         want = now
         for pr, value, _ in initial:   # v(a,b) across a floating A-kind element sets its charge
-            if pr.ref.letter == "v" and len(pr.ref.targets) == 2 and set(pr.ref.targets) == set(el.nodes):
+            if pr.ref.letter == "v" and len(pr.ref.targets) == 2 \
+                    and set(pr.ref.targets) == set(el.nodes):
                 want = value if tuple(pr.ref.targets) == el.nodes else -value
         dq = el.p * (want - now)
         if a_ is not None:
