@@ -3,11 +3,8 @@ cases (an across source directly on a mass; a through source in series with a sp
 node), whose algebraic rows are differentiated with the waveforms' exact derivatives, and a
 capacitor between two non-ground nodes (no capacitor to ground).
 
-The reference is written here from the equations, not from netsim: netsim only loads and runs
-the netlist under test. The netlists ask for ``rtol: 1e-9``; the spec promises each probe's error of
-the order of rtol × the probe's peak, so the assertions allow TOL = 1e-7 of the reference's peak
-magnitude (100× margin) unless a test says otherwise. The spec is
-/work/shared/spec/netlist-format.md (docs/netlist-format.md); section numbers refer to it.
+References and tolerances as in test_closed_forms.py: written here from the equations, TOL = 1e-7
+of each reference's peak for netlists at rtol 1e-9; section numbers refer to the spec.
 """
 from __future__ import annotations
 

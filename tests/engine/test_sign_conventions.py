@@ -2,11 +2,8 @@
 a through source pushes, f(Y) = −f(K) for a velocity source on a spring, a spring's preload from
 initial displacements, f(K) = f0 + k·stretch under drive, a = dv/dt and x = x0 + ∫v dt.
 
-The reference is written here from the equations, not from netsim: netsim only loads and runs
-the netlist under test. The netlists ask for ``rtol: 1e-9``; the spec promises each probe's error of
-the order of rtol × the probe's peak, so the assertions allow TOL = 1e-7 of the reference's peak
-magnitude (100× margin) unless a test says otherwise. The spec is
-/work/shared/spec/netlist-format.md (docs/netlist-format.md); section numbers refer to it.
+References and tolerances as in test_closed_forms.py: written here from the equations, TOL = 1e-7
+of each reference's peak for netlists at rtol 1e-9; section numbers refer to the spec.
 """
 from __future__ import annotations
 
