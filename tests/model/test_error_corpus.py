@@ -481,7 +481,7 @@ INPUT_ERRORS += [
         (r"\bS1\b", r"N\s*/\s*m", r"\bkg\b")),
 ]
 
-# The first hour of a student and the hardening of values and YAML (tests/test_first_hour_input.py
+# The first hour of a student and the hardening of values and YAML (tests/read/test_values.py
 # has the details): each an exit 2 at the offending line, never an internal error.
 INPUT_ERRORS += [
     Case("unit_beyond_float_range", net(elements=spring("1 km^103")), (r"beyond the float range",)),
