@@ -38,3 +38,42 @@ def test_readme_shell_examples_keep_values_with_units_together():
             if w in ("--set", "--vary"):
                 nxt = words[i + 2] if i + 2 < len(words) else ""
                 assert not re.match(r"^[A-Za-z]+(/|\*|\^|$)", nxt) or nxt.startswith("-"), m.group(1)
+
+
+CODE_PATH = re.compile(r"`((?:netsim|components|tests|netlists|docs|read|model|engine|analysis|analogies"
+                       r"|studies|report|cli|integrators)/[\w./-]*)`")
+
+
+def _code_paths(text):
+    """The paths in `backticks` of Markdown text, resolved: netsim/..., components/..., tests/...,
+    netlists/... from the repository root, FLOOR/... inside netsim/, integrators/... inside
+    netsim/engine/; a module may be named without its .py."""
+    for rel in CODE_PATH.findall(text):
+        first = rel.split("/")[0]
+        base = {"integrators": ROOT / "netsim" / "engine"}.get(first)
+        if base is None:
+            base = ROOT if first in ("netsim", "components", "tests", "netlists", "docs") else ROOT / "netsim"
+        yield rel, base / rel.rstrip("/")
+
+
+def test_the_paths_the_architecture_names_exist():
+    """README's "How it works" and docs/architecture.md name modules and folders: each exists (the
+    tree moves; the docs must move with it)."""
+    readme = (ROOT / "README.md").read_text()
+    how = readme.split("\n## How it works\n", 1)[1].split("\n## ", 1)[0]
+    for name, text in (("README.md (How it works)", how),
+                       ("docs/architecture.md", (ROOT / "docs" / "architecture.md").read_text())):
+        missing = [rel for rel, path in _code_paths(text)
+                   if not path.exists() and not path.with_name(path.name + ".py").exists()]
+        assert not missing, f"{name} names paths that do not exist: {missing}"
+
+
+def test_the_architecture_lists_every_subpackage():
+    """Every package folder under netsim/ has its row or its mention in docs/architecture.md."""
+    text = (ROOT / "docs" / "architecture.md").read_text()
+    for init in sorted((ROOT / "netsim").rglob("__init__.py")):
+        if init.parent == ROOT / "netsim":
+            continue
+        rel = init.parent.relative_to(ROOT / "netsim").as_posix()
+        leaf = rel.split("/")[-1]
+        assert f"netsim/{rel}/" in text or f"`{leaf}/`" in text, f"docs/architecture.md does not mention netsim/{rel}/"
