@@ -12,6 +12,7 @@ message, and by `graph` for the callers that want a graph.
 from __future__ import annotations
 
 from ..errors import SimulationError
+from ..model.kinds import ACROSS_SOURCE, DX, KINDS, THROUGH_SOURCE, THROUGH_STORE, X
 from ..model.probes import GROUND
 
 LARGE = 2000        # elements above which the components come from scipy
@@ -22,7 +23,8 @@ class TopologyError(SimulationError):
 
 
 def graph(net, skip_kinds=()):
-    """The network as a networkx MultiGraph: nodes, and one edge per element (key = its name)."""
+    """The network as a networkx MultiGraph: nodes, and one edge per port of each element
+    (key = its name, and `.port` after it for the ports of a multi-port element)."""
     import networkx as nx
 
     g = nx.MultiGraph()
@@ -30,21 +32,29 @@ def graph(net, skip_kinds=()):
     g.add_nodes_from(net.nodes)
     for el in net.elements.values():
         if el.kind not in skip_kinds:
-            g.add_edge(el.nodes[0], el.nodes[1], key=el.name, kind=el.kind)
+            for key, port in _port_keys(el):
+                g.add_edge(port.nodes[0], port.nodes[1], key=key, kind=el.kind)
     return g
+
+
+def _port_keys(el):
+    """(key, Port) per port of `el`: its name for a one-port element, NAME.PORT otherwise."""
+    if len(el.ports) == 1:
+        return [(el.name, el.ports[0])]
+    return [(f"{el.name}.{pt.name}", port) for pt, port in zip(el.etype.ports, el.ports)]
 
 
 def check(net):
     """Raise TopologyError if the network is singular by its structure."""
     _across_loops(net)
     g = _Graph(net)
-    labels = g.labels(lambda kind: kind != "through_source")
+    labels = g.labels(lambda kind: kind != THROUGH_SOURCE)
     comp = g.first_floating(labels)
     if comp is None:
         return
     nodes = [n for n in net.nodes if n in comp]
     sources = [e.name for e in net.elements.values()
-               if e.kind == "through_source" and (set(e.nodes) & comp)]
+               if e.kind == THROUGH_SOURCE and (set(e.nodes) & comp)]
     first = net.elements[next(e for e in net.elements if set(net.elements[e].nodes) & comp)]
     shown = ", ".join(f"'{n}'" for n in nodes)
     if sources:
@@ -57,21 +67,35 @@ def check(net):
 
 
 def _hint(net, nodes):
+    """What would tie floating nodes of one domain to ground, in the library's type names:
+    a grounded across store on one of them (a mass) or a through store or dissipator to
+    ground; where no across store is grounded, a dissipator to ground (a large resistor)."""
+    from ..model.library import domains
+
     doms = {net.node_domain[n] for n in nodes}
-    if doms == {"translational"}:
-        return "add a mass on one of them, or a spring or damper to ground"
-    if doms == {"electrical"}:
-        return "add a resistor to ground (a large one will do)"
+    dom = domains().get(next(iter(doms))) if len(doms) == 1 else None
+    if dom is not None:
+        by_kind: dict = {}
+        for et in dom.types.values():
+            by_kind.setdefault((et.kind, et.grounded), et.name)
+        store = next((n for (k, g), n in by_kind.items() if g and KINDS[k].state), None)
+        through = next((n for (k, g), n in by_kind.items() if KINDS[k].state == THROUGH_STORE), None)
+        dissipator = next((n for (k, g), n in by_kind.items()
+                           if not g and KINDS[k].passive and not KINDS[k].state), None)
+        if store and through and dissipator:
+            return f"add a {store} on one of them, or a {through} or {dissipator} to ground"
+        if dissipator:
+            return f"add a {dissipator} to ground (a large one will do)"
     return "connect them to ground with a passive element"
 
 
 def _across_loops(net):
     """Across sources in a loop (or in parallel) over-determine the across variables."""
     uf = UnionFind()
-    for el in _of_kind(net, "across_source"):
-        a, b = el.nodes
-        if not uf.union(a, b):
-            _across_loop_error(net, el)
+    for el in _of_kind(net, ACROSS_SOURCE):
+        for port in el.ports:
+            if not uf.union(*port.nodes):
+                _across_loop_error(net, el)
 
 
 def _across_loop_error(net, culprit):
@@ -83,9 +107,10 @@ def _across_loop_error(net, culprit):
     for el in net.elements.values():
         if el is culprit:
             break
-        if el.kind == "across_source":
-            forest.add_edge(*el.nodes, name=el.name)
-    a, b = culprit.nodes
+        if el.kind == ACROSS_SOURCE:
+            for port in el.ports:
+                forest.add_edge(*port.nodes, name=el.name)
+    a, b = culprit.ports[0].nodes
     path = nx.shortest_path(forest, a, b)
     names = [forest.edges[u, v]["name"] for u, v in zip(path, path[1:])] + [culprit.name]
     raise TopologyError(
@@ -100,14 +125,27 @@ def index_one(net) -> bool:
 
     The same answer as `netsim.engine.stepper.index_one` (networkx), without building a graph."""
     g = _Graph(net)
-    labels = g.labels(lambda kind: kind == "A")
+    labels = g.labels(_across_store)
     uf = UnionFind()
-    for el in _of_kind(net, "across_source"):
-        a, b = el.nodes
-        if not uf.union(labels[g.index[a]], labels[g.index[b]]):
-            return False
-    labels = g.labels(lambda kind: kind in ("A", "D", "across_source"))
-    return not g.any_apart(labels, lambda kind: kind in ("T", "through_source"))
+    for el in _of_kind(net, ACROSS_SOURCE):
+        for a, b in (port.nodes for port in el.ports):
+            if not uf.union(labels[g.index[a]], labels[g.index[b]]):
+                return False
+    labels = g.labels(lambda kind: not _through_fixed(kind))
+    return not g.any_apart(labels, _through_fixed)
+
+
+def _across_store(kind: str) -> bool:
+    """An across store: a kind whose through is the rate of its across (A)."""
+    return any(t.space == DX for t in KINDS[kind].through[0])
+
+
+def _through_fixed(kind: str) -> bool:
+    """A kind whose through variable does not follow from the across variables at the same
+    instant: a through store or a through source (T, through_source). A cut-set of them
+    alone fixes a through variable, as a loop of across sources and stores fixes an across."""
+    terms = KINDS[kind].through[0]
+    return KINDS[kind].state == THROUGH_STORE or all(t.space not in (X, DX) for t in terms)
 
 
 # ---------------------------------------------------------------- connectivity
@@ -149,8 +187,9 @@ class UnionFind:
 
 class _Graph:
     """The network's nodes (ground first, then `net.nodes` in order, then any other element
-    node) as 0..n-1, and its elements' ends and kinds, for component labels: with a
-    union-find for small networks, scipy's connected_components (arrays) for large ones."""
+    node) as 0..n-1, and the ends and kinds of its elements' ports (one edge per port), for
+    component labels: with a union-find for small networks, scipy's connected_components
+    (arrays) for large ones."""
 
     def __init__(self, net):
         from itertools import chain
@@ -161,8 +200,11 @@ class _Graph:
             order = [GROUND] + [n for n in net.nodes if n != GROUND]
         self.order = order
         self.index = index = dict(zip(order, range(len(order))))
-        self.els = els = list(net.elements.values())
-        ends = list(chain.from_iterable(map(attrgetter("nodes"), els)))
+        els = list(net.elements.values())
+        ends = list(chain.from_iterable(map(attrgetter("nodes"), els)))   # two per port
+        kinds = list(map(attrgetter("etype.kind"), els))
+        if len(ends) != 2 * len(els):                   # multi-port elements: a kind per port
+            kinds = [el.etype.kind for el in els for _ in el.ports]
         self.large = len(els) > LARGE
         if self.large:
             import numpy as np
@@ -174,14 +216,13 @@ class _Graph:
                 self._more_nodes(ends)
                 self.ends = np.fromiter(map(index.__getitem__, ends), dtype=np.int64,
                                         count=len(ends)).reshape(-1, 2)
-            kinds = list(map(attrgetter("etype.kind"), els))
             self.kind_codes = code = {k: j for j, k in enumerate(sorted(set(kinds)))}
-            self.kind_of = np.fromiter(map(code.__getitem__, kinds), dtype=np.int8, count=len(els))
+            self.kind_of = np.fromiter(map(code.__getitem__, kinds), dtype=np.int8, count=len(kinds))
             self.kinds = kinds
         else:
             if not index.keys() >= set(ends):
                 self._more_nodes(ends)
-            self.kinds = list(map(attrgetter("etype.kind"), els))
+            self.kinds = kinds
             self.ends = list(zip(*[iter(map(index.__getitem__, ends))] * 2))
 
     def _more_nodes(self, ends):
@@ -193,10 +234,10 @@ class _Graph:
                 order.append(n)
 
     def mask(self, keep):
-        """The elements whose kind `keep` accepts (a boolean array, for large networks)."""
+        """The ports whose kind `keep` accepts (a boolean array, for large networks)."""
         import numpy as np
 
-        m = np.zeros(len(self.els), dtype=bool)
+        m = np.zeros(len(self.kinds), dtype=bool)
         for k, c in self.kind_codes.items():
             if keep(k):
                 m |= self.kind_of == c
