@@ -1,9 +1,10 @@
 """Symbolic transfer functions (sympy): G(s) in the netlist's own parameter names.
 
 Imported only for ``netsim tf --symbolic``. The network is stamped in the Laplace domain with
-the same conventions as `netsim.engine.assemble` (KCL at every node, one through unknown per across
-source), passive elements as admittances: A kind ``s·p``, D kind ``1/p``, T kind ``1/(s·p)``,
-where p is the kind's coefficient (m, 1/k, 1/b; C, L, R). An element value that names
+the same conventions as `netsim.engine.assemble` (KCL at every node, the other kinds' stamps
+from `netsim.model.kinds`, E as s·E), passive elements as the admittances the kind table gives:
+A kind ``s·p``, D kind ``1/p``, T kind ``1/(s·p)``, where p is the kind's coefficient (m, 1/k,
+1/b; C, L, R). An element value that names
 parameters (``k: k1``, ``m: m1/2``) becomes an expression of symbols with those names; a value
 given as a number (or with units only) becomes an exact rational number. A parameter defined
 from another one (``k2: k1``) keeps its own name, as in the paper. Inside parts, a part
@@ -19,6 +20,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import Pos
+from ..model.kinds import DX, KINDS, U, sign_power
 from ..model.probes import GROUND
 
 
@@ -193,7 +195,7 @@ def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = 
 
     Parameters are as for `netsim.analysis.freq.transfer_function`.
     """
-    from .freq import _drive_label, _resolve, pick_source
+    from .drive import drive_label as _drive_label, output_probe as _resolve, pick_source
 
     src, _j = pick_source(net, input, pos)
     probe = _resolve(net, output, pos, src)
@@ -203,45 +205,65 @@ def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = 
     s = sp.Symbol(name)
     conv = _Converter(net, s)
     nodes = {n: i for i, n in enumerate(net.nodes)}
-    across = [e for e in net.elements.values() if e.kind == "across_source"]
-    n = len(nodes) + len(across)
+    unknown = {}                        # element -> index of its first own unknown
+    for el in net.elements.values():    # passive kinds are admittances: no unknowns of theirs
+        kind = KINDS[el.kind]
+        if not kind.passive and kind.unknowns:
+            unknown[el.name] = len(nodes) + len(unknown)
+    n = len(nodes) + len(unknown)
     M = sp.zeros(n, n)
     rhs = sp.zeros(n, 1)
     adm = {}
-
-    def ix(node):
-        return None if node == GROUND else nodes[node]
-
     for el in net.elements.values():
-        a, b = ix(el.nodes[0]), ix(el.nodes[1])
-        if el.kind in ("A", "T", "D"):
+        kind = KINDS[el.kind]
+        if kind.passive:
+            a, b = (_index(nodes, node) for node in el.ports[0].nodes)
             v = conv.element(el)
             p = 1 / v if el.etype.reciprocal else v
-            y = {"A": s * p, "D": 1 / p, "T": 1 / (s * p)}[el.kind]
+            s_power, p_power = kind.admittance
+            y = s ** s_power * p ** p_power
             adm[el.name] = y
             for i, j, sign in ((a, a, 1), (b, b, 1), (a, b, -1), (b, a, -1)):
                 if i is not None and j is not None:
                     M[i, j] += sign * y
-        elif el.kind == "across_source":
-            k = len(nodes) + across.index(el)
-            for node, sign in ((a, 1), (b, -1)):
-                if node is not None:
-                    M[node, k] += sign
-                    M[k, node] += sign
-            if el is src:
-                rhs[k] = 1
-        elif el is src:
-            if a is not None:
-                rhs[a] -= 1
-            if b is not None:
-                rhs[b] += 1
-    y = _probe_expr(net, probe, _Cramer(M, rhs, s), nodes, across, adm, src, s)
+            continue
+        local = _locals(el, kind, nodes, unknown)
+        for e in kind.stamp:       # the kind's MNA stamp in the Laplace domain: E·s + G = B
+            i, j = local[e.row], local[e.col]
+            c = _coefficient(e.coef, el)
+            if e.matrix == "B":
+                if el is src and i is not None:
+                    rhs[i] += c
+            elif i is not None and j is not None:
+                M[i, j] += c * s if e.matrix == "E" else c
+    y = _probe_expr(net, probe, _Cramer(M, rhs, s), nodes, unknown, adm, src, s)
     if input_as == "waveform" and src.etype.derivative:
         y = y * s ** src.etype.derivative
     num, den = sp.fraction(sp.cancel(sp.together(y)))
     num, den = _tidy(sp.expand(num), sp.expand(den), s)
     label = src.name if input_as == "waveform" and src.etype.derivative else _drive_label(net, src)[0]
     return SymbolicTF(num, den, s, conv.values, probe.text, label)
+
+
+def _index(nodes: dict, node):
+    """The row of a node (None for ground)."""
+    return None if node == GROUND else nodes[node]
+
+
+def _locals(el, kind, nodes: dict, unknown: dict) -> dict:
+    """The rows of the local names of a kind's stamp for `el` (None: ground, or the drive)."""
+    out = {"u": None}
+    for k, port in enumerate(el.ports):
+        out[f"p{k}"], out[f"n{k}"] = (_index(nodes, node) for node in port.nodes)
+    for m, name in enumerate(kind.unknowns):
+        out[name] = unknown[el.name] + m
+    return out
+
+
+def _coefficient(coef: str, el):
+    """A stamp coefficient as an exact sympy number (sources have no p; couplers' is exact)."""
+    sign, power = sign_power(coef)
+    return sp.Integer(sign) * (_number(el.p) ** power if power else 1)
 
 
 class _Cramer:
@@ -262,8 +284,9 @@ class _Cramer:
         return sp.expand(Mi.det(method="berkowitz")) / self._det
 
 
-def _probe_expr(net, probe, x, nodes, across, adm, src, s):
-    """The probe in the Laplace domain: v, x = v/s, a = s·v of nodes; f, x(E) = f/s, a(E) = s·f."""
+def _probe_expr(net, probe, x, nodes, unknown, adm, src, s):
+    """The probe in the Laplace domain: v, x = v/s, a = s·v of nodes; f, x(E) = f/s, a(E) = s·f
+    (f: a passive element's admittance times its across; another kind's through variable)."""
     ref = probe.ref
 
     def v(node):
@@ -273,11 +296,18 @@ def _probe_expr(net, probe, x, nodes, across, adm, src, s):
     if ref.is_node:
         return scale * (v(ref.targets[0]) - (v(ref.targets[1]) if len(ref.targets) > 1 else 0))
     el = net.elements[ref.targets[0]]
-    if el.kind in ("A", "T", "D"):
+    kind = KINDS[el.kind]
+    if kind.passive:
         return scale * adm[el.name] * (v(el.nodes[0]) - v(el.nodes[1]))
-    if el.kind == "across_source":
-        return scale * x[len(nodes) + across.index(el)]
-    return scale * sp.Integer(1 if el is src else 0)
+    local = _locals(el, kind, nodes, unknown)
+    through = 0
+    for t in kind.through[0]:
+        c = _coefficient(t.coef, el)
+        if t.space == U:
+            through += c * sp.Integer(1 if el is src else 0)
+        elif local[t.local] is not None:
+            through += c * x[local[t.local]] * (s if t.space == DX else 1)
+    return scale * through
 
 
 def _tidy(num, den, s):

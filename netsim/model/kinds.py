@@ -120,6 +120,11 @@ def _signed(coef: str, sign: int) -> str:
     return coef[1:] if coef.startswith("-") else "-" + coef
 
 
+def sign_power(coef: str) -> tuple:
+    """The sign (+1, -1) and the power of p (1, 0, -1) a coefficient text stands for."""
+    return _COEF[coef]
+
+
 def coefficient(coef: str, p):
     """The value of a coefficient text for the element coefficient `p` (a number or an array).
 
