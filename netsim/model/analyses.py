@@ -7,7 +7,8 @@ from dataclasses import dataclass, field
 from ..errors import InputError, Pos
 from .library import domains
 from .probes import GROUND, ProbeRef, parse_probe
-from ..read.values import Values, suggest
+from ..read.spelling import suggest
+from ..read.values import Values
 
 ANALYSES = ("transient", "ac", "transfer_function", "modes")
 TRANSIENT_KEYS = ("stop", "step", "start", "rtol", "atol", "method", "initial")

@@ -9,7 +9,8 @@ import os
 import re
 
 from ..errors import InputError, Pos
-from ..read.values import Values, suggest
+from ..read.spelling import suggest
+from ..read.values import Values
 from ..read.yamlpos import LList, LMap, load_text, read_file
 from .library import ElementType, domains, element_types
 from .network import Element, Network, Port

@@ -5,7 +5,8 @@ from __future__ import annotations
 import re
 
 from ..errors import InputError
-from ..read.values import Values, suggest
+from ..read.spelling import suggest
+from ..read.values import Values
 from ..read.yamlpos import LMap
 
 RESERVED = {"pi", "e", "sqrt", "exp", "log", "sin", "cos", "tan", "abs", "min", "max"}
@@ -42,7 +43,8 @@ def _override(vals: Values, name: str, text, written, pos):
     """The value of `--set NAME=TEXT`: a plain number (no unit, no angle) is in the SI unit of
     the parameter as the netlist writes it (`--set k=800` for `k: 0.8 kN/m` is 800 N/m, as
     `--vary k=800` is), so expressions over it keep their dimensions."""
-    from ..read.units import Quantity, radian_power, si_unit
+    from ..read.si import si_unit
+    from ..read.units import Quantity, radian_power
 
     q = vals.quantity(text, pos, f"--set {name}")
     if getattr(q, "dimensionless", True) and not radian_power(q):

@@ -9,7 +9,8 @@ from __future__ import annotations
 import os
 
 from ..errors import InputError
-from ..read.values import Values, suggest
+from ..read.spelling import suggest
+from ..read.values import Values
 from ..read.yamlpos import LMap
 from .library import parts
 from .probes import GROUND, canonical_node

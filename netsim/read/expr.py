@@ -37,26 +37,26 @@ Names and units
 * Since unit parsing depends on the parameter names, :func:`parse` takes them
   (`names`, any container supporting ``in``, e.g. the environment mapping);
   results are cached per text and the names that matter.
+
+Here: the tokenizer, the recursive-descent parser that compiles a text to postfix code,
+and the cached `parse` and `evaluate`; the code runs in :mod:`netsim.read.expr_eval`.
 """
 from __future__ import annotations
 
-import difflib
 import math
-import operator
 import re
 from typing import Any, Collection, Mapping
 
 from . import units as _u
+from .expr_eval import _BIN, _CALL, _LOAD, _NEG, _PUSH, FUNCTIONS, Expr, ExprError
+from .spelling import suggest, unit_hint
 
 __all__ = ["ExprError", "Expr", "parse", "evaluate", "CONSTANTS", "FUNCTIONS",
-           "MAX_LENGTH", "MAX_DEPTH", "MAX_EXPONENT"]
+           "MAX_LENGTH", "MAX_DEPTH"]
 
 MAX_LENGTH = 10_000
 MAX_DEPTH = 100
-MAX_EXPONENT = 1000.0
 CONSTANTS = {"pi": math.pi, "e": math.e}
-FUNCTIONS = {"sqrt": 1, "exp": 1, "log": 1, "sin": 1, "cos": 1, "tan": 1, "abs": 1,
-             "min": 2, "max": 2}  # minimum arity; min and max take any number >= 2
 
 _TOKEN = re.compile(r"""
     (?P<ws>\s+)
@@ -66,32 +66,9 @@ _TOKEN = re.compile(r"""
 """, re.VERBOSE)
 _NAME = re.compile(r"[A-Za-z_][A-Za-z_0-9]*\Z")
 _POWER_NUM = re.compile(r"\d+(?:\.\d+)?\Z")
-_PUSH, _LOAD, _BIN, _NEG, _CALL = range(5)
 _CACHE: dict[str, Expr] = {}
 _NAMED_CACHE: dict[tuple[str, frozenset], Expr] = {}
 _CACHE_LIMIT = 100_000
-_OPS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
-
-
-class ExprError(ValueError):
-    """A syntax or evaluation error in an expression, at a 0-based character `offset`.
-
-    Attributes
-    ----------
-    message : str
-        What is wrong (``"undefined parameter 'k3'"``).
-    offset : int
-        0-based character offset into the expression text.
-    hint : str or None
-        A suggestion (``"did you mean 'k2'?"``), or None.
-    """
-
-    def __init__(self, message: str, offset: int = 0, hint: str | None = None):
-        super().__init__(message)
-        self.message, self.offset, self.hint = message, offset, hint
-
-    def __str__(self) -> str:
-        return f"{self.message} ({self.hint})" if self.hint else self.message
 
 
 class _Tok:
@@ -124,12 +101,6 @@ def _tokenize(text: str) -> list[_Tok]:
         pos = m.end()
     toks.append(_Tok("end", "", n, space))
     return toks
-
-
-def _hint(name: str, candidates: Collection[str]) -> str | None:
-    """A did-you-mean hint for `name` among `candidates`, or None when nothing is close."""
-    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.5)
-    return f"did you mean '{close[0]}'?" if close else None
 
 
 class _Parser:
@@ -249,7 +220,8 @@ class _Parser:
     def call(self, name: _Tok) -> None:
         """A function call ``name(arg, ...)``; the function must exist and get enough arguments."""
         if name.text not in FUNCTIONS:
-            raise ExprError(f"unknown function '{name.text}'", name.pos, _hint(name.text, FUNCTIONS))
+            raise ExprError(f"unknown function '{name.text}'", name.pos,
+                            suggest(name.text, FUNCTIONS, cutoff=0.5))
         opener = self.take().pos
         self.nest(opener)
         nargs = 0
@@ -282,7 +254,7 @@ class _Parser:
             hint = None
             if after_number and not tok.space or tok.text not in self.names:
                 # kOhm -> kohm, nf -> nF, RPM -> rpm; SPICE's 1k -> 1000
-                hint = _u.unit_hint(tok.text, self.number if after_number else None)
+                hint = unit_hint(tok.text, self.number if after_number else None)
             if hint is None and tok.text in self.names:
                 hint = f"'{tok.text}' is a parameter: write * {tok.text}"
             raise ExprError(f"unknown unit '{tok.text}'", tok.pos, hint)
@@ -316,161 +288,6 @@ class _Parser:
                 parts.append(tok.text + self.unit_word())
             else:
                 return "".join(parts)
-
-
-class Expr:
-    """A parsed expression: compiled postfix code, the parameters it reads, its source text."""
-
-    __slots__ = ("text", "_code", "_params", "_sensitive", "_words", "_const")
-
-    def __init__(self, text: str, code: list[tuple], params: set[str], sensitive: set[str],
-                 words: frozenset[str]):
-        self.text, self._code, self._words = text, code, words
-        self._params, self._sensitive = frozenset(params), frozenset(sensitive)
-        self._const: Any = None  # the value, once computed, of an expression without parameters
-
-    def __repr__(self) -> str:
-        return f"Expr({self.text!r})"
-
-    def names(self) -> set[str]:
-        """The parameter names the expression reads (not constants, functions or units)."""
-        return set(self._params)
-
-    def evaluate(self, env: Mapping[str, Any] | None = None) -> Any:
-        """Value of the expression as a pint Quantity, with parameters from `env`.
-
-        Parameters
-        ----------
-        env : Mapping[str, Quantity or float], optional
-            Parameter values; plain numbers are dimensionless.
-
-        Raises
-        ------
-        ExprError
-            For an undefined parameter (with a did-you-mean hint), a dimension
-            mistake, a division by zero, an exponent beyond ±MAX_EXPONENT or a
-            result that is not finite.
-        """
-        if self._const is not None:
-            return self._const.__copy__()
-        env = {} if env is None else env
-        stack: list[Any] = []
-        for ins in self._code:
-            op = ins[0]
-            if op == _PUSH:
-                stack.append(ins[1])
-            elif op == _LOAD:
-                stack.append(_lookup(env, ins[1], ins[2]))
-            elif op == _BIN:
-                b = stack.pop()
-                stack[-1] = _binary(ins[1], stack[-1], b, ins[2])
-            elif op == _NEG:
-                stack[-1] = -stack[-1]
-            else:
-                nargs = ins[2]
-                args = stack[-nargs:]
-                del stack[-nargs:]
-                stack.append(_call(ins[1], args, ins[3]))
-        result = stack[0]
-        if not math.isfinite(result.magnitude):
-            raise ExprError("the value is not a finite number", 0)
-        if not self._params:
-            self._const = result
-            return result.__copy__()
-        return result
-
-
-def _lookup(env: Mapping[str, Any], name: str, pos: int) -> Any:
-    """The Quantity of parameter `name`, or an ExprError with a did-you-mean hint."""
-    try:
-        value = env[name]
-    except KeyError:
-        raise ExprError(f"undefined parameter '{name}'", pos, _hint(name, env)) from None
-    if hasattr(value, "units"):
-        return value
-    return _u.Quantity(float(value))
-
-
-def _plain(q: Any, what: str, pos: int) -> float:
-    """The magnitude of a dimensionless quantity (angles in radians), or an ExprError."""
-    if q.dimensionality:
-        raise ExprError(f"{what} needs a dimensionless value, given {_u.unit_text(q)}", pos)
-    return float(q.magnitude) if not q._units else float(q.to("").magnitude)
-
-
-def _binary(op: str, a: Any, b: Any, pos: int) -> Any:
-    """Apply a binary operator, turning pint's and Python's errors into ExprErrors."""
-    try:
-        return _power(a, b, pos) if op == "^" else _OPS[op](a, b)
-    except ZeroDivisionError:
-        raise ExprError("division by zero", pos) from None
-    except OverflowError:
-        raise ExprError("number too large", pos) from None
-    except (TypeError, ValueError) as exc:
-        if isinstance(exc, ExprError):
-            raise
-        ua, ub = _u.unit_text(a), _u.unit_text(b)
-        if op == "+":
-            raise ExprError(f"cannot add {ua} and {ub}", pos) from None
-        if op == "-":
-            raise ExprError(f"cannot subtract {ub} from {ua}", pos) from None
-        raise ExprError(f"cannot apply '{op}' to {ua} and {ub}: {exc}", pos) from None
-
-
-def _power(a: Any, b: Any, pos: int) -> Any:
-    """``a ** b`` with a dimensionless exponent no larger than MAX_EXPONENT in magnitude."""
-    if b.dimensionality:
-        raise ExprError(f"exponent must be dimensionless, given {_u.unit_text(b)}", pos)
-    x = _plain(b, "an exponent", pos)
-    if not abs(x) <= MAX_EXPONENT:
-        raise ExprError(f"exponent {x:g} is too large (limit ±{MAX_EXPONENT:g})", pos)
-    if x == int(x):
-        x = int(x)
-    elif a.magnitude < 0:
-        raise ExprError("negative number to a fractional power", pos)
-    return a ** x
-
-
-def _call(name: str, args: list[Any], pos: int) -> Any:
-    """Apply built-in function `name` to Quantity arguments."""
-    a = args[0]
-    try:
-        if name == "abs":
-            return abs(a)
-        if name == "sqrt":
-            if a.magnitude < 0:
-                raise ExprError("sqrt of a negative value", pos)
-            return _u.Quantity(math.sqrt(a.magnitude)) if not a._units else a ** 0.5
-        if name in ("min", "max"):
-            return _extreme(name, args, pos)
-        if name in ("sin", "cos", "tan"):
-            if a.dimensionality:
-                raise ExprError(f"{name} needs an angle or a dimensionless value, "
-                                f"given {_u.unit_text(a)}", pos)
-            x = float(a.magnitude) if not a._units else float(a.to("rad").magnitude)
-            return _u.Quantity(getattr(math, name)(x))
-        x = _plain(a, name, pos)
-        if name == "exp":
-            return _u.Quantity(math.exp(x))
-        if x <= 0:
-            raise ExprError("log of a value that is not positive", pos)
-        return _u.Quantity(math.log(x))
-    except OverflowError:
-        raise ExprError(f"{name}() result too large", pos) from None
-
-
-def _extreme(name: str, args: list[Any], pos: int) -> Any:
-    """min or max of quantities that share a dimension."""
-    first = args[0]
-    best, best_value = first, float(first.magnitude)
-    for q in args[1:]:
-        if q.dimensionality != first.dimensionality:
-            raise ExprError(f"{name}() of incompatible units {_u.unit_text(first)} and "
-                            f"{_u.unit_text(q)}", pos)
-        value = float(q.magnitude) if q._units == first._units else float(q.to(first.units).magnitude)
-        if (value < best_value) if name == "min" else (value > best_value):
-            best, best_value = q, value
-    return best.__copy__()  # never hand out a cached constant itself
 
 
 def _parse_with(text: str, names: Collection[str]) -> Expr:

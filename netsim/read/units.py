@@ -18,7 +18,7 @@ exception: a rate written in hertz and an angular one are never taken for each o
 (20 rad/s is no 20 Hz, 1 Hz no 1 rad/s).  A sine's frequency and a crank's speed
 convert with their 2π (:func:`frequency_hz`, :func:`angular_speed`).
 
-Every value's SI magnitude must be a normal float (:func:`check_range`): a unit such as
+Every value's SI magnitude must be a normal float (:func:`netsim.read.si.check_range`): a unit such as
 ``km^103`` whose factor is beyond the float range, or a magnitude below the smallest
 normal float (``1e-310``), is refused before any arithmetic meets it.
 
@@ -36,8 +36,7 @@ from typing import Any
 __all__ = [
     "DimensionError", "RangeError", "ureg", "Quantity", "parse_unit", "is_unit_name",
     "radian_power", "is_angular", "is_plain_rate", "to_si", "frequency_hz", "angular_speed",
-    "angle_rad", "unit_text", "si_unit", "check_range", "unit_hint", "case_hint",
-    "TINY",
+    "angle_rad", "unit_text", "TINY",
 ]
 
 _REGISTRY: Any = None
@@ -56,7 +55,6 @@ _KEEP_AS_UNITS = frozenset({
 _FALLBACK_CONSTANTS = frozenset({"pi", "π", "c", "c_0", "e", "k", "k_B", "R", "N_A", "ℎ", "hbar"})
 _TWO_PI = 2.0 * math.pi
 TINY = 2.2250738585072014e-308      # the smallest normal float (sys.float_info.min)
-_BASE_CACHE: dict[Any, Any] = {}
 _NORMALIZE = str.maketrans({"·": "*", "⋅": "*", "\u2126": "Ω"})
 
 
@@ -376,172 +374,3 @@ def is_plain_rate(q: Any) -> bool:
     units = getattr(q, "units", q)
     return (_rate_power(ureg().Quantity(1.0, units).dimensionality) == 1
             and radian_power(units) == 0 and not _is_hertz(units))
-
-
-def check_range(q: Any) -> float:
-    """The SI magnitude of `q`, which must be a normal float (or zero); RangeError otherwise.
-
-    A unit whose factor to SI overflows (``km^103``), a magnitude beyond ±1.8e308 in SI units
-    (``1e300 Gm^3``) and one below the smallest normal float (``1e-310``: the arithmetic
-    loses its precision there, and scaling by its inverse overflows) are refused."""
-    if not hasattr(q, "_units"):
-        mag = float(q)
-        factor = 1.0
-    else:
-        key = q._units
-        factor = _BASE_CACHE.get(key)
-        if factor is None:
-            try:
-                factor = float(ureg().get_base_units(q.units)[0])
-            except OverflowError:
-                factor = math.inf
-            if len(_BASE_CACHE) < 10_000:
-                _BASE_CACHE[key] = factor
-        if not math.isfinite(factor):
-            raise RangeError(f"the unit {unit_text(q)} is beyond the float range"
-                             " (its factor to SI units overflows)")
-        mag = float(q.magnitude)
-    si = mag * factor
-    if not math.isfinite(si):
-        if math.isfinite(mag):
-            raise RangeError(f"{_shown(q)} is beyond the float range in SI units (±1.8e308)")
-        return si                       # NaN or infinite: the caller says which
-    if si != 0.0 and abs(si) < TINY:
-        raise RangeError(f"{_shown(q)} is below the smallest normal float (2.2e-308 in SI"
-                         " units)")
-    return si
-
-
-def _shown(q: Any) -> str:
-    """A value as an error message shows it: ``1e-310 N/m``, ``1e-310``."""
-    if not hasattr(q, "_units"):
-        return f"{float(q):g}"
-    text = unit_text(q)
-    return f"{float(q.magnitude):g}" + ("" if text == "dimensionless" else f" {text}")
-
-
-# ---------------------------------------------------------------- SI units of parameters
-
-# Readable SI units, in order of preference: the library's parameters, across and through
-# quantities first (so kg/s is N*s/m and kg/s^2 is N/m).
-_SI_NAMES = ("kg", "N/m", "N*s/m", "F", "H", "ohm", "V", "A", "m/s", "N", "m", "m/s^2", "V*s",
-             "V/s", "A*s", "A/s", "N*s", "N/s", "s", "W", "J", "Pa", "S", "m^2", "m^3",
-             "kg*m^2", "N*m", "K")
-_SI_BY_DIM: dict = {}
-_BASE_SYMBOLS = (("[mass]", "kg"), ("[length]", "m"), ("[time]", "s"), ("[current]", "A"),
-                 ("[temperature]", "K"), ("[substance]", "mol"), ("[luminosity]", "cd"))
-
-
-def si_unit(q: Any) -> str:
-    """The SI unit of a quantity's dimension, as netsim writes it (``"N/m"`` for kN/m or for
-    ``kg*rad**2/s**2``, ``"N*s/m"`` for ``kg**0.5*kN**0.5/m**0.5``; ``""`` for a plain number).
-
-    Rates keep what they are: ``rad/s`` for angular ones (rpm too), ``Hz`` for a rate in
-    hertz, ``s^-1`` for a plain 1/s; a dimensionless angle is ``rad``. Every result may
-    follow a number in an expression (``800 N/m``, ``20 s^-1``)."""
-    units = getattr(q, "units", None)
-    if units is None:
-        if not hasattr(q, "_units"):
-            return ""
-        units = q
-    reg = ureg()
-    dim = reg.Quantity(1.0, units).dimensionality
-    rad = radian_power(units)
-    if not dim:
-        return "" if rad == 0 else ("rad" if rad == 1 else f"rad^{rad}")
-    n = _rate_power(dim)
-    if n:
-        p = "" if n == 1 else f"^{n}"
-        if rad == n:
-            return f"rad{p}/s{p}"
-        if rad == 0:
-            return f"Hz{p}" if _is_hertz(units) else f"s^-{n}"
-    if not _SI_BY_DIM:
-        for text in _SI_NAMES:
-            _SI_BY_DIM.setdefault(reg.Quantity(1.0, parse_unit(text)).dimensionality, text)
-    text = _SI_BY_DIM.get(dim)
-    if text is not None:
-        return text
-    up = [sym + (f"^{_num(dim[d])}" if dim[d] != 1 else "")
-          for d, sym in _BASE_SYMBOLS if dim.get(d, 0) > 0]
-    down = [sym + (f"^{_num(-dim[d])}" if dim[d] != -1 else "")
-            for d, sym in _BASE_SYMBOLS if dim.get(d, 0) < 0]
-    if not up:                      # 1/m: m^-1, which may follow a number
-        return "·".join(f"{sym}^{_num(dim[d])}" for d, sym in _BASE_SYMBOLS if dim.get(d, 0))
-    return "·".join(up) + "".join("/" + d for d in down)
-
-
-def _num(x) -> str:
-    """A power as short text: 2, 0.5."""
-    return f"{x:g}"
-
-
-# ---------------------------------------------------------------- spelling hints
-
-_HINT_SYMBOLS = ("g", "m", "s", "sec", "min", "h", "A", "K", "N", "Pa", "J", "W", "V", "F", "H",
-                 "ohm", "S", "Hz", "rad", "deg", "rpm", "rps", "turn", "revolution", "L", "T",
-                 "Wb", "C", "bar", "mol", "t")
-_HINT_PREFIXES = ("", "p", "n", "u", "µ", "m", "c", "d", "k", "M", "G")
-_HINT_NAMES: list = []
-_SPICE = {"k": 1e3, "meg": 1e6, "Meg": 1e6, "MEG": 1e6, "K": 1e3}
-
-
-def _hint_names() -> list:
-    """The unit spellings a hint may suggest: SI prefixes on the usual symbols, as pint takes them."""
-    if not _HINT_NAMES:
-        for sym in _HINT_SYMBOLS:
-            for pre in _HINT_PREFIXES:
-                word = pre + sym
-                if (pre == "" or sym not in ("sec", "min", "rpm", "rps", "turn", "revolution",
-                                             "deg", "h", "bar", "t")) and is_unit_name(word):
-                    _HINT_NAMES.append(word)
-    return _HINT_NAMES
-
-
-def unit_hint(word: str, number: str | None = None) -> str | None:
-    """A hint for a unit word pint does not know (``kOhm`` -> did you mean 'kohm'?), or None.
-
-    `number` is the number the word follows, if any (``1k``: SPICE's suffix, 1000)."""
-    from .values import suggest
-
-    if word in _SPICE and number is not None:
-        try:
-            x = float(number) * _SPICE[word]
-        except ValueError:
-            x = None
-        if x is not None and math.isfinite(x):
-            unit = "kohm" if _SPICE[word] == 1e3 else "Mohm"
-            exp = "e3" if _SPICE[word] == 1e3 else "e6"
-            return f"write {x:g} (or {number}{exp}), or {number} {unit}"
-    if word.lower() in ("rev", "revs"):
-        n = number or "1"
-        return f"write rpm ({n} rpm) or revolution/min"
-    return suggest(word, _hint_names(), fold=True)
-
-
-def case_hint(given: str, expected: str) -> str | None:
-    """A hint when a unit pint knows has the wrong dimension but another case of it fits
-    (``mh`` is the millihour: for ``H``, did you mean 'mH'?), or None."""
-    import itertools
-    import re
-
-    try:
-        want = ureg().Quantity(1.0, parse_unit(expected)).dimensionality
-    except ValueError:
-        return None
-    parts = re.split(r"([*/]|\*\*-?[0-9.]+|\^-?[0-9.]+)", given)
-    options = []
-    for part in parts:
-        if part and re.fullmatch(r"[^\W\d]\w*", part):
-            low = part.lower()
-            options.append([part] + [c for c in _hint_names() if c.lower() == low and c != part])
-        else:
-            options.append([part])
-    for combo in itertools.islice(itertools.product(*options), 1, 65):
-        text = "".join(combo)
-        try:
-            if ureg().Quantity(1.0, parse_unit(text)).dimensionality == want:
-                return f"did you mean '{text}'?"
-        except ValueError:
-            continue
-    return None

@@ -5,13 +5,12 @@ Every evaluation knows the YAML position of the value, so a mistake is reported 
 """
 from __future__ import annotations
 
-import difflib
 import math
 
 from ..errors import InputError, Pos
+from .units import TINY
 
 _INF = math.inf
-TINY = 2.2250738585072014e-308      # the smallest normal float (as units.TINY)
 
 
 def _range_hint(exc=None) -> str:
@@ -19,24 +18,6 @@ def _range_hint(exc=None) -> str:
     if exc is not None and str(exc).startswith("the unit"):
         return "a unit's powers must stay small enough for its factor to SI to be a float"
     return "values must lie within about 1e-300 .. 1e300 in SI units"
-
-
-def suggest(word: str, choices, fold: bool = False) -> str | None:
-    """A 'did you mean ...?' hint for a misspelt name, or None.
-
-    With `fold`, a choice that differs from `word` only in letter case wins (``nf`` ->
-    ``nF``; of several, the one that keeps the most letters as written: ``MOhm`` ->
-    ``Mohm``, not ``mohm``), before the closest spelling."""
-    word = str(word)
-    choices = [str(c) for c in choices]
-    if fold:
-        low = word.casefold()
-        same = [c for c in choices if c.casefold() == low and c != word]
-        if same:
-            best = max(same, key=lambda c: sum(a == b for a, b in zip(c, word)))
-            return f"did you mean '{best}'?"
-    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
-    return f"did you mean '{close[0]}'?" if close else None
 
 
 class Values:
@@ -60,7 +41,8 @@ class Values:
         """The pint Quantity of a raw value (number or expression string); its SI magnitude
         must be a normal float (or zero, NaN, infinite: `check_number` says which)."""
         from .expr import ExprError, evaluate
-        from .units import RangeError, check_range
+        from .si import check_range
+        from .units import RangeError
 
         if isinstance(raw, bool) or raw is None or isinstance(raw, (dict, list)):
             shown = "nothing" if raw is None else ("a mapping" if isinstance(raw, dict)
@@ -117,7 +99,8 @@ class Values:
         if key is not None and key in self._cache:
             val = self._cache[key]
         else:
-            from .units import DimensionError, RangeError, case_hint, to_si
+            from .spelling import case_hint
+            from .units import DimensionError, RangeError, to_si
 
             q = self.quantity(raw, pos, what)
             try:

@@ -88,7 +88,7 @@ def parse_free(net, items) -> list:
     """`["b1,k1=350"]` -> [(name, unit, start)] with start in the parameter's unit."""
     from .options import param_unit, split_items, value_in
     from ..read.units import to_si
-    from ..read.values import suggest
+    from ..read.spelling import suggest
 
     out = []
     for item in split_items(items):

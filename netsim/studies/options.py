@@ -20,7 +20,7 @@ def param_unit(net, name: str) -> str:
     """The SI unit of a parameter, in which a bare number is taken (as `--set` takes it):
     ``N/m`` for ``k: 0.8 kN/m``, ``N*s/m`` for ``c: 2*zeta*sqrt(k*m)``, ``rad/s`` for
     ``speed: 74 rpm``; "" for a plain number."""
-    from ..read.units import si_unit
+    from ..read.si import si_unit
 
     return si_unit(net.parameters[name])
 
