@@ -144,7 +144,7 @@ def solve_costs(E, G, h, with_klu=True):
     out["SuperLU (COLAMD)"] = (tf, _timeit(lambda: lu.solve(b)), lu.L.nnz + lu.U.nnz)
 
     try:
-        from netsim.engine.linsolve import Factored, _ordering
+        from netsim.engine.integrators.linsolve import Factored, _ordering
 
         perm, band = _ordering(E.tocsr(), G.tocsr())
     except ImportError:
@@ -228,7 +228,7 @@ def solve_costs(E, G, h, with_klu=True):
 def _scheme_cost(system, tr, scheme):
     """One in-process run of netsim's sparse stepper with `scheme`; its per-step cost and the
     cost of one solve with each matrix it factored at its longest step."""
-    from netsim.engine.stepper import Stepper
+    from netsim.engine.integrators.sparse import Stepper
 
     st = Stepper(system, scheme=scheme)
     st.run(tr.grid(), tr.stop, tr.rtol, tr.atol)

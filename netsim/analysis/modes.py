@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
+from ..model.kinds import A, D, T
+
 ZERO_TOL = 1e-10        # |pole| below this × the fastest pole: the pole is at 0
 CANCEL_TOL = 1e-6       # |p − z| below this × |p|: the pair cancels (or is a repeated pole)
 AXIS_TOL = 1e-9         # |Re λ| below this × |λ| is rounding of a pole on the imaginary axis
@@ -138,19 +140,21 @@ def stages(net) -> list:
 
     The estimate treats the rest of the network as rigid; a stage is given to the mass at the
     end of the T ∥ D pair farther from ground (the carried mass). Returns dicts with the
-    element names and ``damping_ratio``, ``natural_frequency_hz``.
+    element names (keys "mass", "spring", "damper": the roles, whatever the domain; the
+    words of the network's own domain are `netsim.analysis.drive.stage_labels`) and
+    ``damping_ratio``, ``natural_frequency_hz``.
     """
     import networkx as nx
 
     from ..engine.topology import graph
 
-    g = graph(net, skip_kinds=("A",))
+    g = graph(net, skip_kinds=(A,))
     dist = nx.single_source_shortest_path_length(g, "ground")
     els = list(net.elements.values())
-    mass_at = {e.nodes[0]: e for e in els if e.kind == "A" and e.nodes[1] == "ground"}
+    mass_at = {e.nodes[0]: e for e in els if e.kind == A and e.nodes[1] == "ground"}
     out = []
-    for t in (e for e in els if e.kind == "T"):
-        for d in (e for e in els if e.kind == "D" and set(e.nodes) == set(t.nodes)):
+    for t in (e for e in els if e.kind == T):
+        for d in (e for e in els if e.kind == D and set(e.nodes) == set(t.nodes)):
             ends = sorted(t.nodes, key=lambda n: -dist.get(n, math.inf) if n != "ground" else 1)
             m = next((mass_at[n] for n in ends if n in mass_at), None)
             if m is None:

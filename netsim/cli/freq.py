@@ -16,7 +16,7 @@ from ..tables import table_lines
 
 CLI = Pos("<command line>")
 # the analyses' fields and checks live below the command line (check and schema read them)
-from ..model.freq_spec import AC_KEYS, DEFAULT_PER_DECADE, INPUT_AS, MAX_AC_POINTS, TF_KEYS, ac_grid as _ac_grid, check_fields as _fields, input_as as _input_as, points as _points, source_name as _name, where as _where
+from ..model.freq_spec import AC_KEYS, DEFAULT_PER_DECADE, INPUT_AS, MAX_AC_POINTS, TF_KEYS, check_fields as _fields, input_as as _input_as, points as _points, source_name as _name, where as _where
 
 
 def register(sub) -> None:
@@ -44,7 +44,7 @@ def register(sub) -> None:
 def cmd_tf(args) -> int:
     """`netsim tf`: print the report (or the JSON object); write the Bode PNG with --plot."""
     import netsim
-    from ..analysis.freq import transfer_function
+    from ..analysis.transfer import transfer_function
 
     from .common import overrides
 
@@ -151,8 +151,9 @@ def _mode_summary(mode_list, stage_list) -> list:
 
 def tf_report(net, tf, sym=None) -> str:
     """The terminal report of a transfer function: G(s), poles, zeros, gains, modes, notes."""
-    from ..analysis.freq import excitation_frequencies, frequency_range, group_modes, poly_text, resonances
-    from ..analysis.freq import stages
+    from ..analysis.responses import excitation_frequencies, frequency_range, resonances
+    from ..analysis.transfer import poly_text
+    from ..analysis.modes import group_modes, stages
 
     src = net.elements[tf.input]
     head = (f"{net.name}: {tf.describe()}   [input {tf.input} ({tf.source_type}): {tf.input_label}"
@@ -229,7 +230,7 @@ def _notes(tf, src) -> list:
 
 def plot_bode(path, title, f, curves, marks=()) -> str:
     """`netsim.analysis.responses.plot_bode`: curves (label, unit, H), one magnitude axis per unit."""
-    from ..analysis.responses import plot_bode as plot
+    from ..report.freq_plots import plot_bode as plot
 
     return plot(path, title, f, curves, marks)
 
@@ -238,7 +239,7 @@ def plot_tf(tf, net, path) -> str:
     """The Bode plot of one transfer function, excitation frequencies and resonances marked."""
     import numpy as np
 
-    from ..analysis.freq import excitation_frequencies, frequency_range, resonances
+    from ..analysis.responses import excitation_frequencies, frequency_range, resonances
 
     exc = excitation_frequencies(net.elements[tf.input])
     lo, hi = frequency_range(tf, [f for _, f in exc])
@@ -271,7 +272,7 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json):
         _fields(spec, TF_KEYS, kind)
         inp = _name(spec, "input", kind) if spec.get("input") is not None else None
         where = _where(spec, "output" if "output" in spec else "input", pos)
-        from ..analysis.freq import transfer_function
+        from ..analysis.transfer import transfer_function
 
         tf = transfer_function(net, inp, spec.get("output"), input_as=_input_as(spec, kind, pos),
                                pos=where)
@@ -288,7 +289,7 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json):
 
 
 def _modes(net):
-    from ..analysis.freq import modes, stages
+    from ..analysis.modes import modes, stages
 
     ms, st = modes(net), stages(net)
     d = {"modes": [m.to_dict() for m in ms], "overdamped": bool(ms) and all(
@@ -325,8 +326,10 @@ def _ac(net, spec, pos, out_dir, plot):
     import numpy as np
 
     from ..model.analyses import resolve_probe
-    from ..analysis.freq import _drive_label, excitation_frequencies, modes, pick_source, ratio_unit
-    from ..analysis.responses import Sweep, band_max, undamped_hz
+    from ..analysis.drive import drive_label as _drive_label, pick_source, ratio_unit
+    from ..analysis.modes import modes
+    from ..analysis.responses import excitation_frequencies
+    from ..analysis.responses import Sweep, ac_grid as _ac_grid, band_max, undamped_hz
 
     _fields(spec, AC_KEYS, "ac")
     how = _input_as(spec, "ac", pos)

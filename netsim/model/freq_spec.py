@@ -1,6 +1,10 @@
 """The fields and checks of the frequency-domain analyses (ac, transfer_function, modes):
 read by the command line, `netsim check` and the JSON Schema alike, so none of them reaches
-up into another (they were in cli_freq.py)."""
+up into another (they were in cli_freq.py). Only the spec as written is checked here; the
+ac grid whose default band needs the network's modes is `netsim.analysis.responses.ac_grid`.
+
+For `netsim check` and the schema: AC_KEYS, TF_KEYS, check_fields, input_as, source_name,
+points, ac_band, check_order (all public)."""
 from __future__ import annotations
 
 import math
@@ -15,11 +19,13 @@ MAX_AC_POINTS = 1_000_000
 
 
 def where(spec, key, pos):
+    """Where `key` of a spec was written (the analysis' position when the spec cannot say)."""
     return spec.where(key) if hasattr(spec, "where") else pos
 
 
 def check_fields(spec, allowed, kind):
-    from ..read.values import suggest
+    """InputError at the first field of `spec` not in `allowed` (with a did-you-mean)."""
+    from ..read.spelling import suggest
 
     for k in spec:
         if k not in allowed:
@@ -39,6 +45,7 @@ def input_as(spec, kind, pos) -> str:
 
 
 def source_name(spec, key, kind):
+    """The source name written at `key` (a string or a number), or an InputError there."""
     v = spec[key]
     if not isinstance(v, (str, int)) or isinstance(v, bool):
         raise InputError(f"{kind} {key}: expected a source name", where(spec, key, None))
@@ -75,36 +82,12 @@ def ac_band(net, spec, pos):
             if not (math.isfinite(fr[key]) and fr[key] > 0):
                 raise InputError(f"ac {key}: must be a positive frequency, got {fr[key]:g} Hz", w)
     if len(fr) == 2:
-        _ordered(fr, spec, pos)
+        check_order(fr, spec, pos)
     return fr, points(spec.get("points", DEFAULT_PER_DECADE), where(spec, "points", pos))
 
 
-def _ordered(fr, spec, pos):
+def check_order(fr, spec, pos):
+    """InputError at `stop` when the band's stop {"start", "stop"} (Hz) is below its start."""
     if fr["stop"] < fr["start"]:
         raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
                          where(spec, "stop", pos), "start == stop is a single frequency")
-
-
-def ac_grid(net, spec, pos, src):
-    """(frequencies in Hz, points per decade or None for a total): start, stop (default: a
-    decade beyond the network's modes and the source's excitation, and at least two decades;
-    start == stop is one frequency) and points."""
-    import numpy as np
-
-    from ..analysis.freq import excitation_frequencies, frequency_range, modes
-
-    fr, (n, total) = ac_band(net, spec, pos)
-    if len(fr) < 2:
-        lo, hi = frequency_range([m.pole for m in modes(net)],
-                                 [f for _, f in excitation_frequencies(src)])
-        fr.setdefault("start", min(lo, fr.get("stop", math.inf) / 100))   # or 2 decades below stop
-        fr.setdefault("stop", max(hi, fr["start"] * 100))
-        _ordered(fr, spec, pos)
-    if fr["stop"] == fr["start"]:
-        return np.array([fr["start"]]), None if total else n
-    decades = math.log10(fr["stop"]) - math.log10(fr["start"])   # no overflow of stop/start
-    count = n if total else max(2, int(math.ceil(decades * n - 1e-9)) + 1)
-    if count > MAX_AC_POINTS:
-        raise InputError(f"ac: {count} frequencies is too many (at most {MAX_AC_POINTS})",
-                         where(spec, "points", pos))
-    return np.geomspace(fr["start"], fr["stop"], count), None if total else n

@@ -17,7 +17,8 @@ import pytest
 
 import netsim
 from netsim.errors import InputError
-from netsim.analysis.freq import modes, transfer_function
+from netsim.analysis.modes import modes
+from netsim.analysis.transfer import transfer_function
 
 SPRING = """
 netsim: 1
@@ -300,7 +301,7 @@ def test_ac_input_errors_say_what_is_expected(tmp_path, ac, message):
 def test_ac_peak_is_refined_like_tf(tmp_path):
     """Series RLC, 50 points per decade: max |v(out)/V| = 1/(2ζ√(1 − ζ²)) at ω0√(1 − 2ζ²)/2π
     (closed form), not the largest grid point; the same as tf's resonance."""
-    from netsim.analysis.freq import resonances
+    from netsim.analysis.responses import resonances
 
     net = netsim.loads(RLC)
     d, text = run(net, "ac", tmp_path)

@@ -17,7 +17,9 @@ import pytest
 
 import netsim
 from netsim.errors import InputError, NetsimError
-from netsim.analysis.freq import TransferFunction, frequency_response, modes, resonances, stages, transfer_function
+from netsim.analysis.modes import modes, stages
+from netsim.analysis.responses import frequency_response, resonances
+from netsim.analysis.transfer import TransferFunction, transfer_function
 
 ROOT = Path(__file__).resolve().parents[2]
 RAIL = str(ROOT / "netlists" / "rail2dof_mech.yaml")

@@ -178,9 +178,9 @@ def test_scipy_methods_at_the_smallest_rtol_warn_of_nothing(method):
 
 def _exponential(path, **tr_changes):
     from netsim.engine.assemble import assemble
-    from netsim.engine.expo import Exponential
+    from netsim.engine.integrators.expo import Exponential
     from netsim.engine.reduce import reduce_system
-    from netsim.engine.transient import Integrator
+    from netsim.engine.integrators.ode import Integrator
 
     net = netsim.load(REPO / path)
     tr = net.analyses["transient"]
@@ -212,7 +212,7 @@ def test_a_long_segment_is_marched_in_bounded_memory():
     """120 001 output points in one segment: the forcing is evaluated a chunk at a time
     (was: every node of every step at once, 154 MiB in one march; now 24 MiB), with the
     same numbers."""
-    from netsim.engine.expo import Exponential
+    from netsim.engine.integrators.expo import Exponential
 
     net = netsim.load(REPO / "netlists/rail2dof_mech.yaml")
     tr = net.analyses["transient"]
@@ -274,7 +274,8 @@ def test_a_10ns_pulse_over_a_second_is_refused_at_the_waveform(tmp_path):
 def test_a_3ps_pulse_train_is_generated_lazily():
     """A 3 ps period over 1 s asked for 24 GiB to 29 TiB at once: now counted without being
     generated, and read from the front."""
-    from netsim.model.waveforms import LazyBreakpoints, Pulse
+    from netsim.model.breakpoints import LazyBreakpoints
+    from netsim.model.waveforms import Pulse
 
     p = Pulse(low=0.0, high=1.0, rise=0.0, fall=0.0, width=1e-12, period=3e-12)
     assert abs(p.count_breakpoints(1.0) - 2 / 3e-12) < 1e3
@@ -403,7 +404,7 @@ def test_segments_are_slices_of_the_sorted_grid():
     """A stretch's output times are a slice (a view), not a mask of the whole grid built for
     every stretch (was: work of output points × segments); the same partition."""
     from netsim.engine.signals import Inputs
-    from netsim.engine.transient import Integrator
+    from netsim.engine.integrators.ode import Integrator
 
     from netsim.engine.assemble import assemble
     from netsim.engine.reduce import reduce_system

@@ -1,4 +1,4 @@
-"""The sparse solvers behind the steppers (netsim.engine.linsolve.Factored), real and complex,
+"""The sparse solvers behind the steppers (netsim.engine.integrators.linsolve.Factored), real and complex,
 against scipy's spsolve (SuperLU with its defaults) as the reference. Tolerance: 1e-10
 relative to the solution's largest entry (the matrices are well conditioned)."""
 import numpy as np
@@ -7,7 +7,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 from netsim.errors import SimulationError
-from netsim.engine.linsolve import Factored, klu_available
+from netsim.engine.integrators.linsolve import Factored, klu_available
 
 
 def _banded(n, kl, cplx, seed=0):
@@ -29,7 +29,7 @@ def test_each_solver_matches_spsolve(kind, kl, cplx, monkeypatch):
     if kind == "klu" and not klu_available():
         pytest.skip("pyklu not installed")
     if kind != "klu":
-        monkeypatch.setattr("netsim.engine.linsolve.klu_available", lambda: False)
+        monkeypatch.setattr("netsim.engine.integrators.linsolve.klu_available", lambda: False)
     A = _banded(500, kl or 3, cplx)
     band = (kl, kl) if kl else None
     f = Factored(A, band)
@@ -45,7 +45,7 @@ def test_a_singular_matrix_is_a_simulation_error_and_prints_nothing(klu, monkeyp
     if klu and not klu_available():
         pytest.skip("pyklu not installed")
     if not klu:
-        monkeypatch.setattr("netsim.engine.linsolve.klu_available", lambda: False)
+        monkeypatch.setattr("netsim.engine.integrators.linsolve.klu_available", lambda: False)
     A = _banded(50, 2, False).tolil()
     A[10, :] = 0.0                       # a zero row
     with pytest.raises(SimulationError, match="singular"):

@@ -10,7 +10,7 @@ import functools
 import numpy as np
 import scipy.sparse as sp
 
-from ..errors import SimulationError
+from ...errors import SimulationError
 
 MAX_BAND = 80
 

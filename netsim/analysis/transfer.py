@@ -1,4 +1,4 @@
-"""Frequency domain: exact transfer functions, poles and zeros, modes, AC sweeps, resonances.
+"""The exact transfer function G(s) of a network from a source to a probe: poles, zeros, gain.
 
 The transfer function comes from the assembled descriptor system (E, G, B and the probe
 maps), reduced exactly to ``ẏ = A·y + Σ_k B_k·u⁽ᵏ⁾``, ``probe = P_y·y + Σ_k P_k·u⁽ᵏ⁾``:
@@ -17,20 +17,11 @@ within ``ZERO_TOL`` of the fastest pole are placed at 0, real parts that are rou
 root on the imaginary axis at 0 (`netsim.analysis.modes.on_axis`), and a pole and a zero closer than
 ``CANCEL_TOL`` (relative) cancel — a mode that the input does not excite or the output does
 not see; the `cancelled` attribute lists them and reports say so. The AC sweep never uses the
-polynomials: it solves the descriptor system at each frequency. Modes live in `netsim.analysis.modes`,
-sweeps, peaks and Bode figures in `netsim.analysis.responses`; their names are importable from here.
+polynomials: it solves the descriptor system at each frequency (`netsim.analysis.responses`);
+modes live in `netsim.analysis.modes`, the choice of input and output in `netsim.analysis.drive`.
 
-Input convention
-----------------
-The input of G(s) is the source's *drive*: the across variable an across source imposes
-(velocity, voltage) or the through variable a through source drives (force, current), i.e.
-the column of B. A ``displacement_source`` therefore counts as the velocity it imposes,
-``v(rail) = s·Y(s)``: for the rail model ``--output v(body)`` gives v(body)/v(rail), which is
-exactly the paper's eq. (22) X1(s)/Y(s) (a ratio of velocities equals the ratio of the
-displacements), ``--output x(body)`` gives X1/(s·Y) (one more pole, at 0), and the electrical
-mobility analog (a voltage source, 1 V per m/s) has the very same G(s) probe by probe. With
-``input_as="waveform"`` the input is instead the source's own waveform quantity (the
-displacement Y for a displacement_source: G is multiplied by s); then x(body) gives eq. (22).
+The input is the source's drive (or with ``input_as="waveform"`` its own waveform quantity):
+see `netsim.analysis.drive`.
 
 A pole at s = 0 (a free mass driven by a force, a displacement read from a velocity input) gives
 an infinite DC gain; a numerator of higher degree than the denominator (the force that moves
@@ -45,12 +36,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, Pos, SimulationError
-from .modes import CANCEL_TOL, ZERO_TOL, Mode, _eigs, group_modes, modes, on_axis, stages
-from .responses import excitation_frequencies, frequency_range, frequency_response, resonances
+from .drive import drive_label, output_probe, pick_source, ratio_unit
+from .modes import CANCEL_TOL, ZERO_TOL, _eigs, on_axis
 
-__all__ = ["TransferFunction", "transfer_function", "pick_source", "sources", "ratio_unit",
-           "poly_text", "Mode", "group_modes", "modes", "stages", "frequency_response",
-           "excitation_frequencies", "frequency_range", "resonances", "ZERO_TOL", "CANCEL_TOL"]
 TRIM = 1e4 * np.finfo(float).eps   # rounding allowance per coefficient, relative
 BALANCE_TOL = 1e-12     # a term below this × the largest one at the pole scale is rounding
 
@@ -217,15 +205,6 @@ def _sort(roots):
     return np.array(sorted(roots, key=lambda r: (r.real, r.imag)), complex)
 
 
-def ratio_unit(out: str, inp: str) -> str:
-    """``out/inp`` with parentheses where needed; "1" for equal units."""
-    if out == inp:
-        return "1"
-    if not inp:
-        return out
-    return f"{out}/({inp})" if any(c in inp for c in "*/") else f"{out}/{inp}"
-
-
 def poly_text(c, var: str = "s", digits: int = 10) -> str:
     """A polynomial as text, highest power first: ``5572.7 s^2 + 77493 s + 269400``."""
     c = np.asarray(c, float)
@@ -242,64 +221,6 @@ def poly_text(c, var: str = "s", digits: int = 10) -> str:
         return "0"
     text = " ".join(parts)
     return text[2:] if text.startswith("+ ") else "-" + text[2:]
-
-
-# ------------------------------------------------------------------ the network's side
-
-def sources(net) -> list:
-    """The source elements of a network, in netlist order (= the columns of B)."""
-    return [el for el in net.elements.values() if el.kind in ("across_source", "through_source")]
-
-
-def pick_source(net, name=None, pos: Pos | None = None):
-    """The source named `name`, or the network's only source; InputError otherwise."""
-    srcs = sources(net)
-    names = [e.name for e in srcs]
-    pos = pos or net.where()
-    if name is None:
-        if len(srcs) == 1:
-            return srcs[0], 0
-        if not srcs:
-            raise InputError("the network has no source, so it has no transfer function",
-                             net.where(), "add a source such as a force_source or voltage_source")
-        raise InputError(f"the network has {len(srcs)} sources ({', '.join(names)}): say which"
-                         " one is the input", pos, f"use --input {names[0]} (or input: {names[0]})")
-    if name not in names:
-        from ..read.values import suggest
-
-        what = "is not a source" if name in net.elements else "is not an element"
-        raise InputError(f"input '{name}' {what}; sources: {', '.join(names) or 'none'}", pos,
-                         suggest(name, names))
-    return srcs[names.index(name)], names.index(name)
-
-
-def _drive_label(net, src):
-    """The probe text and unit of what a source drives: v(p[,n]) or f(SRC)."""
-    from ..model.library import domains
-
-    dom = domains()[src.domain]
-    if src.kind == "across_source":
-        p, n = src.nodes
-        return (f"v({p})" if n == "ground" else f"v({p},{n})"), dom.probe_unit("v")
-    return f"f({src.name})", dom.probe_unit("f")
-
-
-def _resolve(net, output, pos, src=None):
-    """The output Probe; default: the first probe of the netlist that is not the input itself."""
-    from ..model.analyses import resolve_probe
-
-    if output is None:
-        if not net.probes:
-            raise InputError("no output probe given and the netlist has none", pos,
-                             "use --output v(NODE)")
-        driven = set(src.nodes) if src is not None and src.kind == "across_source" else set()
-        for pr in net.probes:
-            if not (pr.ref.is_node and set(pr.ref.targets) <= driven | {"ground"}):
-                return pr
-        return net.probes[0]
-    if hasattr(output, "ref"):
-        return output
-    return resolve_probe(net, output, pos or Pos("<command line>"))
 
 
 def transfer_function(net, input=None, output=None, *, input_as: str = "drive",
@@ -323,13 +244,13 @@ def transfer_function(net, input=None, output=None, *, input_as: str = "drive",
     if input_as not in ("drive", "waveform"):
         raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
     src, j = pick_source(net, input, pos)
-    probe = _resolve(net, output, pos, src)
+    probe = output_probe(net, output, pos, src)
     from ..engine.signals import prepare
 
     prep = prepare(net, [probe])
     system, red, pm = prep.system, prep.red, prep.probe_map
     num, den, poles, zeros, acc = _rational(system, red, pm, j)
-    label, unit = _drive_label(net, src)
+    label, unit = drive_label(net, src)
     d = src.etype.derivative
     if input_as == "waveform" and d:
         label, unit = src.name, src.etype.unit

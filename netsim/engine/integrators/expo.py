@@ -35,10 +35,10 @@ import math
 import numpy as np
 import scipy.linalg as la
 
-from ..errors import SimulationError
+from ...errors import SimulationError
+from .segments import piecewise
 
 NODES = 6            # Gauss–Legendre nodes per step (the check uses NODES + 2)
-MAX_STATES = 150     # beyond this the block exponential costs more than an ODE solver
 MAX_HALVINGS = 12
 WORK = 2 ** 20       # forcing numbers (states or inputs × substeps × nodes) a march holds at once
 MAX_SUBSTEPS = 2 ** 20   # substeps of one pass over one segment
@@ -109,7 +109,7 @@ class Exponential:
     """Integrates the reduced system exactly but for the forcing's interpolation."""
 
     def __init__(self, integrator):
-        self.it = integrator            # a transient.Integrator: inputs, probes, forcing, start
+        self.it = integrator            # an ode.Integrator: inputs, probes, forcing, start, jumps
         self.A = integrator.A
         self.props = {q: Propagator(self.A, q) for q in (NODES, NODES + 2)}
         self.width = max(self.A.shape[0], len(integrator.inputs.waves), 1)
@@ -149,21 +149,28 @@ class Exponential:
         it = self.it
         if rtol < ACCURATE_RTOL:
             self.props = {q: Propagator(self.A, q, accurate=True) for q in (NODES, NODES + 2)}
-        y = it.start_state()
         grid = np.asarray(grid, float)
         out = np.empty((it.probes.Py.shape[0], grid.size))
-        for i, a, b, sel in it.segments(grid, t_stop):
-            if i:
-                y = it.across_jump(y, a)
-            te = grid[sel]
-            knots = np.unique(np.concatenate([[a], te, [b]]))
+
+        def advance(y, seg):
+            te = grid[seg.sel]
+            knots = np.unique(np.concatenate([[seg.a], te, [seg.b]]))
             Yk = self._segment(y, knots, rtol, atol)
             # probes at the grid points (knots include them)
             pos = np.searchsorted(knots, te)
             if te.size:
-                out[:, sel] = it.probes.values(Yk[:, pos], te, it.inputs)
-            y = Yk[:, -1]
+                out[:, seg.sel] = it.probes.values(Yk[:, pos], te, it.inputs)
+            return Yk[:, -1]
+
+        piecewise(it.inputs, grid, t_stop, it.start_state(), it.enter, advance)
         return out
+
+    @property
+    def used(self) -> str:
+        """The method's name for the result (and what it could not reach, said, not hidden)."""
+        if self.floor:   # rtol below what double precision allows here
+            return f"exponential (at the rounding floor, about {self.floor:.1g} of the peaks)"
+        return "exponential"
 
     def states(self, y, knots, spans, m, q):
         """States at the knots after m equal substeps per span, q nodes each: r × len(knots).

@@ -22,19 +22,20 @@ samples come from the collocation polynomial, evaluated in probe space.
 """
 from __future__ import annotations
 
-import itertools
 import math
 import time as _time
 
 import numpy as np
 
-from ..errors import SimulationError
+from ...errors import SimulationError
+from .segments import piecewise
 
 MAX_OUT = 64             # the longest step, in output steps
 UNIT_POW = 3.0          # beyond 16 output steps the estimate must also fall as (16Δt/h)^3
 HOLD = 8                 # accepted steps without growth after a rejection
 START = 6                # the first step after a restart: the longest / 2**START
 LOCAL = 1.0              # the embedded estimate's tolerance, as a fraction of rtol × peak
+LABEL = "radau5 (sparse Radau IIA, {solver})"
 _S6 = math.sqrt(6.0)
 C = np.array([(4 - _S6) / 10, (4 + _S6) / 10, 1.0])                 # collocation nodes
 A = np.array([[(88 - 7 * _S6) / 360, (296 - 169 * _S6) / 1800, (-2 + 3 * _S6) / 225],
@@ -153,25 +154,28 @@ class RadauMarch:
         return np.column_stack([cx, cx[:, None] + cw @ T.T])  # (m, 4)
 
 
-def march(st, grid, t_stop, ptol, stol):
+def march(st, grid, t_stop, ptol, stol, rtol=None):
     """Step over [0, t_stop] with Radau IIA; probe values on `grid` (m_probes × len(grid)),
-    each probe's local error within ptol, each state's within stol."""
+    each probe's local error within LOCAL·ptol, each state's within LOCAL·stol (`rtol`, the
+    trapezoid's concern, is not needed: the tolerances carry it)."""
+    ptol, stol = LOCAL * ptol, LOCAL * stol
     rm = st.radau = RadauMarch(st)                 # kept for inspection (benchmarks)
     inv_stol = 1.0 / stol
     out = np.empty((st.Cx.shape[0], grid.size))
-    edges = itertools.chain(st.inputs.iter_breakpoints(t_stop), [t_stop])   # read as reached
     h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
     h_unit = min(h_max, 16 * (grid[1] - grid[0]) if grid.size > 1 else h_max)
-    ex = st.e_start.copy()
     eps = 1e-7 * h_max
-    x, t, gi = None, 0.0, 0
     h0 = st._ladder(h_max * 2.0 ** -START, h_max)
-    h_prev = None
     tstart = _time.monotonic()
-    for edge in edges:
-        if t >= edge:
-            continue
-        x = st.restart(ex if x is None else st.E @ x, t, eps)   # onto the constraints at t+
+    now = {"t": 0.0, "gi": 0, "h_prev": None}      # what one stretch hands the next
+
+    def enter(x, seg):
+        """Onto the constraints at t+, keeping the stored quantities E·x."""
+        return st.restart(st.e_start.copy() if x is None else st.E @ x, now["t"], eps)
+
+    def advance(x, seg):
+        """The steps of one stretch, to its breakpoint `seg.b`; x there."""
+        edge, t, gi, h_prev = seg.b, now["t"], now["gi"], now["h_prev"]
         h = h0 if h_prev is None else max(h0, st._ladder(h_prev / 4, h_max))
         fine, hold = True, 0
         while t < edge:
@@ -219,6 +223,11 @@ def march(st, grid, t_stop, ptol, stol):
                 st.progress(t)
         if not np.all(np.isfinite(x)):
             raise SimulationError(f"the solution is not finite at t = {t:.6g} s")
+        now.update(t=t, gi=gi, h_prev=h_prev)
+        return x
+
+    x = piecewise(st.inputs, None, t_stop, None, enter, advance)
+    gi = now["gi"]
     while gi < grid.size:
         out[:, gi] = st.probes(x, np.zeros_like(x), grid[gi])
         gi += 1

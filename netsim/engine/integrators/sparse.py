@@ -1,37 +1,33 @@
 """The sparse transient engine for large index-1 networks, on `E·ẋ + G·x = B·u` directly:
 what both sparse schemes share (unknowns in reverse Cuthill–McKee order, a coarse pilot
 pass for the scales of probes and states, consistent restarts at source breakpoints,
-inputs, probe maps, factorization caches), and the adaptive trapezoidal rule itself
-(`method: trapezoid`). The default scheme, Radau IIA of order 5, is radau.py.
+inputs, probe maps, factorization caches). The schemes themselves: the adaptive
+trapezoidal rule (trapezoid.py, `method: trapezoid`) and Radau IIA of order 5 (radau5.py,
+the default).
 
 - Steps come from a binary ladder h_max·2⁻ᵏ, so a handful of matrices are factored once
   and reused; a step that lands on a source breakpoint (pulse corner, pwl point) is the
   only irregular one. At t = 0 and after a breakpoint the state restarts from the stored
   quantities E·x alone, which keeps charges and momenta and lets the algebraic unknowns
-  jump as the sources demand.
-- Trapezoid: the local error of each step is estimated from the third divided difference
-  of the solution and controlled on the probes (each within rtol × its peak, the
-  contract's promise) with a looser guard on the whole state. Only the probes are
-  recorded, interpolated onto the output grid with cubic Hermite polynomials.
+  jump as the sources demand (`restart`, each scheme's `enter` of segments.piecewise).
 """
 from __future__ import annotations
 
 import heapq
-import itertools
+import importlib
 import math
 import time as _time
 
 import numpy as np
 
-from ..errors import SimulationError
-from .signals import Inputs
+from ...errors import SimulationError
+from ..signals import Inputs
 from .linsolve import Factored, Pencil, _ordering, cache_limit, solver_name
 
 PILOT = 128              # steps of the fixed-step pass that measures the scales
 TINY = 1e-30             # states below this fraction of their scale are flushed to zero
 TINY_ABS = 1e-200        # ... and below this absolute value before the scales are known
-STATE_GUARD = 30.0       # whole-state error may be this many times looser than the probes'
-LOCAL = 0.03             # local error per step, as a fraction of the promised global error
+SCHEMES = {"radau": "radau5", "trapezoid": "trapezoid"}   # scheme -> its module here
 
 
 class Stepper:
@@ -54,13 +50,11 @@ class Stepper:
         self.inputs = Inputs(system.inputs)
         self.progress = progress
         self.cache: dict = {}
-        self._herm_key, self._herm = None, None
         self._explicit: dict = {}
         self.steps = self.rejected = 0
         self.scheme = scheme
-        solver = solver_name(self.band)
-        self.used = (f"radau5 (sparse Radau IIA, {solver})" if scheme == "radau"
-                     else f"trapezoid ({solver})")
+        self.scheme_module = importlib.import_module(f".{SCHEMES[scheme]}", __package__)
+        self.used = self.scheme_module.LABEL.format(solver=solver_name(self.band))
         self._u_cache: dict = {}
         self.tiny = TINY_ABS
 
@@ -149,12 +143,7 @@ class Stepper:
         self.timing = {"pilot_s": _time.perf_counter() - t_pilot, "pilot_steps": self.steps}
         self.steps = self.rejected = 0          # from here on: the steps of the run proper
         t_march = _time.perf_counter()
-        if self.scheme == "radau":
-            from .radau import LOCAL as RLOCAL, march
-
-            out = march(self, grid, t_stop, RLOCAL * ptol, RLOCAL * stol)
-        else:  # local error per step kept well below the promise, about the global error
-            out = self._march(grid, t_stop, LOCAL * ptol, rtol)
+        out = self.scheme_module.march(self, grid, t_stop, ptol, stol, rtol)
         self.timing["march_s"] = _time.perf_counter() - t_march
         return out
 
@@ -230,95 +219,6 @@ class Stepper:
             scale[sel] = np.maximum(peaks[sel], 1e-3 * g)
         return rtol * scale
 
-    def _march(self, grid, t_stop, ptol, rtol):
-        """Step over [0, t_stop]; record probes at `grid` by Hermite interpolation."""
-        n = self.E.shape[0]
-        out = np.empty((self.Cx.shape[0], grid.size))
-        edges = itertools.chain(self.inputs.iter_breakpoints(t_stop), [t_stop])   # read as reached
-        h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
-        ex = self.e_start.copy()
-        eps = 1e-7 * h_max
-        x, xd, t, gi = None, np.zeros(n), 0.0, 0
-        h0 = self._ladder(h_max * min(2.0 ** -10, math.sqrt(rtol) / 4), h_max)
-        tstart = _time.monotonic()
-        for edge in edges:
-            if t >= edge:
-                continue
-            # restart: keep the stored quantities E·x, let the algebraic unknowns follow u(t+)
-            # (a backward-Euler step of negligible length eps onto the constraints)
-            x = self.restart(ex if x is None else self.E @ x, t, eps)   # samples at t wait for ẋ(t+)
-            h = h0
-            hist = []                        # (t, x) since the last restart, for the error estimate
-            restart = True
-            while t < edge:
-                h_try = min(h, edge - t)
-                if edge - t - h_try < 1e-9 * h_try:
-                    h_try = edge - t         # land on the breakpoint
-                if h_try <= 1e-13 * t_stop:  # rounding left a sliver: we are on the edge
-                    t = edge
-                    break
-                lands = t + h_try >= edge and edge < t_stop
-                # the trapezoid from a consistent state (x_restart solved the algebraic part
-                # for u(t+)), so no backward-Euler start and no ringing
-                rhs = self.explicit(h_try) @ x
-                if self.inputs.waves:
-                    rhs += 0.5 * (self.B @ (self.u(t) + self.u(t + h_try, lands)))
-                x_new = self.factor(h_try, 0.5).solve(rhs)
-                if hist:   # ẋ from the quadratic through the last three points (second order)
-                    (_, xp), h1, h2 = hist[-1], t - hist[-1][0], h_try
-                    xd_new = ((x_new - x) * (2 * h2 + h1) / (h2 * (h1 + h2))
-                              - (x - xp) * h2 / (h1 * (h1 + h2)))
-                else:
-                    xd_new = (x_new - x) / h_try
-                err = (self._error(hist[-2:] + [(t, x), (t + h_try, x_new)], h_try, ptol, rtol)
-                       if not restart and len(hist) >= 2 else 0.1)
-                if err > 1.0 and h_try > 1e-12 * t_stop:
-                    self.rejected += 1
-                    h = self._ladder(h_try * max(0.2, 0.9 * err ** (-1 / 3)), h_max)
-                    continue
-                h = self._ladder(h_try * min(2.0, 0.9 * max(err, 1e-6) ** (-1 / 3)), h_max)
-                t_new = t + h_try if t + h_try < edge else edge
-                closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop  # a jump's sample waits
-                if restart:          # record nothing yet: ẋ at the restart needs one more step
-                    pass
-                else:
-                    if len(hist) == 1:   # the samples of the restart step, with a second-order ẋ
-                        (t0, x0), h1 = hist[0], t - hist[0][0]
-                        d0 = (-(2 * h1 + h_try) / (h1 * (h1 + h_try)) * x0
-                              + (h1 + h_try) / (h1 * h_try) * x - h1 / (h_try * (h1 + h_try)) * x_new)
-                        d1 = ((x - x0) * h_try / (h1 * (h1 + h_try))
-                              + (x_new - x) * h1 / (h_try * (h1 + h_try)))
-                        xd = d1
-                        while gi < grid.size and grid[gi] <= t0 + 1e-12 * t_stop:
-                            out[:, gi] = self.probes(x0, d0, grid[gi])
-                            gi += 1
-                        while gi < grid.size and grid[gi] <= min(t + 1e-12 * t_stop, closing):
-                            out[:, gi] = self._hermite(grid[gi], t0, t, x0, x, d0, d1)
-                            gi += 1
-                    while gi < grid.size and grid[gi] <= min(t_new + 1e-12 * t_stop, closing):
-                        out[:, gi] = self._hermite(grid[gi], t, t_new, x, x_new, xd, xd_new)
-                        gi += 1
-                hist.append((t, x))
-                if len(hist) > 3:
-                    hist.pop(0)
-                t, x, xd = t_new, self.flush(x_new), xd_new
-                restart = False
-                self.steps += 1
-                if self.progress and self.steps % 500 == 0 and _time.monotonic() - tstart > 1:
-                    self.progress(t)
-            if len(hist) == 1:   # the segment was a single (restart) step: first-order ẋ
-                (t0, x0) = hist[0]
-                while gi < grid.size and grid[gi] <= t + 1e-12 * t_stop and (
-                        edge == t_stop or grid[gi] < edge - 1e-12 * t_stop):
-                    out[:, gi] = self._hermite(grid[gi], t0, t, x0, x, xd, xd)
-                    gi += 1
-            if not np.all(np.isfinite(x)):
-                raise SimulationError(f"the solution is not finite at t = {t:.6g} s")
-        while gi < grid.size:
-            out[:, gi] = self.probes(x, xd, grid[gi])
-            gi += 1
-        return out
-
     @staticmethod
     def _ladder(h: float, h_max: float) -> float:
         """The largest step of the binary ladder h_max·2⁻ᵏ not above h (so factors are reused)."""
@@ -326,38 +226,3 @@ class Stepper:
             return h_max
         return h_max / 2.0 ** math.ceil(math.log2(h_max / h) - 1e-12)
 
-    def _error(self, pts, h, ptol, rtol):
-        """Local error of the last trapezoid step, from the third divided difference."""
-        (t0, x0), (t1, x1), (t2, x2), (t3, x3) = pts
-        d1 = [(x1 - x0) / (t1 - t0), (x2 - x1) / (t2 - t1), (x3 - x2) / (t3 - t2)]
-        d2 = [(d1[1] - d1[0]) / (t2 - t0), (d1[2] - d1[1]) / (t3 - t1)]
-        d3 = (d2[1] - d2[0]) / (t3 - t0)
-        lte = 0.5 * h ** 3 * d3            # (h³/12)·x''' with x''' = 6·d3
-        pe = np.abs(self.Cx @ lte)
-        if self.Cd.nnz:                    # derivative probes: the 3-point xdot errs by ~ 2h^2*d3
-            pe = pe + np.abs(self.Cd @ (4.0 * lte / h))
-        e_probe = float(np.max(pe / ptol)) if pe.size else 0.0
-        scale = np.abs(x3).max(initial=0.0) + 1e-300
-        e_state = float(np.abs(lte).max(initial=0.0) / (STATE_GUARD * rtol * scale))
-        return max(e_probe, e_state)
-
-    def _hermite(self, tq, ta, tb, xa, xb, da, db):
-        """Probe values at tq from the cubic Hermite polynomial of the step [ta, tb].
-
-        The polynomial is linear in the states, so it is built on the probes (Cx·x, Cd·ẋ)
-        of the two ends: a few numbers per sample instead of the whole state.
-        """
-        key = (ta, tb)
-        if self._herm_key != key:
-            Cx, Cd = self.Cx, self.Cd
-            self._herm_key = key
-            self._herm = (Cx @ xa, Cx @ xb, Cx @ da, Cx @ db, Cd @ xa, Cd @ xb, Cd @ da, Cd @ db)
-        pa, pb, pda, pdb, qa, qb, qda, qdb = self._herm
-        h = tb - ta
-        s = (tq - ta) / h if h > 0 else 1.0
-        h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-        g00, g10, g01, g11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
-        p = h00 * pa + h10 * h * pda + h01 * pb + h11 * h * pdb
-        if self.Cd.nnz:
-            p = p + ((g00 * qa + g01 * qb) / h + g10 * qda + g11 * qdb if h > 0 else qdb)
-        return p + self.feedthrough(tq)
