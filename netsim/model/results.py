@@ -1,7 +1,6 @@
 """Results of a transient analysis: probe arrays with units, summaries and the CSV file."""
 from __future__ import annotations
 
-import csv
 import errno
 import functools
 import os
@@ -13,6 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..read.csvio import BLOCK, write_columns
 from ..tables import table_text
 
 
@@ -82,29 +82,16 @@ class TransientResult:
         """Write `t [s],PROBE [unit],...`, via a temporary file renamed into place.
 
         The rows are written a block at a time (CSV_BLOCK values), each value as Python's
-        shortest round-trip `repr`: the memory beyond the result is one block, not a copy
-        of the whole table."""
+        shortest round-trip `repr` (netsim.read.csvio.write_columns): the memory beyond
+        the result is one block, not a copy of the whole table."""
         header = ["t [s]"] + [f"{p} [{u}]" for p, u in zip(self.probes, self.units)]
-        t = np.asarray(self.t, dtype=float).reshape(-1)
         values = np.asarray(self.values, dtype=float)
         if values.ndim < 2:                  # one probe given as a flat array
             values = values.reshape(1, -1)
-        width = values.shape[0] + 1
-        rows = max(1, CSV_BLOCK // width)
-
-        def write(fh):
-            csv.writer(fh, lineterminator="\n").writerow(header)
-            block = np.empty((min(rows, t.size), width))
-            for i in range(0, t.size, rows):
-                b = block[: min(rows, t.size - i)]
-                b[:, 0] = t[i:i + rows]
-                b[:, 1:] = values[:, i:i + rows].T
-                fh.write("".join([",".join(map(repr, r)) + "\n" for r in b.tolist()]))
-
-        return atomic_write(path, write)
+        return atomic_write(path, lambda fh: write_columns(fh, header, [self.t, *values], CSV_BLOCK))
 
 
-CSV_BLOCK = 1 << 16      # values formatted and written at a time by `to_csv`
+CSV_BLOCK = BLOCK        # values formatted and written at a time by `to_csv` (tests vary it)
 
 # The output grid's memory: a run holds its times and one row per probe, all float64, and a
 # larger grid than MAX_CELLS values is an input error at `step:` (before any work is done).

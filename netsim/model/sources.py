@@ -11,7 +11,8 @@ import os
 import re
 
 from ..errors import InputError
-from ..read.values import Values, suggest
+from ..read.spelling import suggest
+from ..read.values import Values
 
 # key -> (role, default); role 'value' shares the waveform's own unit.
 SHAPES = {
@@ -217,10 +218,11 @@ def _pwl(raw, vals: Values, ws: str):
 def _table(raw, si: dict, ws: str, base_dir: str):
     from . import waveforms as wf
     from ..read.units import Quantity
+    from .table_file import read_table
 
     path = os.path.join(base_dir, si["file"])
     try:
-        t, v, tu, vu = wf.read_table(path, time=si.get("time"), value=si.get("value"))
+        t, v, tu, vu = read_table(path, time=si.get("time"), value=si.get("value"))
     except wf.TableError as exc:
         msg = str(getattr(exc, "message", exc))
         where = raw.where("file")

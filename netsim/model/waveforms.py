@@ -4,23 +4,23 @@ Every shape is right-continuous (at a jump the value after it); ``left=True`` gi
 Piecewise-linear shapes (step, pulse, pwl, table) have a piecewise-constant first derivative and a
 zero derivative of order >= 2: the Dirac impulses at their corners are not represented; the solver
 sees them through ``breakpoints`` and ``jumps`` instead.
+
+(About 470 lines: the source shapes with their exact derivatives, limits and breakpoints are
+the one namespace that sources and responses build from, `waveforms.SHAPE`; a table's file
+reader is netsim.model.table_file, the breakpoints too many to hold netsim.model.breakpoints.)
 """
 from __future__ import annotations
 
-import csv
-import itertools
 import math
-import re
-from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError, Pos
 from ..read import csvio
-from ..errors import InputError, Pos, excerpt
+from .breakpoints import LIST_MAX, LazyBreakpoints
 
 __all__ = ["Waveform", "Constant", "Step", "Sine", "Pulse", "PWL", "Table", "CrankSlider",
-           "Derived", "TableError", "read_table", "split_header", "SHAPES"]
+           "Derived", "TableError"]
 
 
 def _lerp(v0, v1, w):
@@ -319,48 +319,6 @@ class Pulse(Waveform):
 
 
 PULSE_CHUNK = 4096       # periods of a pulse train generated at a time
-LIST_MAX = 2 ** 20       # breakpoints() returns a list up to about this many, else a LazyBreakpoints
-
-
-class LazyBreakpoints(Sequence):
-    """A waveform's breakpoints in (0, t_stop], too many to hold: generated chunk by chunk
-    when iterated, sliced from the front (``[:1000]`` generates a thousand). Its length is
-    counted by generating them all (without keeping them)."""
-
-    def __init__(self, wave: Waveform, t_stop: float):
-        self.wave, self.t_stop = wave, float(t_stop)
-        self._len = None
-
-    def __iter__(self):
-        return self.wave.iter_breakpoints(self.t_stop)
-
-    def __len__(self) -> int:
-        if self._len is None:
-            self._len = sum(c.size for c in self.wave.breakpoint_chunks(self.t_stop))
-        return self._len
-
-    def __bool__(self) -> bool:
-        return next(iter(self), None) is not None
-
-    def __getitem__(self, i):
-        if isinstance(i, slice):
-            if (i.step or 1) > 0 and (i.start or 0) >= 0 and i.stop is not None and i.stop >= 0:
-                return list(itertools.islice(self, i.start or 0, i.stop, i.step or 1))
-            idx = range(*i.indices(len(self)))
-            if not idx:
-                return []
-            lo = min(idx[0], idx[-1])
-            part = list(itertools.islice(self, lo, max(idx[0], idx[-1]) + 1))
-            return [part[j - lo] for j in idx]
-        i = int(i)
-        if i < 0:
-            i += len(self)
-        for x in itertools.islice(self, i, i + 1) if i >= 0 else ():
-            return x
-        raise IndexError("breakpoint index out of range")
-
-    def __repr__(self) -> str:
-        return f"LazyBreakpoints({self.wave!r}, t_stop={self.t_stop!r})"
 
 
 class PWL(Waveform):
@@ -433,138 +391,7 @@ class Table(PWL):
     _what = "table"
 
 
-_HEADER = re.compile(r"^(?P<name>.*?)\s*\[(?P<unit>[^\[\]]*)\]$")
-
-
-def split_header(text: str) -> tuple[str, str | None]:
-    """Split a `name [unit]` column header into (name, unit); unit is None without brackets."""
-    text = text.strip()
-    m = _HEADER.match(text)
-    if not m:
-        return text, None
-    return m["name"], (m["unit"].strip() or None)
-
-
-def _is_number(s: str) -> bool:
-    """True if s parses as a float."""
-    try:
-        float(s)
-        return True
-    except ValueError:
-        return False
-
-
-MAX_TABLE_BYTES = csvio.MAX_BYTES   # a table's file is read up to this size (100 MiB)
-
-
-def read_table(path, time=None, value=None):
-    """Read a CSV table: (times, values, time_unit, value_unit); columns named by header text or name part.
-
-    Only a regular file of at most MAX_TABLE_BYTES is read, and its numbers go straight into
-    float arrays (netsim.read.csvio): a device, a pipe or a folder, or a larger file, is a
-    TableError without a line (the netlist's `file:` is to blame)."""
-    name = str(Path(path))
-    try:
-        with csvio.Lines(path, MAX_TABLE_BYTES) as lines:
-            try:
-                return _read_table(lines, name, time, value)
-            except TableError:
-                lines.drain()     # a file that cannot be read or decoded says so first
-                raise
-    except csvio.ReadError as e:
-        if e.kind == "missing":
-            msg = f"table file '{name}' not found"
-        elif e.kind == "special":
-            msg = f"table file '{name}' is {e.detail}, not a regular file"
-        elif e.kind == "big":
-            msg = (f"table file '{name}' is larger than {e.detail}, the most netsim reads for a table"
-                   " (netsim.model.waveforms.MAX_TABLE_BYTES)")
-        else:
-            msg = f"cannot read table file '{name}': {e.detail}"
-        raise TableError(msg, path=name) from None
-
-
-def _read_table(lines, name, time, value):
-    header, hline = None, 0
-    for hline, line in lines:
-        header = [f.strip() for f in _csv_line(line, hline, name)]
-        break
-    if header is None:
-        raise TableError(f"table file '{name}' is empty: a header row naming the columns is required", path=name)
-    if all(_is_number(f) for f in header):
-        raise TableError("the first row is numeric: a header row naming the columns is required",
-                         line=hline, path=name)
-    if len(header) < 2:
-        raise TableError(f"the table needs two columns (time and value), the header has {len(header)}",
-                         line=hline, path=name)
-    names = [split_header(h)[0] for h in header]
-
-    def shown(i):                    # a header as messages quote it (bounded: a line may be huge)
-        return repr(excerpt(header[i], 80))
-
-    def column(key, what):
-        """Index of the column that `key` names (full header text first, then the name part)."""
-        if isinstance(key, int) and not isinstance(key, bool):
-            if 0 <= key < len(header):
-                return key
-        else:
-            key_s = str(key).strip()
-            if key_s in header:
-                return header.index(key_s)
-            hits = [i for i, n in enumerate(names) if n == key_s]
-            if len(hits) == 1:
-                return hits[0]
-            if len(hits) > 1:
-                raise TableError(f"{what} column '{excerpt(key_s, 80)}' is ambiguous: "
-                                 + ", ".join(shown(i) for i in hits[:20]), line=hline, path=name)
-        listed = ", ".join(shown(i) for i in range(min(len(header), 20)))
-        more = f" ... ({len(header)} in all)" if len(header) > 20 else ""
-        raise TableError(f"no column '{excerpt(key, 80)}' for the {what}; available columns: "
-                         + listed + more, line=hline, path=name)
-
-    ti = column(time, "time") if time is not None else None
-    vi = column(value, "value") if value is not None else None
-    if ti is None:
-        ti = 0 if vi != 0 else 1
-    if vi is None:
-        vi = next(i for i in range(len(header)) if i != ti)
-
-    def exact(lineno, line):
-        """One row as the row-by-row reader read it: its two values, or its error."""
-        fields = [f.strip() for f in _csv_line(line, lineno, name)]
-        out = []
-        for idx in (ti, vi):
-            cell = fields[idx] if idx < len(fields) else ""
-            if cell == "":
-                raise TableError(f"missing value in column '{excerpt(header[idx], 80)}'", line=lineno, path=name)
-            try:
-                x = float(cell)
-            except ValueError:
-                raise TableError(f"non-numeric value '{excerpt(cell)}' in column '{excerpt(header[idx], 80)}'",
-                                 line=lineno, path=name) from None
-            if not math.isfinite(x):
-                raise TableError(f"non-finite value '{excerpt(cell)}' in column '{excerpt(header[idx], 80)}'",
-                                 line=lineno, path=name)
-            out.append(x)
-        return out
-
-    data, rows = csvio.read_rows(lines, ",", (ti, vi), finite=True, exact=exact)
-    if not data.shape[0]:
-        raise TableError("the table has no data rows", line=hline, path=name)
-    t, v = data[:, 0], data[:, 1]
-    bad = np.flatnonzero(t[1:] < t[:-1])
-    if bad.size:
-        r = int(bad[0]) + 1
-        raise TableError(f"time decreases ({t[r]:g} after {t[r - 1]:g})", line=rows.line(r), path=name)
-    return t, v, split_header(header[ti])[1], split_header(header[vi])[1]
-
-
-def _csv_line(line, lineno, name):
-    """The fields of one line (quotes as CSV has them); a line CSV cannot read is a TableError."""
-    try:
-        return csvio.csv_fields(line)
-    except csv.Error as e:
-        raise TableError(f"cannot read the line as CSV: {e}", line=lineno, path=name) from None
+MAX_TABLE_BYTES = csvio.MAX_BYTES   # a table's file is read up to this size (100 MiB; netsim.model.table_file)
 
 
 class CrankSlider(Waveform):
@@ -644,7 +471,3 @@ class Derived(Waveform):
             inner = np.asarray(self.base(t, k), float) - np.asarray(self.base(t, k, left=True), float)
         out = self.gain * inner
         return float(out) if np.ndim(t) == 0 else out
-
-
-SHAPES = {"constant": Constant, "step": Step, "sine": Sine, "pulse": Pulse, "pwl": PWL,
-          "table": Table, "crank_slider": CrankSlider}

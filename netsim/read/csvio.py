@@ -1,8 +1,12 @@
-"""Reading the CSV files netsim is given: a `table` waveform's file and the measured data of
-`netsim compare NETLIST MEASURED.csv`, both in netsim's own dialect (a header row of
-`name [unit]` columns, `#` comment lines, blank lines skipped).
+"""netsim's one CSV dialect, read and written: a header row of `name [unit]` columns
+(`split_header`), `#` comment lines and blank lines skipped, numbers in full precision.
 
-Both are read the same way, bounded and streamed:
+Written (`csv_writer`, `csv_line`, `write_columns`): comma separated, LF line ends, quotes
+only where a cell needs them, floats as Python's shortest round-trip `repr`: the transient
+results, the ac sweep, the sweep's results.
+
+Read (`read_csv`, `header_row`, `read_rows`): a `table` waveform's file and the measured data
+of `netsim compare NETLIST MEASURED.csv`, bounded and streamed:
 
 - only a regular file is read: a device (``/dev/zero`` would never end), a named pipe (it
   would block), a socket or a folder is refused before anything is read;
@@ -33,6 +37,8 @@ import numpy as np
 
 MAX_BYTES = 100 * 2**20   # the largest table or measured CSV netsim reads (100 MiB)
 CHUNK = 1 << 18           # bytes read and decoded at a time
+BLOCK = 1 << 16           # values formatted and written at a time by `write_columns`
+_HEADER = re.compile(r"^(?P<name>.*?)\s*\[(?P<unit>[^\[\]]*)\]$")
 
 _KINDS = ((stat.S_ISDIR, "a folder"), (stat.S_ISCHR, "a character device"),
           (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a named pipe"),
@@ -250,3 +256,88 @@ def csv_fields(line: str, delimiter: str = ","):
     if '"' not in line:
         return line.split(delimiter)
     return next(csv.reader([line], delimiter=delimiter), [])
+
+
+# ------------------------------------------------------------------ the header row
+
+
+def split_header(text: str) -> tuple:
+    """A `name [unit]` column header as (name, unit); unit is None without brackets (or
+    with empty ones). `"acc_z [m/s^2]"` -> ("acc_z", "m/s^2"), `"t[s]"` -> ("t", "s")."""
+    text = text.strip()
+    m = _HEADER.match(text)
+    if not m:
+        return text, None
+    return m["name"], (m["unit"].strip() or None)
+
+
+def header_row(lines, delimiter: str | None = ",", error=None):
+    """The first content line of `lines` as the header row: (line number, its cells
+    stripped, the delimiter), or None for a file without one.
+
+    `delimiter` None: the one of ``,`` ``;`` tab the line holds most (``,`` if none). A line
+    CSV cannot read is `error(line number, csv.Error)` raised (the caller's error), or the
+    csv.Error itself without `error`."""
+    first = next(iter(lines), None)
+    if first is None:
+        return None
+    lineno, line = first
+    if delimiter is None:
+        delimiter = max((",", ";", "\t"), key=line.count) if any(d in line for d in ",;\t") else ","
+    try:
+        cells = csv_fields(line, delimiter)
+    except csv.Error as exc:
+        if error is None:
+            raise
+        raise error(lineno, exc) from None
+    return lineno, [c.strip() for c in cells], delimiter
+
+
+def read_csv(path, parse, limit: int = MAX_BYTES, breaks: str = "all", mistake=Exception):
+    """Open a CSV file bounded (`Lines`) and return `parse(lines)`.
+
+    A `mistake` that `parse` raises (the caller's error for the file's content) is raised
+    once the rest of the file has been read and decoded: a file that cannot be read or is
+    not UTF-8 says so first (a `ReadError`, as any from opening or reading)."""
+    with Lines(path, limit, breaks) as lines:
+        try:
+            return parse(lines)
+        except mistake:
+            lines.drain()
+            raise
+
+
+# ------------------------------------------------------------------ writing
+
+
+def csv_writer(fh):
+    """A `csv.writer` of netsim's dialect on `fh` (opened with newline="")."""
+    return csv.writer(fh, lineterminator="\n")
+
+
+def csv_line(cells) -> str:
+    """One row as `csv_writer` writes it, with its new line."""
+    import io
+
+    buf = io.StringIO()
+    csv_writer(buf).writerow(cells)
+    return buf.getvalue()
+
+
+def write_columns(fh, header, columns, block: int = BLOCK) -> None:
+    """Write the header row, then the float `columns` (equal length) row by row.
+
+    The rows are formatted a block at a time (about `block` values), each value as
+    Python's shortest round-trip `repr`: the memory beyond the columns is one block, not a
+    copy of the whole table."""
+    columns = [np.asarray(c, dtype=float).reshape(-1) for c in columns]
+    n = columns[0].size if columns else 0
+    width = len(columns)
+    rows = max(1, block // max(width, 1))
+    fh.write(csv_line(header))
+    buf = np.empty((min(rows, n), width))
+    for i in range(0, n, rows):
+        b = buf[: min(rows, n - i)]
+        for j, c in enumerate(columns):
+            b[:, j] = c[i:i + rows]
+        fh.write("".join([",".join(map(repr, r)) + "\n" for r in b.tolist()]))

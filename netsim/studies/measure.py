@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import csv
 import os
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,7 +35,6 @@ from .align import Aligner, unit_factor
 from .options import CLI
 
 TIME_NAMES = ("t", "time", "times", "timestamp", "zeit", "seconds", "sec")
-_HEADER = re.compile(r"^\s*(.*?)\s*\[\s*(.*?)\s*\]\s*$")
 
 
 @dataclass
@@ -60,7 +58,7 @@ class Measured:
         low = {k.lower(): k for k in self.columns}
         if name.lower() in low:
             return low[name.lower()]
-        from ..read.values import suggest
+        from ..read.spelling import suggest
 
         raise InputError(f"{self.file}: no column '{name}'", Pos(self.file, 1, 1),
                          suggest(name, list(self.columns)) or "columns: " + ", ".join(self.columns))
@@ -69,12 +67,6 @@ class Measured:
     def rate(self) -> float:
         """Median sampling rate in Hz."""
         return 1.0 / float(np.median(np.diff(self.t))) if self.t.size > 1 else float("nan")
-
-
-def split_header(text: str) -> tuple:
-    """`"acc_z [m/s^2]"` -> ("acc_z", "m/s^2"); no brackets -> (text, "")."""
-    m = _HEADER.match(text)
-    return (m.group(1), m.group(2)) if m else (text.strip(), "")
 
 
 def _number(cell: str, decimal_comma: bool) -> float:
@@ -112,12 +104,8 @@ def read_measured(path, time_column: str | None = None, units: dict | None = Non
     path = os.fspath(path)
     pos = Pos(path, 1, 1)
     try:
-        with csvio.Lines(path, MAX_MEASURED_BYTES, breaks="newline") as lines:
-            try:
-                header, bases, hunits, data = _read_rows(lines, path)
-            except InputError:
-                lines.drain()     # a file that cannot be read or decoded says so first
-                raise
+        header, bases, hunits, data = csvio.read_csv(path, lambda lines: _read_rows(lines, path),
+                                                     MAX_MEASURED_BYTES, "newline", InputError)
     except csvio.ReadError as e:
         if e.kind == "special":
             msg = f"cannot read measured data: it is {e.detail}, not a regular file"
@@ -156,21 +144,23 @@ def _read_rows(lines, path):
     """Header, base names, header units and the (rows × columns) data of a measured CSV,
     with the errors of the row-by-row reader, in its order (too few rows first)."""
     few = InputError("a measured CSV needs a header row and at least two data rows", Pos(path, 1, 1))
-    first = next(lines, None)
+
+    def not_csv(lineno, exc):
+        return InputError(f"cannot read the line as CSV: {exc}", Pos(path, lineno, 1))
+
+    first = csvio.header_row(lines, None, not_csv)
     if first is None:
         raise few
-    hline, line = first
-    delim = max((",", ";", "\t"), key=line.count) if any(d in line for d in ",;\t") else ","
+    hline, header, delim = first
     comma = delim != ","
 
     def fields(lineno, line):
         try:
             return csvio.csv_fields(line, delim)
         except csv.Error as exc:
-            raise InputError(f"cannot read the line as CSV: {exc}", Pos(path, lineno, 1)) from None
+            raise not_csv(lineno, exc) from None
 
-    header = [h.strip() for h in fields(hline, line)]
-    bases, hunits = zip(*(split_header(h) for h in header))
+    bases, hunits = zip(*((b, u or "") for b, u in map(csvio.split_header, header)))
     n = len(header)
 
     def exact(lineno, line):

@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 
 from netsim.errors import InputError
-from netsim.model.waveforms import PWL, Constant, CrankSlider, Derived, Pulse, Sine, Step, Table, TableError, Waveform, read_table, split_header
+from netsim.model.table_file import read_table
+from netsim.model.waveforms import PWL, Constant, CrankSlider, Derived, Pulse, Sine, Step, Table, TableError, Waveform
+from netsim.read.csvio import split_header
 
 
 # ---------------------------------------------------------------- helpers

@@ -33,7 +33,8 @@ from netsim.model import results, waveforms
 from netsim.errors import InputError
 from netsim.studies.measure import read_measured
 from netsim.model.results import TransientResult
-from netsim.model.waveforms import TableError, read_table
+from netsim.model.table_file import read_table
+from netsim.model.waveforms import TableError
 
 SRC = Path(netsim.__file__).resolve().parent.parent      # the netsim under test
 AS_LIMIT = 2 << 30
@@ -90,7 +91,7 @@ def peak_of(fn):
 def test_table_on_a_device_is_refused_before_reading(tmp_path):
     """read_table of /dev/zero, or of a link to it, read for ever (until MemoryError)."""
     (tmp_path / "zero.csv").symlink_to("/dev/zero")
-    code = ("import sys\nfrom netsim.model.waveforms import read_table, TableError\n"
+    code = ("import sys\nfrom netsim.model.table_file import read_table\nfrom netsim.model.waveforms import TableError\n"
             "for f in ('/dev/zero', 'zero.csv', '.'):\n"
             "    try:\n        read_table(f)\n    except TableError as e:\n"
             "        print(e.line, e.message)\n")

@@ -21,7 +21,8 @@ import netsim
 from netsim.cli.main import main
 from netsim.errors import InputError
 from netsim.studies.comfort import metric_value
-from netsim.studies.sweep import Outcome, Results, Sweep, build, parse_vary, plan_points, run
+from netsim.studies.sweep import Outcome, Sweep, build, parse_vary, plan_points, run
+from netsim.studies.sweep_file import Results
 
 ROOT = Path(__file__).resolve().parents[2]
 NETLIST = str(ROOT / "netlists" / "rail2dof_mech.yaml")

@@ -228,7 +228,7 @@ def test_an_unreadable_plan_is_exit_2_naming_it(copy, capsys, plan):
 
 def test_scan_changes_nothing_and_keeps_multiline_errors(tmp_path):
     """A row whose error cell runs over lines (written so by earlier versions) is one row."""
-    from netsim.studies.sweep import Results
+    from netsim.studies.sweep_file import Results
 
     header = ["point", "b1", "status", "error", "seconds", "finished", "worker"]
     p = tmp_path / "r.csv"
@@ -379,7 +379,7 @@ time.sleep(60)
 """
 _GRANDCHILD = r"""
 import os, sys, time
-from netsim.studies.sweep import die_with_parent
+from netsim.studies.sweep_pool import die_with_parent
 sys.platform = "darwin"            # no prctl: the watching thread alone must end it
 die_with_parent(os.getppid())
 print("ready", flush=True)
@@ -416,7 +416,7 @@ def test_the_fallback_watcher_ends_a_worker_whose_parent_died(tmp_path):
 
 @needs_proc
 def test_the_kernel_is_told_to_kill_a_worker_with_its_parent():
-    code = ("import ctypes, os; from netsim.studies.sweep import die_with_parent; die_with_parent(os.getppid());"
+    code = ("import ctypes, os; from netsim.studies.sweep_pool import die_with_parent; die_with_parent(os.getppid());"
             " v = ctypes.c_int(0); ctypes.CDLL(None).prctl(2, ctypes.byref(v), 0, 0, 0); print(v.value)")
     res = subprocess.run([sys.executable, "-c", code], env=_env("none"), capture_output=True, text=True,
                          timeout=60)
@@ -424,7 +424,7 @@ def test_the_kernel_is_told_to_kill_a_worker_with_its_parent():
 
 
 def test_a_worker_whose_parent_is_already_gone_ends_at_once():
-    code = "from netsim.studies.sweep import die_with_parent; die_with_parent(1); print('alive')"
+    code = "from netsim.studies.sweep_pool import die_with_parent; die_with_parent(1); print('alive')"
     res = subprocess.run([sys.executable, "-c", code], env=_env("none"), capture_output=True, text=True,
                          timeout=60)
     assert (res.returncode, res.stdout, res.stderr) == (1, "", "")
