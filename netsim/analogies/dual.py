@@ -6,6 +6,9 @@ with networkx) becomes a node, one face becomes ground, and each element joins t
 faces it separates. Through an element, the dual's through variable is the original's
 across difference and vice versa, so probes pair one to one; the generated netlist says
 `analog_of`, `map` and `scale`, and `netsim compare` needs nothing more.
+
+Which type maps to which, and the units of the factors written, come from the library
+(`netsim.analogies.tables`); the text that reads back exactly from `netsim.analogies.yamltext`.
 """
 from __future__ import annotations
 
@@ -15,13 +18,12 @@ import re
 from dataclasses import dataclass, field
 
 from ..errors import InputError
-from ..model.library import analogies, element_types
+from ..model.kinds import ACROSS_STORE, KINDS, SOURCES, THROUGH_STORE, A, D, T
+from ..model.library import analogies, domains, element_types
 from ..model.probes import GROUND
-
-PREFIX = {"capacitor": "C", "inductor": "L", "resistor": "R", "voltage_source": "V",
-          "current_source": "I", "mass": "M", "spring": "K", "damper": "B",
-          "velocity_source": "V", "force_source": "F", "displacement_source": "Y"}
-
+from .tables import (derived_row, element_name, factor_text, number_text, rows, scale_texts,
+                     sides, unit_text)
+from .yamltext import flow, node_text, overridden
 
 @dataclass
 class DualElement:
@@ -52,48 +54,31 @@ class Dual:
     ends: dict = field(default_factory=dict)        # source element -> natural ends of its dual
 
 
-def _table(analogy: str, from_domain: str) -> dict:
-    """type -> (dual type, row of the analogy table), for the direction the source needs."""
-    spec = analogies()[analogy]["elements"]
-    if from_domain == "translational":
-        return {mech: (row["electrical"], row) for mech, row in spec.items()}
-    return {row["electrical"]: (mech, row) for mech, row in spec.items() if not row.get("derivative")}
-
-
-def _conv(analogy: str, signal: str, S: float, to_elec: bool) -> str:
-    """Text of the factor that turns a source signal into the dual's (velocity -> voltage, ...)."""
-    elec = {"mobility": ("V", "A"), "impedance": ("A", "V")}[analogy][signal != "across"]
-    if signal == "across":
-        return f"1 {_u(elec + '*s/m')}" if to_elec else f"1 {_u('m/' + elec + '/s')}"
-    return f"{_num(1 / S)} {_u(elec + '/N')}" if to_elec else f"{_num(S)} {_u('N/' + elec)}"
-
-
 def _qtext(el, raw, unit: str) -> str:
     """The text of a value with its unit attached when the netlist gave a bare number."""
     from ..read.values import Values
 
     if el.in_part:  # part parameters are not in the generated netlist: write the number
-        return f"{el.value!r} {_u(unit)}"
+        return f"{el.value!r} {unit_text(unit)}"
     q = Values(el.env).quantity(raw, el.pos, el.name)
-    return f"({raw}) * 1 {_u(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
+    return f"({raw}) * 1 {unit_text(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
 
 
-def _value(el, dual_type: str, rule: str, S: float) -> str:
+def _value(el, dual_type: str, rule: str, S: float, mech_is_source: bool) -> str:
     """The dual element's value: divide (x / S, or x * S back) or invert (S / x)."""
     et, dt = el.etype, element_types()[dual_type]
     x = _qtext(el, el.raw[et.param], et.unit)
-    mech_is_source = et.domain == "translational"
     if rule == "invert":
         inner = re.fullmatch(r"\(([^()]*) [^()]*\) / \((.*)\)", x)   # S / (S / X) is X
         if inner and float(inner.group(1)) == S:
             return inner.group(2)
-        return f"({_num(S)} {_u(dt.unit + '*' + et.unit)}) / ({x})"
+        return f"({number_text(S)} {unit_text(dt.unit + '*' + et.unit)}) / ({x})"
     if mech_is_source:
-        return f"({x}) / ({_num(S)} {_u(et.unit + '/' + dt.unit)})"
-    inner = re.fullmatch(rf"\((.*)\) / \(([^()]*) {re.escape(_u(dt.unit + '/' + et.unit))}\)", x)
+        return f"({x}) / ({number_text(S)} {unit_text(et.unit + '/' + dt.unit)})"
+    inner = re.fullmatch(rf"\((.*)\) / \(([^()]*) {re.escape(unit_text(dt.unit + '/' + et.unit))}\)", x)
     if inner and float(inner.group(2)) == S:                           # (X / S) * S is X
         return inner.group(1)
-    return f"({x}) * ({_num(S)} {_u(dt.unit + '/' + et.unit)})"
+    return f"({x}) * ({number_text(S)} {unit_text(dt.unit + '/' + et.unit)})"
 
 
 def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
@@ -105,7 +90,7 @@ def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
     if el.in_part:
         raise InputError(f"element {el.name}: the dual of a source inside a part is not supported yet",
                          el.pos, "write the source at the top level of the netlist")
-    conv = _conv(analogy, row["signal"], S, to_elec)
+    conv = factor_text(analogy, row["signal"], S, to_elec)
     raw = el.raw["waveform"]
     d_add = row.get("derivative", 0) if to_elec else -row.get("derivative", 0) if _is_displacement(el) else 0
     if not isinstance(raw, dict):
@@ -127,30 +112,18 @@ def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
     return wave
 
 
-def _name(old: str, new_type: str, taken: set) -> str:
-    """A readable dual name: prefix of the new type, or the original name back if it had one."""
-    p = PREFIX[new_type]
-    head, sep, rest = old.partition("_")
-    name = rest if sep and head in PREFIX.values() and rest and rest[0].upper() == p else f"{p}_{old}"
-    name = name.replace(".", "_")
-    base, i = name, 2
-    while name in taken:
-        name, i = f"{base}{i}", i + 1
-    taken.add(name)
-    return name
-
-
 def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
     """The dual of a loaded network under `analogy` (mobility or impedance), scale S."""
     doms = set(net.node_domain.values())
     if len(doms) != 1:
         raise InputError("dual: the netlist must have exactly one domain", net.where())
     dom = doms.pop()
-    if dom not in ("translational", "electrical"):
+    mech, elec = sides(analogy)
+    if dom not in (mech, elec):
         raise InputError(f"dual: no analogy is defined for the {dom} domain", net.where())
-    to_elec = dom == "translational"
-    table = _table(analogy, dom)
-    d = Dual(net, analogy, scale, "electrical" if to_elec else "translational")
+    to_elec = dom == mech
+    table = rows(analogy, dom)
+    d = Dual(net, analogy, scale, elec if to_elec else mech)
     if analogy == "impedance":
         from .planar import face_nodes
 
@@ -162,19 +135,21 @@ def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
         new_type, row = table[el.etype.name] if el.etype.name in table else (None, None)
         if new_type is None:
             raise InputError(f"element {el.name}: {el.etype.name} has no {analogy} analog", el.pos)
-        if new_type == "velocity_source" and _is_displacement(el):  # back to what it came from
-            new_type, row = "displacement_source", analogies()[analogy]["elements"]["displacement_source"]
-        name = _name(el.name, new_type, taken)
+        back = derived_row(analogy, el.etype.name) if not to_elec and _is_displacement(el) else None
+        if back is not None:                    # a displacement source back to what it came from
+            new_type, row = back
+        name = element_name(el.name, new_type, taken)
         nodes = ends[el.name]
         de = DualElement(name, new_type, nodes, origin=f"{el.name} ({el.etype.name})")
         if el.etype.param:
-            de.value = _value(el, new_type, row["value"], scale)
+            de.value = _value(el, new_type, row["value"], scale, to_elec)
         else:
             de.waveform = _waveform(el, row, analogy, scale, to_elec)
         if element_types()[new_type].grounded and GROUND not in de.nodes:
             raise InputError(f"element {el.name}: its dual {new_type} would join {nodes[0]} and"
                              f" {nodes[1]}, but a {new_type} is referenced to ground", el.pos,
-                             "no face of this circuit touches every inductor; try --analogy mobility")
+                             f"no face of this circuit touches every {el.etype.name};"
+                             " try --analogy mobility")
         if element_types()[new_type].grounded and de.nodes[0] == GROUND:
             de.nodes = (de.nodes[1], GROUND)
         d.elements.append(de)
@@ -227,14 +202,14 @@ def _across_element(net, duals, ends, targets, locked):
     """
     want = tuple(targets) if len(targets) == 2 else (targets[0], GROUND)
     grounded = lambda n: element_types()[duals[n].type].grounded  # noqa: E731
-    for kinds in (("A",), ("T", "D"), ("across_source", "through_source")):
+    for kinds in ((A,), (T, D), SOURCES):
         for name, el in net.elements.items():
             if el.kind in kinds and el.nodes == want and duals[name].nodes == ends[name] \
                     and (name in locked or True):
                 return name
         for name, el in net.elements.items():
             if el.kind in kinds and el.nodes == want[::-1] and name not in locked \
-                    and el.kind in ("A", "T", "D") and not grounded(name):
+                    and KINDS[el.kind].passive and not grounded(name):
                 duals[name].nodes = duals[name].nodes[::-1]      # turn the passive dual round
                 return name
     return None
@@ -242,7 +217,7 @@ def _across_element(net, duals, ends, targets, locked):
 
 def _through(d: Dual) -> str:
     """The through probe letter of the dual's domain (i for current, f for force)."""
-    return "i" if d.domain == "electrical" else "f"
+    return domains()[d.domain].through["symbol"]
 
 
 def write(d: Dual, out_path: str | None) -> str:
@@ -252,7 +227,8 @@ def write(d: Dual, out_path: str | None) -> str:
     rel = os.path.relpath(os.path.abspath(src.file), base) if not src.file.startswith("<") else src.file
     table = analogies()[d.analogy]
     S = d.scale
-    other = "electrical" if d.domain == "electrical" else "translational"
+    other = d.domain
+    mech, elec = sides(d.analogy)
     L = [f"# {table['title']} of {src.name} ({rel}), written by `netsim dual`.",
          f"# Impedance scale S = {S:g}; each element says which element of {src.name} it stands for."]
     if d.faces:
@@ -268,37 +244,32 @@ def write(d: Dual, out_path: str | None) -> str:
                  + (" (with the overrides it was loaded with)" if changed else ""))
         for k, v in params.items():
             if k in changed:
-                was = " ".join(_flow(v).split())
+                was = " ".join(flow(v).split())
                 L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
                          f"   # overridden (the netlist has {was})")
             else:
-                L.append(f"  {k}: {_flow(v)}")
+                L.append(f"  {k}: {flow(v)}")
     L.append("elements:")
     ptypes = element_types()
     for de in d.elements:
         et = ptypes[de.type]
-        fields = [f"type: {de.type}", f"nodes: [{', '.join(_node(n) for n in de.nodes)}]"]
+        fields = [f"type: {de.type}", f"nodes: [{', '.join(node_text(n) for n in de.nodes)}]"]
         if de.value is not None:
             fields.append(f"{et.param}: {json.dumps(de.value)}")
         else:
             wave = de.waveform
             if isinstance(wave, dict) and wave.get("shape") == "table" and "file" in wave:
                 wave = {**wave, "file": os.path.relpath(os.path.join(src.base_dir, str(wave["file"])), base)}
-            fields.append(f"waveform: {_flow(wave)}")
+            fields.append(f"waveform: {flow(wave)}")
         L.append(f"  {de.name}: {{{', '.join(fields)}}}   # from {de.origin}")
     L.append("map:                        # this netlist's names -> the source's")
     if d.analogy == "mobility":
-        L += [f"  {_node(k)}: {_node(v)}" for k, v in d.node_map.items()]
+        L += [f"  {node_text(k)}: {node_text(v)}" for k, v in d.node_map.items()]
         L += [f"  {k}: {v}" for k, v in d.elem_map.items()]
     else:
         L += [f"  {json.dumps(v)}: {json.dumps(k)}" for k, v in d.probe_map.items()]
     # keyed by the kind of the *source's* probe, as the contract defines `scale`
-    across, through = {
-        ("mobility", True): (f"1 {_u('m/V/s')}", f"{_num(S)} {_u('N/A')}"),
-        ("mobility", False): (f"1 {_u('V*s/m')}", f"{_num(1 / S)} {_u('A/N')}"),
-        ("impedance", True): (f"1 {_u('m/A/s')}", f"{_num(S)} {_u('N/V')}"),
-        ("impedance", False): (f"{_num(1 / S)} {_u('V/N')}", f"1 {_u('A*s/m')}"),
-    }[(d.analogy, other == "electrical")]
+    across, through = scale_texts(d.analogy, S, mech if other == elec else elec)
     L.append(f"scale: {{across: {across}, through: {through}}}   # this value x scale = {src.name}'s")
     tr = (src.doc.get("analyses") or {}).get("transient")
     if tr is not None:
@@ -307,7 +278,7 @@ def write(d: Dual, out_path: str | None) -> str:
         if init:
             fields["initial"] = init
         L.append("analyses:")
-        L.append(f"  transient: {_flow(fields)}")
+        L.append(f"  transient: {flow(fields)}")
     L.append("probes:")
     L += [f"  - {json.dumps(v)}" for v in d.probe_map.values()]
     return "\n".join(L) + "\n"
@@ -322,64 +293,6 @@ def dual_name(name: str, analogy: str, scale: float) -> str:
     return f"{name}_{analogy}_s{short if float(short) == scale else repr(float(scale))}"
 
 
-def overridden(net) -> dict:
-    """The parameters whose value is not what the netlist's text gives, because the network
-    was loaded with overrides (`--set`, `load(..., overrides=...)`): name -> text of the value.
-
-    The network keeps the values, not the overrides: each parameter's text is evaluated again
-    over the loaded values of the parameters above it, and compared with its loaded value."""
-    from ..read.values import Values
-
-    raw = net.doc.get("parameters") or {}
-    env, out = {}, {}
-    for k in raw:
-        have = net.parameters.get(k)
-        if have is None:
-            continue
-        try:
-            again = Values(env).quantity(raw[k], net.where(), f"parameter {k}")
-            same = again.units == have.units and again.magnitude == have.magnitude
-        except Exception:   # the netlist's own text need not even be valid when overridden
-            same = False
-        env[k] = have
-        if not same:
-            out[k] = quantity_text(have, net.parameters)
-    return out
-
-
-def quantity_text(q, env=None) -> str:
-    """Text that reads back as exactly the Quantity `q` (`45.0 N·s·m^-1`), short where it can be.
-
-    Units are joined by `·`, so no parameter name in `env` can capture a part of them."""
-    from ..read.expr import evaluate
-    from ..read.units import ureg
-
-    mag = q.magnitude
-    num = repr(mag) if isinstance(mag, int) else repr(float(mag))
-    items = list(q._units.items())
-    if not items:
-        return num
-    reg = ureg()
-
-    def text(symbols: bool) -> str:
-        parts = []
-        for unit, power in items:
-            u = reg.get_symbol(unit) if symbols else unit
-            parts.append(u if power == 1 else f"{u}^{power:g}")
-        return f"{num} {'·'.join(parts)}"
-
-    for symbols in (True, False):
-        t = text(symbols)
-        try:
-            back = evaluate(t, dict(env or {}))
-        except Exception:
-            continue
-        if back.units == q.units and back.magnitude == mag:
-            return t
-    base = q.to_base_units()                  # e.g. an offset unit (°C): SI, as exact as it gets
-    return quantity_text(base, env) if base.units != q.units else text(False)
-
-
 def _initial(d: Dual, src) -> dict:
     """The source's initial state in the dual's variables, as SI numbers (a bare number is SI)."""
     tr = src.analyses.get("transient")
@@ -387,7 +300,7 @@ def _initial(d: Dual, src) -> dict:
         return {}
     inv = {v: k for k, v in d.elem_map.items()}
     duals = {d.elem_map[de.name]: de for de in d.elements}
-    thr = 1 / d.scale if d.domain == "electrical" else d.scale   # through: force <-> current/S
+    thr = 1 / d.scale if d.domain == sides(d.analogy)[1] else d.scale   # force <-> current/S
     out = {}
 
     def across(name, value):          # across of E* between its natural ends
@@ -413,7 +326,8 @@ def _initial(d: Dual, src) -> dict:
             across(ref.targets[0], val * thr)
         elif ref.letter == "v":                     # an A-kind across: through of its dual
             want = tuple(ref.targets) if len(ref.targets) == 2 else (ref.targets[0], GROUND)
-            name = next(n for n, e in src.elements.items() if e.kind == "A" and set(e.nodes) == set(want))
+            name = next(n for n, e in src.elements.items()
+                        if KINDS[e.kind].state == ACROSS_STORE and set(e.nodes) == set(want))
             through(name, val if src.elements[name].nodes == want else -val)
         elif ref.letter == "x" and not ref.element:
             x0[ref.targets[0]] = val
@@ -421,7 +335,7 @@ def _initial(d: Dual, src) -> dict:
             raise InputError(f"initial {pr.text}: netsim cannot set its impedance analog", pos)
     if x0:   # displacements / flux linkages pre-load T-kind elements and offset x probes
         for name, el in src.elements.items():
-            if el.kind == "T" and set(el.nodes) & set(x0):
+            if KINDS[el.kind].state == THROUGH_STORE and set(el.nodes) & set(x0):
                 across(name, (x0.get(el.nodes[0], 0.0) - x0.get(el.nodes[1], 0.0)) / el.p * thr)
         for pr in src.probes:
             dual = d.probe_map.get(pr.text, "")
@@ -447,40 +361,3 @@ def _dual_probe(d: Dual, pr):
     return None
 
 
-def _u(unit: str) -> str:
-    """A unit written so no parameter name can capture a part of it: `N*s/m` -> `N·s·m^-1`.
-
-    In an expression a word after `*` or `/` may be a parameter; after `·` it is always a unit.
-    """
-    out, sign = [], 1
-    for tok in re.split(r"([*/])", unit.replace(" ", "")):
-        if tok in ("*", "/"):
-            sign = -1 if tok == "/" else 1
-            continue
-        base, _, power = tok.partition("^")
-        p = sign * int(power or 1)
-        out.append(base if p == 1 else f"{base}^{p}")
-    return "·".join(out)
-
-
-def _num(x: float) -> str:
-    """A number as short as it can be written without loss."""
-    return f"{x:.17g}" if float(f"{x:.17g}") == x and len(f"{x:.17g}") < len(repr(x)) else repr(x)
-
-
-def _node(n) -> str:
-    return "ground" if n == GROUND else json.dumps(n) if not str(n).replace("_", "").isalnum() else str(n)
-
-
-def _flow(v) -> str:
-    """A YAML flow rendering of plain data (strings JSON-quoted, which YAML reads back)."""
-    if isinstance(v, dict):
-        key = lambda k: str(k) if re.fullmatch(r"[A-Za-z_][A-Za-z_0-9]*", str(k)) else json.dumps(str(k))  # noqa: E731
-        return "{" + ", ".join(f"{key(k)}: {_flow(x)}" for k, x in v.items()) + "}"
-    if isinstance(v, list):
-        return "[" + ", ".join(_flow(x) for x in v) + "]"
-    if isinstance(v, bool) or v is None:
-        return json.dumps(v)
-    if isinstance(v, (int, float)):
-        return repr(v)
-    return json.dumps(str(v))

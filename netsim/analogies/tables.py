@@ -1,0 +1,155 @@
+"""The analogy tables (components/analogies.yaml) read for `netsim dual`, and the text of
+the factors and units it writes.
+
+Nothing here names an element type or writes a unit by hand: the pairs of types come from
+the analogy table, the units from the domains' across and through variables
+(`netsim.model.library`), and a dual element's name prefix from its type (its parameter's
+name, or its domain's symbol for a source).
+"""
+from __future__ import annotations
+
+import re
+
+from ..model.kinds import ACROSS_SOURCE
+from ..model.library import analogies, domains, element_types
+
+_DERIVED_PREFIX = "Y"   # a source driven by the derivative of its waveform (a displacement)
+
+
+def sides(analogy: str) -> tuple:
+    """(mechanical domain, electrical domain) of an analogy, as its `across:` row lists them."""
+    return tuple(analogies()[analogy]["across"])
+
+
+def rows(analogy: str, from_domain: str) -> dict:
+    """type -> (analog type, row of the analogy table), in the direction `from_domain` needs
+    (from the mechanical side: every row; back from the electrical side: the rows without a
+    derivative, so a voltage source goes back to a velocity source)."""
+    spec = analogies()[analogy]["elements"]
+    mech, elec = sides(analogy)
+    if from_domain == mech:
+        return {m: (row[elec], row) for m, row in spec.items()}
+    return {row[elec]: (m, row) for m, row in spec.items() if not row.get("derivative")}
+
+
+def derived_row(analogy: str, elec_type: str):
+    """(mechanical type, row) of the row that maps to `elec_type` through a derivative of the
+    waveform (a displacement source's), or None."""
+    mech, elec = sides(analogy)
+    return next(((m, row) for m, row in analogies()[analogy]["elements"].items()
+                 if row[elec] == elec_type and row.get("derivative")), None)
+
+
+def counterpart(analogy: str, variable: str) -> str:
+    """The electrical variable ("across" or "through") that the mechanical `variable` maps to:
+    the one whose quantity the table's row names (mobility: velocity -> voltage, across)."""
+    mech, elec = sides(analogy)
+    quantity = analogies()[analogy][variable][elec]
+    return "across" if domains()[elec].across["quantity"] == quantity else "through"
+
+
+def factor_text(analogy: str, signal: str, S: float, to_elec: bool) -> str:
+    """Text of the factor that turns a source's signal into its analog's (velocity -> voltage,
+    force -> current / S, and back): `signal` is the mechanical variable it carries."""
+    mech, elec = sides(analogy)
+    m_unit = _unit(mech, signal)
+    e_unit = _unit(elec, counterpart(analogy, signal))
+    if signal == "across":
+        return f"1 {ratio_text(e_unit, m_unit)}" if to_elec else f"1 {ratio_text(m_unit, e_unit)}"
+    if to_elec:
+        return f"{number_text(1 / S)} {ratio_text(e_unit, m_unit)}"
+    return f"{number_text(S)} {ratio_text(m_unit, e_unit)}"
+
+
+def scale_texts(analogy: str, S: float, source_domain: str) -> tuple:
+    """(across, through) of the `scale:` a dual declares, keyed by the *source's* variables
+    as the contract defines it: the dual's value times it is the source's."""
+    mech, elec = sides(analogy)
+    out = []
+    for var in ("across", "through"):
+        if source_domain == mech:
+            mvar, dual = var, (elec, counterpart(analogy, var))
+        else:
+            mvar = next(m for m in ("across", "through") if counterpart(analogy, m) == var)
+            dual = (mech, mvar)
+        num = 1 if mvar == "across" else (S if source_domain == mech else 1 / S)
+        out.append(f"{number_text(num)} {ratio_text(_unit(source_domain, var), _unit(*dual))}")
+    return tuple(out)
+
+
+def _unit(domain: str, variable: str) -> str:
+    """The ASCII unit of a domain's across or through variable."""
+    return getattr(domains()[domain], variable)["unit"]
+
+
+def prefix(type_name: str) -> str:
+    """The name prefix of a dual element of this type: its parameter's name in capitals (C, L,
+    R; M, K, B), a source's domain symbol (V, I; V, F), Y for a derivative-driven source."""
+    et = element_types()[type_name]
+    if et.param:
+        return et.param.upper()
+    if et.derivative:
+        return _DERIVED_PREFIX
+    dom = domains()[et.domain]
+    return (dom.across if et.kind == ACROSS_SOURCE else dom.through)["symbol"].upper()
+
+
+def prefixes() -> set:
+    """Every prefix a dual element can have (to recognise a name that already has one)."""
+    return {prefix(name) for name in element_types()}
+
+
+def element_name(old: str, new_type: str, taken: set) -> str:
+    """A readable dual name: prefix of the new type, or the original name back if it had one."""
+    p = prefix(new_type)
+    head, sep, rest = old.partition("_")
+    name = rest if sep and head in prefixes() and rest and rest[0].upper() == p else f"{p}_{old}"
+    name = name.replace(".", "_")
+    base, i = name, 2
+    while name in taken:
+        name, i = f"{base}{i}", i + 1
+    taken.add(name)
+    return name
+
+
+def ratio_text(num: str, den: str) -> str:
+    """The unit `num / den` written as `unit_text` writes it, numerator's factors first, then
+    the denominator's denominator, then the denominator's and the numerator's denominators
+    as negative powers: ``ratio_text("V", "m/s")`` is ``V·s·m^-1``."""
+    (nn, nd), (dn, dd) = _split(num), _split(den)
+    text = "*".join(nn + dd)
+    for tok in dn + nd:
+        text += "/" + tok
+    return unit_text(text)
+
+
+def _split(unit: str) -> tuple:
+    """A unit's numerator and denominator factors, as written (``m/s^2`` -> [m], [s^2])."""
+    num, den, sign = [], [], 1
+    for tok in re.split(r"([*/])", unit.replace(" ", "")):
+        if tok in ("*", "/"):
+            sign = -1 if tok == "/" else 1
+        elif tok:
+            (num if sign > 0 else den).append(tok)
+    return num, den
+
+
+def unit_text(unit: str) -> str:
+    """A unit written so no parameter name can capture a part of it: `N*s/m` -> `N·s·m^-1`.
+
+    In an expression a word after `*` or `/` may be a parameter; after `·` it is always a unit.
+    """
+    out, sign = [], 1
+    for tok in re.split(r"([*/])", unit.replace(" ", "")):
+        if tok in ("*", "/"):
+            sign = -1 if tok == "/" else 1
+            continue
+        base, _, power = tok.partition("^")
+        p = sign * int(power or 1)
+        out.append(base if p == 1 else f"{base}^{p}")
+    return "·".join(out)
+
+
+def number_text(x: float) -> str:
+    """A number as short as it can be written without loss."""
+    return f"{x:.17g}" if float(f"{x:.17g}") == x and len(f"{x:.17g}") < len(repr(x)) else repr(x)
