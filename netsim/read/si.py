@@ -9,7 +9,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .units import TINY, RangeError, _is_hertz, _rate_power, parse_unit, radian_power, unit_text, ureg
+from .units import (TINY, RangeError, _is_hertz, _rate_power, parse_unit, radian_power, unit_text,
+                    ureg)
 
 __all__ = ["si_unit", "check_range"]
 

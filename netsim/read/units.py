@@ -18,9 +18,9 @@ exception: a rate written in hertz and an angular one are never taken for each o
 (20 rad/s is no 20 Hz, 1 Hz no 1 rad/s).  A sine's frequency and a crank's speed
 convert with their 2π (:func:`frequency_hz`, :func:`angular_speed`).
 
-Every value's SI magnitude must be a normal float (:func:`netsim.read.si.check_range`): a unit such as
-``km^103`` whose factor is beyond the float range, or a magnitude below the smallest
-normal float (``1e-310``), is refused before any arithmetic meets it.
+Every value's SI magnitude must be a normal float (:func:`netsim.read.si.check_range`): a
+unit such as ``km^103`` whose factor is beyond the float range, or a magnitude below the
+smallest normal float (``1e-310``), is refused before any arithmetic meets it.
 
 Physical constants that pint defines as units (``c``, ``e``, ``k``, ``R``,
 ``h_bar``... -- every symbol of pint's ``constants_en.txt`` except ``atm``
@@ -329,32 +329,29 @@ def _kind(q: Any) -> tuple[Any, int]:
     return q.dimensionality, radian_power(q)
 
 
-def frequency_hz(q: Any) -> float:
-    """Cycles per second of a sine's `frequency`: Hz as is, angular (rad/s, rpm) divided by 2π."""
+def _rate(q: Any, expected: str, from_angular, from_cycles) -> float:
+    """A rate read from an angular quantity (rad/s, rpm: its rad/s through `from_angular`) or
+    from a rate in cycles (Hz, 1/s: its Hz through `from_cycles`); a bare number as it is."""
     q = _as_quantity(q)
     dim, rad = _kind(q)
     if not dim and rad == 0:
         return float(q.to("").magnitude)
     if dim == ureg().hertz.dimensionality:
         if rad == 1:
-            return float(q.to("rad/s").magnitude) / _TWO_PI
+            return from_angular(float(q.to("rad/s").magnitude))
         if rad == 0:
-            return float(q.to("Hz").magnitude)
-    raise DimensionError("Hz", unit_text(q))
+            return from_cycles(float(q.to("Hz").magnitude))
+    raise DimensionError(expected, unit_text(q))
+
+
+def frequency_hz(q: Any) -> float:
+    """Cycles per second of a sine's `frequency`: Hz as is, angular (rad/s, rpm) divided by 2π."""
+    return _rate(q, "Hz", lambda w: w / _TWO_PI, float)
 
 
 def angular_speed(q: Any) -> float:
     """Radians per second of a crank speed θ̇: rpm, rad/s, deg/s; Hz or 1/s read as rev/s; bare rad/s."""
-    q = _as_quantity(q)
-    dim, rad = _kind(q)
-    if not dim and rad == 0:
-        return float(q.to("").magnitude)
-    if dim == ureg().hertz.dimensionality:
-        if rad == 1:
-            return float(q.to("rad/s").magnitude)
-        if rad == 0:
-            return float(q.to("Hz").magnitude) * _TWO_PI
-    raise DimensionError("rad/s", unit_text(q))
+    return _rate(q, "rad/s", float, lambda f: f * _TWO_PI)
 
 
 def angle_rad(q: Any) -> float:

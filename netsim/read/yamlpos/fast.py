@@ -95,6 +95,7 @@ class _Reader(_Runs):
     # -- the main loop
 
     def read(self):
+        """The document: every line placed, the runs built; _Unsupported outside the subset."""
         src, R = self.src, self.R
         self.flagged = flagged = self.flagged_lines()
         # ': ' and ', ' as one delimiter each, so that most pieces need no stripping
@@ -182,6 +183,7 @@ class _Reader(_Runs):
         return -1
 
     def close_to(self, ind: int):
+        """Close the open block collections indented deeper than `ind`."""
         st = self.stack
         while st and ind < st[-1][0]:
             st.pop()
@@ -217,6 +219,8 @@ class _Reader(_Runs):
         return obj
 
     def place_key(self, ind: int, key, value, i: int):
+        """Put `key: value` of line i, indented `ind`, into its block mapping (the root one
+        at the first key); a value still to come (`_NOTHING`) becomes the pending key."""
         st = self.stack
         if self.root is None:
             if ind != 0 or self.pending is not None:
@@ -246,6 +250,7 @@ class _Reader(_Runs):
         m._k.lines.append(i)
 
     def place_item(self, ind: int, value, mark, i: int):
+        """Append the `- value` of line i, indented `ind`, to its block sequence."""
         st = self.stack
         if self.root is None:
             raise _Unsupported
@@ -304,6 +309,7 @@ class _Reader(_Runs):
         return obj, nodes
 
     def finish(self):
+        """A key left waiting for its value at the end has none (null)."""
         if self.pending is not None:
             pm, pk, _ = self.pending
             pm[pk] = None

@@ -48,6 +48,9 @@ class _Later(Exception):
 
 
 class _Frame:
+    """One open collection of the event stream: the object, its mark and anchor, its
+    size and replay tree (while an anchor may repeat it), and its key and item marks."""
+
     __slots__ = ("obj", "mark", "anchor", "size", "replay", "key", "kmark", "kmarks", "vmarks",
                  "imarks")
 
@@ -128,6 +131,8 @@ def tab_near(text: str, line: int, col: int) -> tuple | None:
 
 
 def _stream_events(parser, file, pos):
+    """The document built from the parser's events; the first mistake found while building
+    (`_Later`) is raised once the parser has read the whole document."""
     get = parser.get_event
     ev = get()                      # StreamStart
     ev = get()
@@ -177,6 +182,7 @@ def _stream_events(parser, file, pos):
             fr.key = _NO_KEY
 
     def count_node(mark):
+        """Count one node; more than MAX_NODES is an error."""
         nonlocal count
         count += 1
         if count > MAX_NODES:
@@ -198,6 +204,7 @@ def _stream_events(parser, file, pos):
                 todo.extend(reversed(t[2]))
 
     def register(anchor, mark):
+        """Note a new anchor; the same one twice is a composer error, as PyYAML reports it."""
         if anchor in anchors:
             raise yaml.composer.ComposerError("found duplicate anchor; first occurrence", None,
                                               "second occurrence", mark)

@@ -14,6 +14,7 @@ from .source import _Mark, _Source
 
 
 def _file_of(s) -> str:
+    """The file name of a collection's `_s`: the name itself, or the fast reader's `_Source`."""
     return s if isinstance(s, str) else s.file
 
 
@@ -124,6 +125,7 @@ class LList(_Located, list):
 
     @property
     def item_pos(self) -> list:
+        """The position of every item, in order."""
         return [self.where(i) for i in range(len(self._items()))]
 
     def where(self, i: int) -> Pos:
@@ -168,10 +170,13 @@ class _Block:
         return self._index.get(key)
 
     def key_mark(self, owner: LMap, key):
+        """The mark of `key` itself: its line, at the mapping's indentation."""
         i = self.line_of(owner, key)
         return None if i is None else _Mark(i, self.col)
 
     def value_mark(self, owner: LMap, key):
+        """The mark of the value under `key`: a collection's own, else worked out from the
+        key's line."""
         i = self.line_of(owner, key)
         if i is None:
             return None
@@ -190,6 +195,7 @@ def _resolve(obj):
 
 
 def _set_marks(obj, tree):
+    """Give `obj` the marks of its `_scan` tree (and drop the line it kept instead)."""
     kind, mark, body = tree
     obj._m = mark
     if kind == "m":

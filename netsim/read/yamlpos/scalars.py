@@ -37,6 +37,7 @@ def resolve_plain(text: str):
 
 
 def _resolve_plain(text: str):
+    """The value of a plain scalar, uncached (`resolve_plain` remembers it)."""
     if text[:1] not in _NUMBER_START:      # names: most scalars, settled by one look-up
         return _WORDS.get(text, text) if len(text) <= 5 else text
     if _INT.match(text):

@@ -60,6 +60,8 @@ def _scan(src: _Source, i: int) -> _Line:
 
 
 class _Scanner:
+    """The cursor of `_scan`: the current line `s`, its number `li` and the column `c`."""
+
     def __init__(self, src: _Source, i: int):
         self.src, self.li = src, i
         self.s = src.line(i)
@@ -68,6 +70,7 @@ class _Scanner:
             raise _Unsupported
 
     def line(self) -> _Line:
+        """The logical line: a blank or comment line, `KEY: [VALUE]` or `- [VALUE]`."""
         s = self.s
         body = s.lstrip(" ")
         ind = len(s) - len(body)
@@ -108,9 +111,11 @@ class _Scanner:
     # -- characters
 
     def peek(self) -> str:
+        """The character at the cursor, or '' at the end of the line."""
         return self.s[self.c:self.c + 1]
 
     def spaces(self) -> int:
+        """Skip spaces; how many there were."""
         s, c = self.s, self.c
         while c < len(s) and s[c] == " ":
             c += 1
@@ -141,11 +146,13 @@ class _Scanner:
                 raise _Unsupported
 
     def mark(self) -> _Mark:
+        """The mark of the cursor."""
         return _Mark(self.li, self.c)
 
     # -- nodes
 
     def scalar(self, flow: bool, key: bool = False):
+        """A plain or simply quoted scalar at the cursor, as ("s", mark, raw text)."""
         mark, s, c = self.mark(), self.s, self.c
         if s[c:c + 1] in ("'", '"'):
             m = _QUOTED.match(s, c)
@@ -160,6 +167,7 @@ class _Scanner:
         return ("s", mark, raw)
 
     def collection(self, depth: int = 1):
+        """The flow mapping or sequence opening at the cursor, as a tree."""
         if depth > _FAST_DEPTH:
             raise _Unsupported
         mark = self.mark()
@@ -202,6 +210,7 @@ class _Scanner:
             self.c += 1
 
     def value(self, depth: int = 0):
+        """A value inside a flow collection: a nested collection or a scalar."""
         ch = self.peek()
         if ch in ("{", "["):
             return self.collection(depth + 1)

@@ -83,9 +83,11 @@ class _ShapeCompiler:
         self.ncoll = 0
 
     def empty(self, j):
+        """Piece j must be exactly the shape's gap there (spaces only)."""
         self.empties.append(j)
 
     def token(self, j, optional=False):
+        """Piece j is a scalar (an optional one: the last item before a `]`); its index."""
         self.tokens.append(j)
         if optional:
             self.optional.append(len(self.tokens) - 1)
@@ -159,7 +161,11 @@ def _getter(idx):
 def _maker(node, nvals):
     """A function (scalars of a line, its line, source) -> its value. The scalars are
     the resolved tokens in order (the key left out, `nvals` of them); an optional last item
-    of a sequence is _ABSENT when it is not there."""
+    of a sequence is _ABSENT when it is not there.
+
+    The makers below repeat their few lines (build the list, check the keys, tag the
+    collection with `_s`, `_m`, `_k`/`_i`) on purpose: one is called per element line of a
+    run, a million times for a large netlist, and a shared helper would add a call to each."""
 
     def split_last(items):
         if items and isinstance(items[-1], tuple) and items[-1][0] == "opt":
@@ -171,6 +177,7 @@ def _maker(node, nvals):
             isinstance(v, int) or v[0] == "opt" for v in nd[2])
 
     def compile_node(nd):
+        """The maker of node `nd` (a token index for a scalar)."""
         if isinstance(nd, int):
             return nd - 1
         kind, k, items = nd

@@ -23,6 +23,8 @@ class _Unsupported(Exception):
 
 
 class _Mark(NamedTuple):
+    """A place in the text, as the parser's marks give it."""
+
     line: int       # 0-based, like the parser's marks
     column: int
 
@@ -38,10 +40,12 @@ class _Source:
         self.starts = starts        # offset of each line's first character, and len(text) + 1
 
     def line(self, i: int) -> str:
+        """The text of line i (0-based), without its line break."""
         return self.text[self.starts[i]:self.starts[i + 1] - 1]
 
     @property
     def nlines(self) -> int:
+        """The number of lines."""
         return len(self.starts) - 1
 
 
