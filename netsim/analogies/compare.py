@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError, Pos
+from ..errors import InputError
 from ..model.probes import GROUND, is_ground, parse_probe
 from ..tables import table_text
 
@@ -169,6 +169,13 @@ def _translate(text, nodes: dict, elems: dict):
     if any(m is None for m in mapped):
         return None
     return f"{ref.letter}({','.join(mapped)})"
+
+
+def validate_analog(analog) -> None:
+    """The checks `compare` makes of an analog netlist's own `scale` and `map` (InputError at
+    the key that is wrong), without the other netlist: what `netsim check` says of them."""
+    _scale(analog)
+    _Mapping(analog, None)
 
 
 def _scale(analog) -> tuple:

@@ -9,9 +9,9 @@ import argparse
 import json
 import os
 import sys
-import time
 
 from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, overrides
+from .progress import simulation_progress
 
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
 PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study")
@@ -45,27 +45,6 @@ def check_outputs(net, out_dir: str, plot: str | None) -> None:
         check_writable(plot, what="the plot")
 
 
-class Progress:
-    """A one-line progress indication on stderr, for runs longer than ~2 s on a terminal."""
-
-    def __init__(self, t_stop: float, enabled: bool):
-        self.t_stop, self.enabled = t_stop, enabled
-        self.start = time.monotonic()
-        self.shown = False
-
-    def __call__(self, t: float):
-        if self.enabled and time.monotonic() - self.start > 2.0:
-            frac = min(max(t / self.t_stop, 0.0), 1.0)
-            sys.stderr.write(f"\rsimulating: t = {t:.4g} s of {self.t_stop:g} s ({100 * frac:3.0f}%)")
-            sys.stderr.flush()
-            self.shown = True
-
-    def done(self):
-        if self.shown:
-            sys.stderr.write("\r" + " " * 60 + "\r")
-            sys.stderr.flush()
-
-
 def cmd_run(args) -> int:
     """Run every analysis of a netlist; print the summary (or JSON); write CSV and PNG."""
     import netsim
@@ -89,11 +68,11 @@ def cmd_run(args) -> int:
             if not args.json:
                 print(text)
             continue
-        prog = Progress(an.stop, sys.stderr.isatty())
+        prog = simulation_progress(an.stop, sys.stderr.isatty())
         try:
             res = netsim.simulate(net, an, progress=prog)
         finally:
-            prog.done()
+            prog.clear()
         csv_path = res.to_csv(os.path.join(out_dir, f"{net.name}.csv"))
         entry = {"points": int(len(res.t)), "t_stop": float(an.stop), "probes": res.stats(),
                  "csv": csv_path, "method": res.method, "seconds": round(float(res.seconds), 4)}
@@ -139,8 +118,7 @@ def cmd_compare(args) -> int:
             check_writable(args.out, folder=True, what="results")
             check_writable(os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png"),
                            what="the plot")
-    prog = Progress(1.0, False)
-    cmp = compare(net_a, net_b, tol=args.tol, progress=prog)
+    cmp = compare(net_a, net_b, tol=args.tol)
     for p in cmp.unpaired:
         print(f"netsim: warning: probe {p} of {net_a.name} has no partner in {net_b.name}",
               file=sys.stderr)

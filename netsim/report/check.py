@@ -1,19 +1,11 @@
 """`netsim check`: validate a netlist without simulating it, and explain the network.
 
 The netlist is loaded exactly as `netsim run` loads it (so every input error is the same
-`FILE:LINE:COL: error:` line, exit 2), its frequency-domain analyses are validated too, and
-then the network is explained: domains, nodes, elements by kind, sources, the states the
-system will have, and warnings of things that are legal but probably not meant:
-
-* a parameter that nothing uses;
-* a node that only one element touches (a connection missing?);
-* a node joined only by dampers/resistors (an algebraic node; a tiny mass there is stiff);
-* time scales that span more than `STIFF_RATIO` (a stiff system);
-* a value more than `SUSPICIOUS` times away from the median of its element type;
-* an across source that is non-zero at t = 0 directly across an A-kind element (the
-  source wins at t = 0, no impulse is simulated);
-* `map`/`scale` without `analog_of`, or an `analog_of` file that is not there (and `map`,
-  `scale` are validated as `netsim compare` reads them).
+`FILE:LINE:COL: error:` line, exit 2), its frequency-domain analyses and its `analog_of`,
+`map` and `scale` are validated too (as running them and `netsim compare` would), and then
+the network is explained (`explain`): the states it will have (`netsim.report.check_states`)
+and warnings of things that are legal but probably not meant (`netsim.report.check_notes`);
+`netsim.report.check_text` writes the summary.
 
 Finally the topology is checked as the engine checks it before assembly; a singular
 network (floating nodes, across-source loops, through-source cut-sets) keeps the exit
@@ -21,21 +13,11 @@ status the contract gives it (3). Only pint, numpy and networkx are imported.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
-from ..errors import InputError, Note, Pos  # noqa: F401  (Note: check.Note, the warning)
-from ..engine.topology import UnionFind
-from .si import fmt
-
-SUSPICIOUS = 1000.0     # a value this many times away from its type's median is suspicious
-STIFF_RATIO = 1e4       # time scales spanning more than this make the system stiff
-KIND_TITLES = {"A": "A, across stores", "T": "T, through stores", "D": "D, dissipators",
-               "across_source": "across sources", "through_source": "through sources"}
-# keys whose values are names or files, never expressions over parameters
-_NOT_VALUES = {"type", "nodes", "part", "ports", "shape", "file", "domain", "method", "input",
-               "output", "outputs", "derivative"}
-
+from ..errors import InputError, Note
+from . import check_notes as notes
+from .check_states import states
 
 
 @dataclass
@@ -46,274 +28,6 @@ class Report:
     states: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
     topology: object = None          # the TopologyError, if the network is singular
-
-
-def where(net, el, key=None) -> Pos:
-    """Where a warning about element `el` should point (see `Network.where_element`)."""
-    return net.where_element(el, key)
-
-
-def states(net) -> dict:
-    """The state variables the network will have, by kind, with the dependent stores named.
-
-    An A-kind element is a state unless across sources and earlier A-kind elements already
-    fix its across difference (a loop); a T-kind element is a state unless through sources and
-    other T-kind elements alone fix its through variable (a cut-set, e.g. springs in series
-    through a massless node). Integrals are the x(...) the probes and initial values read.
-    """
-    els = list(net.elements.values())
-    ua = UnionFind()
-    for el in els:
-        if el.kind == "across_source":
-            ua.union(*el.nodes)
-    across, fixed_a = [], []
-    for el in els:
-        if el.kind == "A":
-            a, b = el.nodes
-            label = f"v({a})" if b == "ground" else f"v({a},{b})"
-            (across if ua.union(a, b) else fixed_a).append((label, el.name))
-    from ..model.library import domains
-
-    sym = {d: dom.through["symbol"] for d, dom in domains().items()}
-    ut = UnionFind()
-    for el in els:
-        if el.kind in ("A", "D", "across_source"):
-            ut.union(*el.nodes)
-    through, fixed_t = [], []
-    for el in els:
-        if el.kind == "T":
-            label = f"{sym.get(el.domain, 'f')}({el.name})"
-            (fixed_t if ut.union(*el.nodes) else through).append((label, el.name))
-    wanted = list(net.probes)
-    tr = net.analyses.get("transient")
-    wanted += [pr for pr, _, _ in getattr(tr, "initial", [])]
-    integrals = []
-    for pr in wanted:
-        if pr.ref.letter != "x":
-            continue
-        for t in (pr.ref.targets if not pr.ref.element else pr.ref.targets[:1]):
-            label = f"x({t})"
-            if t != "ground" and label not in integrals:
-                integrals.append(label)
-    return {"across": across, "through": through, "integrals": integrals,
-            "fixed_across": fixed_a, "fixed_through": fixed_t,
-            "order": len(across) + len(through)}
-
-
-# ------------------------------------------------------------------ warnings
-
-
-def _expr_names(raw, names) -> set:
-    """Parameter names a raw YAML value reads (strings parsed as expressions, recursively)."""
-    from ..read.expr import ExprError, parse
-
-    if isinstance(raw, str):
-        try:
-            return parse(raw, names).names()
-        except ExprError:
-            return set()
-    out = set()
-    if isinstance(raw, dict):
-        table = raw.get("shape") == "table"
-        for k, v in raw.items():
-            if k not in _NOT_VALUES and not (table and k in ("time", "value")):
-                out |= _expr_names(v, names)
-    elif isinstance(raw, list):
-        for v in raw:
-            out |= _expr_names(v, names)
-    return out
-
-
-def unused_parameters(net) -> list:
-    """Warnings for parameters that no element, analysis, scale or other parameter reads."""
-    doc, names = net.doc, set(net.parameters)
-    params = doc.get("parameters") or {}
-    used = set()
-    for k, v in params.items():
-        used |= _expr_names(v, names) - {k}
-    for key in ("elements", "analyses", "scale"):
-        if key in doc:
-            used |= _expr_names(doc[key], names)
-    for ins in (doc.get("analyses") or {}).values() if isinstance(doc.get("analyses"), dict) else ():
-        if isinstance(ins, dict) and isinstance(ins.get("initial"), dict):
-            used |= _expr_names(list(ins["initial"].values()), names)
-    return [Note(params.where_key(k), f"parameter '{k}' is not used by any element, analysis or"
-                 " other parameter", "fine if it is there for information")
-            for k in params if k not in used]
-
-
-def node_warnings(net) -> list:
-    """Nodes touched by one element only, and nodes joined only by D-kind elements."""
-    touching = {n: [] for n in net.nodes}
-    for el in net.elements.values():
-        for n in el.nodes:
-            if n in touching:
-                touching[n].append(el)
-    out = []
-    for n, els in touching.items():
-        if len(els) == 1:
-            el = els[0]
-            out.append(Note(where(net, el, "nodes"), f"node '{n}' is connected to {el.name} only",
-                            "is a connection missing? a misspelt node name makes a new node"))
-        elif all(e.kind == "D" for e in els):
-            names = ", ".join(e.name for e in els)
-            kinds = "/".join(sorted({e.etype.name + "s" for e in els}))
-            out.append(Note(where(net, els[0], "nodes"),
-                            f"node '{n}' is joined only by {kinds} ({names}): its across variable"
-                            " follows the others instantly (an algebraic node, no state)",
-                            "right for a massless joint; a small mass or capacitor added there"
-                            " instead would make the system stiff"))
-    return out
-
-
-def time_scales(net) -> list:
-    """(seconds, node, what) of each node: A/D relaxation, 1/omega of A/T, D/T relaxation."""
-    sums = {n: {"A": 0.0, "T": 0.0, "D": 0.0} for n in net.nodes}
-    st = states(net)
-    fixed = {name for _, name in st["fixed_across"] + st["fixed_through"]}
-    for el in net.elements.values():
-        if el.kind in ("A", "T", "D") and el.p and el.name not in fixed:
-            c = el.p if el.kind == "A" else 1.0 / el.p
-            for n in el.nodes:
-                if n in sums:
-                    sums[n][el.kind] += c
-    out = []
-    for n, s in sums.items():
-        a, t, d = s["A"], s["T"], s["D"]
-        if a and d:
-            out.append((a / d, n, "store against dissipation"))
-        if a and t:
-            out.append((math.sqrt(a / t), n, "oscillation, 1/omega"))
-        if not a and t and d:
-            out.append((d / t, n, "massless joint, dissipator against store"))
-    return [x for x in out if x[0] > 0 and math.isfinite(x[0])]
-
-
-def stiffness(net) -> list:
-    """A warning when the node time scales span more than STIFF_RATIO."""
-    ts = time_scales(net)
-    if len(ts) < 2:
-        return []
-    lo, hi = min(ts), max(ts)
-    if hi[0] / lo[0] <= STIFF_RATIO:
-        return []
-    at = next((e for e in net.elements.values() if lo[1] in e.nodes), None)
-    pos = where(net, at) if at else net.where()
-    return [Note(pos, f"time scales span {hi[0] / lo[0]:.3g}x, from {fmt(lo[0], 's')} at node"
-                 f" '{lo[1]}' ({lo[2]}) to {fmt(hi[0], 's')} at node '{hi[1]}': the system is stiff",
-                 "check the values at those nodes; a tiny mass or capacitor can simply go, netsim"
-                 " handles massless nodes exactly")]
-
-
-def suspicious_values(net) -> list:
-    """Values more than SUSPICIOUS times away from the median of their element type."""
-    by_type = {}
-    for el in net.elements.values():
-        if el.etype.param and el.value and el.value > 0:
-            by_type.setdefault(el.etype.name, []).append(el)
-    out = []
-    lim = math.log10(SUSPICIOUS)
-    for tname, els in by_type.items():
-        if len(els) < 2:
-            continue
-        logs = sorted(math.log10(e.value) for e in els)
-        mid = len(logs) // 2
-        med = logs[mid] if len(logs) % 2 else 0.5 * (logs[mid - 1] + logs[mid])
-        unit = els[0].etype.unit
-        if len(els) == 2:
-            a, b = sorted(els, key=lambda e: e.value)
-            if math.log10(b.value / a.value) > lim:
-                out.append(Note(where(net, b, b.etype.param),
-                                f"{b.name} = {fmt(b.value, unit)} is {b.value / a.value:.3g}x"
-                                f" {a.name} = {fmt(a.value, unit)}: is one of them in the wrong unit?"))
-            continue
-        for e in els:
-            dev = math.log10(e.value) - med
-            if abs(dev) > lim:
-                ratio = 10 ** abs(dev)
-                out.append(Note(where(net, e, e.etype.param),
-                                f"{e.name} = {fmt(e.value, unit)} is {ratio:.3g}x"
-                                f" {'larger' if dev > 0 else 'smaller'} than the typical {tname}"
-                                f" here ({fmt(10 ** med, unit)}): a wrong unit prefix?"))
-    return out
-
-
-def source_at_start(net) -> list:
-    """Across sources that are non-zero at t = 0 directly across an A-kind element."""
-    from ..model.library import domains
-
-    out = []
-    for src in net.elements.values():
-        if src.kind != "across_source" or src.waveform is None:
-            continue
-        try:
-            v0 = float(src.waveform(0.0, src.etype.derivative))
-        except Exception:  # noqa: BLE001 - a waveform the engine rejects later
-            continue
-        if v0 == 0.0 or not math.isfinite(v0):
-            continue
-        for el in net.elements.values():
-            if el.kind == "A" and set(el.nodes) == set(src.nodes):
-                unit = domains()[src.domain].across["unit"]
-                out.append(Note(where(net, src, "waveform"),
-                                f"{src.name} is {v0:.4g} {unit} at t = 0, directly"
-                                f" across {el.name}: the source wins at t = 0 (no impulse is simulated)",
-                                "start the waveform at 0 to see the network take it up"))
-    return out
-
-
-def impulses(net) -> list:
-    """Across sources whose waveform jumps while its derivative drives the node (a displacement
-    step): the network takes an impulse there, as the textbook base-step response."""
-    import itertools
-
-    import numpy as np
-
-    from ..model.library import domains
-    from ..model.waveforms import Derived
-
-    tr = net.analyses.get("transient")
-    stop = tr.stop if tr is not None else None
-    out = []
-    for src in net.elements.values():
-        d = src.etype.derivative if src.waveform is not None else 0
-        if src.kind != "across_source" or not d or stop is None:
-            continue
-        bps = np.fromiter(itertools.islice(src.waveform.iter_breakpoints(stop), 1000), float)
-        bps = bps[(bps > 0) & (bps < stop)]
-        dws = Derived(src.waveform, derivative=d).antijump(bps, -1)
-        hit = np.flatnonzero(dws)
-        if hit.size:
-            b, dw = bps[hit[0]], dws[hit[0]]
-            unit = domains()[src.domain].across["unit"].split("/")[0]
-            out.append(Note(where(net, src, "waveform"),
-                            f"{src.name} jumps by {dw:.4g} {unit} at t = {b:.6g} s: springs on its"
-                            " node deflect at once and dampers pass an impulse (b times the jump)"))
-    return out
-
-
-MIN_POINTS, MANY_POINTS = 20, 1_000_000
-
-
-def run_size(net) -> list:
-    """Too few output points to see anything, or very many (memory, CSV)."""
-    tr = net.analyses.get("transient")
-    if tr is None:
-        return []
-    from ..model.analyses import grid_points
-
-    points = grid_points(tr.start, tr.step, tr.stop)
-    probes = max(len(net.probes), 1)
-    pos = tr.pos or net.where()
-    if points < MIN_POINTS:
-        return [Note(pos, f"only {points} output points from {tr.start:g} to {tr.stop:g} s: curves"
-                          " and RMS values will be coarse", f"a step of {tr.stop / 200:.3g} s gives 200")]
-    if points > MANY_POINTS:
-        mem = points * (probes + 1) * 8 * 3
-        csv = points * (probes + 1) * 22
-        return [Note(pos, f"{points:.3g} output points × {probes} probes: about {mem / 2**20:,.0f} MiB"
-                          f" of memory and a {csv / 2**20:,.0f} MiB CSV", "a larger step keeps it small")]
-    return []
 
 
 def analog_keys(net) -> list:
@@ -331,14 +45,10 @@ def analog_keys(net) -> list:
     if ref is None:
         out += [Note(doc.where_key(k), f"'{k}' is used only with 'analog_of'") for k in ("map", "scale")
                 if k in doc]
-    from ..analogies import compare
+    from ..analogies.compare import validate_analog
 
-    compare._scale(net)                 # the same checks and messages as `netsim compare`
-    compare._Mapping(net, None)
+    validate_analog(net)                # the same checks and messages as `netsim compare`
     return out
-
-
-# ------------------------------------------------------------------ frequency analyses
 
 
 def frequency_analyses(net):
@@ -355,7 +65,7 @@ def frequency_analyses(net):
         fs.check_fields(spec, allowed, kind)
         w = spec.where if hasattr(spec, "where") else (lambda k: pos)
         if kind in ("ac", "transfer_function"):
-            from ..analysis.freq import pick_source
+            from ..analysis.drive import pick_source
 
             fs.input_as(spec, kind, pos)
             inp = fs.source_name(spec, "input", kind) if spec.get("input") is not None else None
@@ -371,9 +81,6 @@ def frequency_analyses(net):
                     resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos") else w("outputs"))
 
 
-# ------------------------------------------------------------------ the report
-
-
 def explain(net) -> Report:
     """Everything `netsim check` says about a loaded network (topology errors kept, not raised)."""
     from ..engine.topology import TopologyError, check
@@ -381,29 +88,12 @@ def explain(net) -> Report:
     frequency_analyses(net)
     rep = Report(net, states(net))
     rep.warnings += list(getattr(net, "warnings", ()))   # found while reading values
-    for fn in (unused_parameters, node_warnings, suspicious_values, stiffness, source_at_start,
-               impulses, run_size, analog_keys, segments):
+    for fn in (notes.unused_parameters, notes.node_warnings, notes.suspicious_values,
+               notes.stiffness, notes.source_at_start, notes.impulses, notes.run_size,
+               analog_keys, notes.segments):
         rep.warnings += fn(net)
     try:
         check(net)
     except TopologyError as exc:
         rep.topology = exc
     return rep
-
-
-def segments(net) -> list:
-    """How many smooth segments between source breakpoints (pulse corners, pwl points) a run
-    will have, when very many (transient.MANY_SEGMENTS); beyond transient.MAX_SEGMENTS the
-    run is refused (an InputError at the waveform), as `netsim run` refuses it."""
-    from ..engine.transient import MANY_SEGMENTS, refuse_many_segments
-
-    tr = net.analyses.get("transient")
-    if tr is None:
-        return []
-    n, srcs = refuse_many_segments(net, tr.stop)
-    if n <= MANY_SEGMENTS:
-        return []
-    c, el = srcs[0]
-    return [Note(where(net, el, "waveform"), f"the run will integrate about {n:,} smooth segments"
-                 f" between source breakpoints one by one ({el.name}'s waveform has {c:,}): it"
-                 " will be slow", "a larger period or a shorter stop")]

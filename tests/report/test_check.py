@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 
 import netsim
-from netsim.report.check import explain, states
+from netsim.report.check import explain
+from netsim.report.check_states import states
 from netsim.report.si import fmt
 from netsim.cli.main import main
 
