@@ -23,7 +23,8 @@ The package's parts: `located` (LMap, LList and their positions), `full` (the fu
 reader), `fast` (the fast reader's main loop) with `runs` (its column-at-a-time runs),
 `shapes` (the shape compiler), `scanner` (one logical line, with positions), `scalars`
 (the core schema's plain scalars), `source` (a document's lines and marks). Here: the
-entry points, `load_text`, `load_file`, `read_file`.
+entry points, `load_text`, `load_file`, `read_file`, which read `MAX_BYTES` from this
+module at each call (so that it is set in one place, here).
 """
 from __future__ import annotations
 
