@@ -8,6 +8,8 @@ rate:     {quantity: voltage rate,  symbol: a, unit: V/s}    # a(node) = dv/dt
 # (a netsim extension of the probe table; impedance duals pair x(node) and a(node) with them)
 through_integral: {quantity: charge, unit: A*s}
 through_rate:     {quantity: current rate, unit: A/s}
+# nodes: an element type's terminals, two per port: [p, n] is one port, its through variable
+# flowing from p to n through the element, its across v(p) - v(n) (netsim.model.library).
 elements:
   capacitor:                # i = C * d(v(p) - v(n))/dt
     kind: A

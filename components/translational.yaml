@@ -9,6 +9,9 @@ rate:     {quantity: acceleration, symbol: a, unit: m/s^2}   # a(node) = dv/dt
 # (a netsim extension of the probe table; impedance duals pair x(node) and a(node) with them)
 through_integral: {quantity: impulse, unit: N*s}
 through_rate:     {quantity: force rate, unit: N/s}
+# nodes: an element type's terminals, two per port: [p, n] is one port, its through variable
+# flowing from p to n through the element, its across v(p) - v(n) (netsim.model.library).
+# A grounded type (a mass) may be written with its first node alone: its second is ground.
 elements:
   mass:                     # f = m * a(node), flowing node -> ground
     kind: A
