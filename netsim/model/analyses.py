@@ -5,6 +5,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..errors import InputError, Pos
+from .kinds import A, T
 from .library import domains
 from .probes import GROUND, ProbeRef, parse_probe
 from ..read.spelling import suggest
@@ -143,7 +144,7 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
         if el is None:
             raise InputError(f"probe {ref.text}: no element '{ref.targets[0]}'", pos,
                              suggest(ref.targets[0], net.elements))
-        if ref.letter == "a" and el.kind == "A":
+        if ref.letter == "a" and el.kind == A:
             raise InputError(f"probe {ref.text}: the rate of a {el.etype.name}'s through variable"
                              " needs the second derivative of its across variable; not available", pos)
         dom = el.domain
@@ -253,7 +254,7 @@ def _check_initial(net, pr: Probe, pos: Pos):
     """Initial values are allowed on states only: v of an A-kind node, f of a T-kind element, x."""
     ref = pr.ref
     if len(ref.targets) == 2:
-        if ref.letter != "v" or not any(e.kind == "A" and set(e.nodes) == set(ref.targets)
+        if ref.letter != "v" or not any(e.kind == A and set(e.nodes) == set(ref.targets)
                                         for e in net.elements.values()):
             raise InputError(f"initial {ref.text}: a difference can be set only as v(a,b) across"
                              f" a {_a_names(net)} between a and b", pos)
@@ -268,18 +269,18 @@ def _check_initial(net, pr: Probe, pos: Pos):
                          "set v(node) or x(node) instead")
     if ref.letter == "v":
         node = ref.targets[0]
-        if not any(e.kind == "A" and node in e.nodes for e in net.elements.values()):
+        if not any(e.kind == A and node in e.nodes for e in net.elements.values()):
             raise InputError(f"initial {ref.text}: node '{node}' carries no {_a_names(net)}, so its"
                              " across variable is not a state", pos)
     if ref.letter == "f":
         el = net.elements[ref.targets[0]]
-        if el.kind != "T":
+        if el.kind != T:
             raise InputError(f"initial {ref.text}: {el.name} is a {el.etype.name}; only"
                              " T-kind elements (springs, inductors) hold an initial through value", pos)
 
 
 def _a_names(net) -> str:
-    names = sorted({e.name for d in domains().values() for e in d.types.values() if e.kind == "A"})
+    names = sorted({e.name for d in domains().values() for e in d.types.values() if e.kind == A})
     return "/".join(names)
 
 

@@ -3,8 +3,9 @@ read by the command line, `netsim check` and the JSON Schema alike, so none of t
 up into another (they were in cli_freq.py). Only the spec as written is checked here; the
 ac grid whose default band needs the network's modes is `netsim.analysis.responses.ac_grid`.
 
-For `netsim check` and the schema: AC_KEYS, TF_KEYS, check_fields, input_as, source_name,
-points, ac_band, check_order (all public)."""
+For `netsim check`: `check_spec` (the whole validation of one analysis); for the schema:
+AC_KEYS, TF_KEYS (FIELDS by analysis); for the command line: check_fields, input_as,
+source_name, points, ac_band, ac_outputs."""
 from __future__ import annotations
 
 import math
@@ -91,3 +92,54 @@ def check_order(fr, spec, pos):
     if fr["stop"] < fr["start"]:
         raise InputError(f"ac: stop ({fr['stop']:g} Hz) must be at or above start ({fr['start']:g} Hz)",
                          where(spec, "stop", pos), "start == stop is a single frequency")
+
+
+FIELDS = {"ac": AC_KEYS, "transfer_function": TF_KEYS, "modes": ()}   # each analysis's fields
+
+
+def ac_outputs(net, spec, pos) -> list:
+    """The probes of an ac analysis: its `outputs` (one probe text or a list), each checked
+    where it is written, or the netlist's probes."""
+    from .analyses import resolve_probe
+
+    raw = spec.get("outputs")
+    if raw is None:
+        return list(net.probes)
+    items = raw if isinstance(raw, list) else [raw]
+    return [resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos") else where(spec, "outputs", pos))
+            for i, p in enumerate(items)]
+
+
+def check_spec(net, kind, spec, pos, pick_source) -> None:
+    """Validate one frequency-domain analysis as written, without computing it: the checks
+    and messages of running it, in the same order (`netsim check` calls this).
+
+    Parameters
+    ----------
+    net : Network
+    kind : {"ac", "transfer_function", "modes"}
+    spec : dict
+        The analysis's fields as read (a located mapping or a plain dict).
+    pos : Pos
+        Where the analysis is written.
+    pick_source : callable
+        `netsim.analysis.drive.pick_source`: the input must name a source of the network
+        (picking it is the analysis floor's business; this floor only hands it the name).
+
+    Raises
+    ------
+    InputError
+        At the first field that is wrong.
+    """
+    from .analyses import resolve_probe
+
+    check_fields(spec, FIELDS[kind], kind)
+    if kind in ("ac", "transfer_function"):
+        input_as(spec, kind, pos)
+        inp = source_name(spec, "input", kind) if spec.get("input") is not None else None
+        pick_source(net, inp, where(spec, "input", pos) if "input" in spec else pos)
+    if kind == "transfer_function" and spec.get("output") is not None:
+        resolve_probe(net, spec["output"], where(spec, "output", pos))
+    if kind == "ac":
+        ac_band(net, spec, pos)
+        ac_outputs(net, spec, pos)

@@ -438,7 +438,7 @@ def _other(kind, spec, text=None):
     return Other(kind, spec, Pos("inline.yaml", 1, 1))
 
 
-@pytest.mark.parametrize("analyses, message", [
+INPUT_ERRORS = [
     ("ac: {start: 1 Hz, stop: 10 Hz, pointz: 5}", "unknown field 'pointz'"),
     ("ac: {start: 1 Hz, stop: 10 Hz, points: -3}", "ac points"),
     ("ac: {start: 10 Hz, stop: 1 Hz}", "must be at or above start"),
@@ -447,7 +447,10 @@ def _other(kind, spec, text=None):
     ("ac: {input: K, start: 1 Hz, stop: 10 Hz}", "is not a source"),
     ("modes: {foo: 1}", "unknown field 'foo'"),
     ("transfer_function: {output: v(mass), inptu: Yb}", "unknown field 'inptu'"),
-])
+]
+
+
+@pytest.mark.parametrize("analyses, message", INPUT_ERRORS)
 def test_run_analysis_input_errors(tmp_path, analyses, message):
     from netsim.cli.freq import run_analysis
 
@@ -459,6 +462,26 @@ def test_run_analysis_input_errors(tmp_path, analyses, message):
     assert message in err.value.message
     assert err.value.pos is not None and err.value.pos.file == "bad.yaml"
 
+
+@pytest.mark.parametrize("analyses, message", INPUT_ERRORS + [
+    ("transfer_function: {output: v(mas)}", "no node 'mas'"),
+    ("ac: {input_as: velocity}", "input_as: expected drive or waveform"),
+])
+def test_the_spec_check_says_what_running_says(tmp_path, analyses, message):
+    """model.freq_spec.check_spec (what `netsim check` runs, nothing computed) raises the
+    error running the analysis raises, at the same place."""
+    from netsim.analysis.drive import pick_source
+    from netsim.cli.freq import run_analysis
+    from netsim.model.freq_spec import check_spec
+
+    net = netsim.loads(SDOF.split("analyses:")[0] + f"analyses:\n  {analyses}\n", file="bad.yaml")
+    (kind, an), = net.analyses.items()
+    with pytest.raises(InputError) as ran:
+        run_analysis(net, kind, an, str(tmp_path), None, False)
+    with pytest.raises(InputError) as checked:
+        check_spec(net, kind, an.spec or {}, an.pos, pick_source)
+    assert message in checked.value.message and checked.value.message == ran.value.message
+    assert checked.value.pos == ran.value.pos
 
 def test_tf_input_errors(tmp_path):
     two = RC.replace("probes:", "  I2: {type: current_source, nodes: [0, out], waveform: 1}\nprobes:")
