@@ -70,6 +70,8 @@ def register(sub) -> None:
     s.add_argument("--quiet", action="store_true", help="no progress on stderr")
     s.set_defaults(func=cmd_sweep)
 
+    # --plot, --out and --json are declared per command, as in every command module: alike
+    # in shape (argparse calls), each with its own help text and default file name
     f = sub.add_parser("fit", help="estimate parameters from measured data by least squares")
     f.add_argument("netlist", help="the netlist file (YAML) or name")
     f.add_argument("measured", metavar="MEASURED.csv", help="the measured data")
@@ -240,13 +242,13 @@ def compare_measured(args) -> int:
     ``plot`` (None, "" or a PNG path), ``out`` (DIR), ``json``.
     Exit status 0, or 1 when an error % exceeds ``--max-error``.
     """
-    import netsim
     from ..analogies.compare import resolve_name
+    from ..model.netlist import load
     from ..studies.measure import compare_with_measured, read_measured
     from ..studies.options import parse_bandpass, parse_map, parse_units, parse_window, time_value
 
     g = lambda k, d=None: getattr(args, k, d)  # noqa: E731  (the caller may wire only some options)
-    net = netsim.load(resolve_name(args.a), overrides=overrides(g("set")))
+    net = load(resolve_name(args.a), overrides=overrides(g("set")))
     meas = read_measured(args.b, g("time_column"), parse_units(g("unit")))
     shift = time_value(g("shift"), "--shift") if g("shift") not in (None, "") else None
     max_shift = time_value(g("max_shift"), "--max-shift") if g("max_shift") not in (None, "") else None

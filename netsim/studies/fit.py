@@ -132,12 +132,13 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
     """
     from scipy.optimize import least_squares
 
-    import netsim
+    from ..model.netlist import load
     from .align import Aligner
     from .measure import pair_probes
+    from .simulation import simulate as run
 
     fixed = dict(fixed or {})
-    net0 = netsim.load(netlist, overrides=fixed or None)
+    net0 = load(netlist, overrides=fixed or None)
     spec = parse_free(net0, free)
     for n, _, _ in spec:
         if n in fixed:
@@ -157,7 +158,7 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
         ov.update({n: repr(float(v)) for (n, _u, _), v in zip(spec, x * scale)})
         evals[0] += 1
         try:
-            return netsim.simulate(netsim.load(netlist, overrides=ov, probes=probes))
+            return run(load(netlist, overrides=ov, probes=probes))
         except SimulationError as exc:
             vals = ", ".join(f"{n} = {v:.6g}" for (n, _, _), v in zip(spec, x * scale))
             raise SimulationError(f"the simulation failed at {vals}: {exc.message}") from None

@@ -19,6 +19,8 @@ The comparison, step by step (each step stated in the report):
 5. per pair: RMS measured, RMS simulated, error % = 100·|RMS_m − RMS_s| / RMS_s (as in the
    paper's Tables IV/V), Pearson correlation, and with `--comfort` Sperling's Wz and ISO 2631-1
    a_w of acceleration pairs.
+
+Steps 2 to 4 are netsim.studies.align's (`estimate_shift`, `Aligner`), which the fit shares.
 """
 from __future__ import annotations
 
@@ -325,11 +327,11 @@ def compare_with_measured(net, measured: Measured, mapping=None, shift=None, max
                           window=(None, None), detrend="none", bandpass=None, comfort=False,
                           max_error=None, progress=None) -> MeasuredComparison:
     """Simulate a network and compare its probes with measured columns (see the module text)."""
-    import netsim
+    from .simulation import simulate
 
     pairs = pair_probes(net, measured, mapping)
     probes = list(dict.fromkeys(p for p, _ in pairs))
-    res = netsim.simulate(net, probes=probes, progress=progress)
+    res = simulate(net, probes=probes, progress=progress)
     units = {p: res.unit(p) for p in probes}
     al = Aligner(measured, pairs, units, window, detrend, bandpass)
     if shift is None:

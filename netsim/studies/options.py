@@ -1,10 +1,11 @@
 """The value parsers of the studies' options: what `--map`, `--unit`, `--window`, `--bandpass`,
-`--shift`, `--vary` and `--free` values mean, for the command line and the Python API alike.
+`--shift` mean, and a value in a parameter's SI unit (`value_in`, `param_unit`), which
+`--vary` (sweep.parse_vary) and `--free` (fit.parse_free) are read with.
 
-They live in the studies (not in the command line) because the studies read these values
-themselves (`sweep.build` takes `--vary` texts, `fit.fit` takes `--free` items); a mistake
-in a value is an InputError at `<command line>` (`CLI`). Only the standard library is
-imported at the top: pint loads inside the parsers that need units.
+They live in the studies, not in the command line, because the studies read these values
+themselves (`sweep.build` takes `--vary` texts, `fit.fit` takes `--free` items) and the Python
+API takes the same texts; a mistake in a value is an InputError at `<command line>` (`CLI`).
+Only the standard library is imported at the top: pint loads inside the parsers that need units.
 """
 from __future__ import annotations
 

@@ -200,11 +200,11 @@ class Sweep:
 def build(netlist: str, vary: list, metrics: list | None = None, samples: int | None = None,
           method: str = "grid", seed: int = 0, fixed: dict | None = None, window=(None, None)) -> Sweep:
     """Plan a sweep of a netlist (see the module text for the value syntax)."""
-    import netsim
+    from ..model.netlist import load
 
     with open(netlist, encoding="utf-8") as fh:
         text = fh.read()
-    net = netsim.load(netlist, overrides=fixed or None)
+    net = load(netlist, overrides=fixed or None)
     if not vary:
         raise InputError("nothing to sweep", CLI, "give --vary NAME=START:STOP:COUNT")
     varies = [parse_vary(net, v, need_count=not samples) for v in vary]

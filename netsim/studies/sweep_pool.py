@@ -19,16 +19,17 @@ def run_point(task: dict) -> dict:
 
     import numpy as np
 
-    import netsim
-    from .comfort import metric_value
     from ..errors import NetsimError
+    from ..model.netlist import loads
+    from .comfort import metric_value
+    from .simulation import simulate
 
     t0 = time.perf_counter()
     row = {"point": task["point"], "status": "ok", "error": ""}
     try:
-        net = netsim.loads(task["text"], file=task["file"], overrides=task["overrides"],
-                           probes=list(dict.fromkeys(p for _, p, _ in task["metrics"])))
-        res = netsim.simulate(net)
+        net = loads(task["text"], file=task["file"], overrides=task["overrides"],
+                    probes=list(dict.fromkeys(p for _, p, _ in task["metrics"])))
+        res = simulate(net)
         w0, w1 = task["window"]
         sel = (res.t >= (-np.inf if w0 is None else w0) - 1e-12) & (res.t <= (np.inf if w1 is None else w1) + 1e-12)
         if sel.sum() < 2:
