@@ -53,32 +53,13 @@ def analog_keys(net) -> list:
 
 def frequency_analyses(net):
     """Validate ac / transfer_function / modes fields without computing them (InputError):
-    the same checks, and messages, as running them (freq_spec)."""
-    from ..model import freq_spec as fs
-    from ..model.analyses import resolve_probe
+    the same checks, and messages, as running them (`netsim.model.freq_spec.check_spec`)."""
+    from ..analysis.drive import pick_source
+    from ..model.freq_spec import check_spec
 
     for kind, an in net.analyses.items():
-        if kind == "transient":
-            continue
-        spec, pos = an.spec or {}, an.pos
-        allowed = {"ac": fs.AC_KEYS, "transfer_function": fs.TF_KEYS, "modes": ()}.get(kind, ())
-        fs.check_fields(spec, allowed, kind)
-        w = spec.where if hasattr(spec, "where") else (lambda k: pos)
-        if kind in ("ac", "transfer_function"):
-            from ..analysis.drive import pick_source
-
-            fs.input_as(spec, kind, pos)
-            inp = fs.source_name(spec, "input", kind) if spec.get("input") is not None else None
-            pick_source(net, inp, w("input") if "input" in spec else pos)
-        if kind == "transfer_function" and spec.get("output") is not None:
-            resolve_probe(net, spec["output"], w("output"))
-        if kind == "ac":
-            fs.ac_band(net, spec, pos)
-            raw = spec.get("outputs")
-            if raw is not None:
-                items = raw if isinstance(raw, list) else [raw]
-                for i, p in enumerate(items):
-                    resolve_probe(net, p, raw.where(i) if hasattr(raw, "item_pos") else w("outputs"))
+        if kind != "transient":
+            check_spec(net, kind, an.spec or {}, an.pos, pick_source)
 
 
 def explain(net) -> Report:

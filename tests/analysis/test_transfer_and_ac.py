@@ -332,7 +332,7 @@ def test_free_mass_pole_at_zero(capsys):
     assert len(tf.cancelled) == 1
     (mode,) = modes(net)
     assert mode.kind == "rigid" and mode.time_constant is None
-    from netsim.cli.freq import tf_report
+    from netsim.report.freq_text import tf_report
 
     text = tf_report(net, tv)
     assert "pole(s) at s = 0" in text and "DC gain is infinite" in text
@@ -342,7 +342,7 @@ def test_free_mass_pole_at_zero(capsys):
 def test_improper_force_of_a_driven_mass():
     """A velocity source moving a mass: f(M)/V = m·s, improper; explained; scipy's TF is fine,
     its state space is refused with a SimulationError."""
-    from netsim.cli.freq import tf_report
+    from netsim.report.freq_text import tf_report
     from netsim.errors import SimulationError
 
     net = netsim.loads(IMPROPER)
