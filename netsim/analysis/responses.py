@@ -19,6 +19,25 @@ PEAK_XTOL = 1e-11       # refinement tolerance of a peak, in log10 f
 SEEN_RATIO = 5.0        # |G| grows by more than this from 1e-5 to 1e-6 off a pole it sees
 
 
+class Resolvent:
+    """x(s) = (sE + G)⁻¹·b of one source column j by dense solves, the pencil equilibrated
+    once (reduce.ruiz_scaling): what the ac sweep and the transfer function's check solve."""
+
+    def __init__(self, system, j):
+        from ..engine.reduce import ruiz_scaling
+
+        self.E, self.G = system.E.toarray(), system.G.toarray()
+        self.dr, self.dc = ruiz_scaling(self.E, self.G)
+        self.b = system.B.toarray()[:, j] * self.dr
+
+    def __call__(self, s) -> np.ndarray:
+        """x(s); numpy's LinAlgError where sE + G is singular."""
+        if not len(self.b):
+            return np.zeros(0)
+        M = (s * self.E + self.G) * self.dr[:, None] * self.dc[None, :]
+        return np.linalg.solve(M, self.b) * self.dc
+
+
 class Sweep:
     """G(j2πf) of several probes for one source by direct solves (equilibrated), assembled once.
 
@@ -27,13 +46,10 @@ class Sweep:
     """
 
     def __init__(self, net, j, probes, input_as="drive", derivative=0):
-        from ..engine.reduce import _ruiz
         from ..engine.signals import prepare
 
         sy = prepare(net, probes, reduce=False).system
-        self.E, self.G = sy.E.toarray(), sy.G.toarray()
-        self.dr, self.dc = _ruiz(self.E, self.G)
-        self.b = sy.B.toarray()[:, j] * self.dr
+        self.x = Resolvent(sy, j)
         self.C = (sy.Cx.toarray(), sy.Cd.toarray())
         self.D0 = sy.Du.toarray()[:, j]
         self.D1 = (sy.Du1.toarray()[:, j] if getattr(sy, "Du1", None) is not None
@@ -47,8 +63,7 @@ class Sweep:
         for i, fi in enumerate(f):
             s = 2j * np.pi * fi
             try:
-                M = (s * self.E + self.G) * self.dr[:, None] * self.dc[None, :]
-                x = np.linalg.solve(M, self.b) * self.dc if len(self.b) else self.b
+                x = self.x(s)
                 H[:, i] = (self.C[0] + s * self.C[1]) @ x + self.D0 + s * self.D1
             except np.linalg.LinAlgError:
                 H[:, i] = np.inf

@@ -38,6 +38,7 @@ import numpy as np
 from ..errors import InputError, Pos, SimulationError
 from .drive import drive_label, output_probe, pick_source, ratio_unit
 from .modes import CANCEL_TOL, ZERO_TOL, _eigs, on_axis
+from .responses import Resolvent
 
 TRIM = 1e4 * np.finfo(float).eps   # rounding allowance per coefficient, relative
 BALANCE_TOL = 1e-12     # a term below this × the largest one at the pole scale is rounding
@@ -265,20 +266,15 @@ class _Direct:
     """G(s) of source column j and probe row 0 by a direct solve of (sE + G) x = b (equilibrated)."""
 
     def __init__(self, system, j):
-        from ..engine.reduce import _ruiz
-
-        self.E, self.G = system.E.toarray(), system.G.toarray()
-        self.dr, self.dc = _ruiz(self.E, self.G)
-        self.b = system.B.toarray()[:, j]
+        self.x = Resolvent(system, j)
         self.cx, self.cd = system.Cx.toarray()[0], system.Cd.toarray()[0]
         du1 = system.Du1.toarray()[0, j] if getattr(system, "Du1", None) is not None else 0.0
         self.d = (system.Du.toarray()[0, j], du1)
 
     def __call__(self, s):
         """(G(s), the size of its terms): a G far below its terms is rounding of a G ≡ 0."""
-        M = (s * self.E + self.G) * self.dr[:, None] * self.dc[None, :]
         try:
-            x = np.linalg.solve(M, self.b * self.dr) * self.dc if len(self.b) else np.zeros(0)
+            x = self.x(s)
         except np.linalg.LinAlgError:
             from ..errors import SimulationError
 

@@ -43,8 +43,10 @@ class Reduced:
         return len(self.Bk) - 1
 
 
-def _ruiz(E, G, iters=12):
-    """Row and column scalings that bring |E| + |G| near 1 in every row and column."""
+def ruiz_scaling(E, G, iters=12):
+    """Row and column scalings (powers of two) that bring |E| + |G| near 1 in every row and
+    column (Ruiz equilibration): the reduction's, and the direct solves' of the frequency
+    analyses (analysis.responses.Resolvent)."""
     M = np.abs(E) + np.abs(G)
     n = M.shape[0]
     dr, dc = np.ones(n), np.ones(n)
@@ -110,7 +112,7 @@ def reduce_system(E, G, B, names=None) -> Reduced:
     G = G.toarray() if hasattr(G, "toarray") else np.asarray(G, float)
     B = B.toarray() if hasattr(B, "toarray") else np.asarray(B, float)
     n, nu = B.shape
-    dr, dc = _ruiz(E, G)
+    dr, dc = ruiz_scaling(E, G)
     E = E * dr[:, None] * dc[None, :]
     G = G * dr[:, None] * dc[None, :]
     E0 = E.copy()

@@ -100,9 +100,30 @@ def _sparse_allowed(net, system, method, t_stop) -> bool:
 
 
 def choose(net, prep, method, t_stop) -> tuple:
-    """(integrator module, scheme) of `METHODS` for this run: the asked one, or `auto`'s
-    pick (the rules by `SPARSE_MIN` and `MAX_EXPO_STATES`). Reduces `prep` unless the
-    sparse stepper runs."""
+    """Which integrator runs: the asked method, or `auto`'s pick (the rules by `SPARSE_MIN`
+    and `MAX_EXPO_STATES`).
+
+    Parameters
+    ----------
+    net : Network
+    prep : signals.Prepared
+        The assembled network; reduced here unless the sparse stepper runs.
+    method : str
+        The netlist's `method` ("auto" or a key of `METHODS`).
+    t_stop : float
+        The end of the run (impulses are looked for before it).
+
+    Returns
+    -------
+    (str, str or None)
+        An entry of `METHODS`: the integrator module ("ode", "expo", "sparse") and its
+        scheme (scipy's method name, "auto" for scipy by stiffness, the sparse scheme).
+
+    Raises
+    ------
+    InputError
+        radau5 or trapezoid asked for a network they cannot integrate.
+    """
     system = prep.system
     if method != "auto" and METHODS[method][0] == "sparse":
         _sparse_allowed(net, system, method, t_stop)
@@ -140,7 +161,23 @@ def integrator(net, prep, method, t_stop, progress=None):
 
 
 def simulate_transient(net, tr, probes=None, progress=None):
-    """Run one transient analysis of a network; returns a results.TransientResult."""
+    """Run one transient analysis of a network.
+
+    Parameters
+    ----------
+    net : Network
+    tr : analyses.Transient
+        The analysis: output grid, rtol/atol, method, initial values.
+    probes : list of Probe, optional
+        What to record (default: the netlist's probes).
+    progress : callable, optional
+        Called now and then with the time reached.
+
+    Returns
+    -------
+    results.TransientResult
+        The probes on the output grid; `method` says which integrator ran.
+    """
     from ..model.results import TransientResult
 
     t0 = _time.perf_counter()

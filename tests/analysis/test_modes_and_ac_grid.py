@@ -422,3 +422,25 @@ def test_transfer_function_input_as_in_the_netlist(tmp_path, capsys):
     assert json.loads(capsys.readouterr().out)["num"] == pytest.approx([4.0, 400.0], rel=1e-12)
     assert tf_cli([str(path), "--json", "--input-as", "drive"]) == 0
     assert json.loads(capsys.readouterr().out)["den"] == pytest.approx([1.0, 4.0, 400.0, 0.0], rel=1e-12)
+
+
+def test_stage_words_come_from_the_library():
+    """A stage's roles named by the network's own domain: an RLC stage is a capacitor on an
+    inductor ∥ resistor, not a mass on a spring ∥ damper (the kinds A, T, D in the library)."""
+    from netsim.analysis.drive import stage_labels
+    from netsim.analysis.modes import stages
+
+    assert stage_labels("translational") == {"mass": "mass", "spring": "spring", "damper": "damper"}
+    assert stage_labels("electrical") == {"mass": "capacitor", "spring": "inductor", "damper": "resistor"}
+    net = netsim.loads("""netsim: 1
+name: tank
+domain: electrical
+elements:
+  I1: {type: current_source, nodes: [ground, out], waveform: 1 A}
+  C1: {type: capacitor, nodes: [out, ground], C: 1 uF}
+  L1: {type: inductor, nodes: [out, ground], L: 10 mH}
+  R1: {type: resistor, nodes: [out, ground], R: 500 ohm}
+""")
+    (st,) = stages(net)
+    assert (st["mass"], st["spring"], st["damper"]) == ("C1", "L1", "R1")
+    assert net.elements[st["mass"]].etype.name == stage_labels(net.elements["C1"].domain)["mass"]
