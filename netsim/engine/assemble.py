@@ -10,6 +10,8 @@ and u, read from each kind's through variable.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import chain
+from operator import attrgetter
 
 import numpy as np
 import scipy.sparse as sp
@@ -70,15 +72,15 @@ def _locals(els, kind, node_ix, var, col) -> dict:
     """Index arrays of the local names of `kind`'s stamp for the elements `els` (all of that
     kind): ``p0``, ``n0``, ... the nodes of each port (-1: ground), ``j0``, ... its own
     unknowns, ``u`` its column of B."""
-    out = {}
-    for k in range(kind.ports):
-        for end, name in ((0, f"p{k}"), (1, f"n{k}")):
-            out[name] = np.fromiter((node_ix.get(el.ports[k].nodes[end], -1) for el in els),
-                                    dtype=np.int64, count=len(els))
-    for m, name in enumerate(kind.unknowns):
-        out[name] = np.fromiter((var[el.name] + m for el in els), dtype=np.int64, count=len(els))
+    get = node_ix.get
+    ends = np.array([get(n, -1) for n in chain.from_iterable(map(attrgetter("nodes"), els))],
+                    dtype=np.int64).reshape(len(els), 2 * kind.ports)
+    out = {f"{'pn'[t % 2]}{t // 2}": ends[:, t] for t in range(2 * kind.ports)}  # p0, n0, p1...
+    if kind.unknowns:
+        first = np.array([var[el.name] for el in els], dtype=np.int64)
+        out.update((name, first + m) for m, name in enumerate(kind.unknowns))
     if kind.drive:
-        out["u"] = np.fromiter((col[el.name] for el in els), dtype=np.int64, count=len(els))
+        out["u"] = np.array([col[el.name] for el in els], dtype=np.int64)
     return out
 
 
@@ -104,7 +106,9 @@ def _unknowns(net, probes, initial, names):
         kind = KINDS[el.etype.kind]
         if kind.unknowns:
             var[el.name] = len(names)
-            names += [f"f({el.name})"] + [f"f({el.name}#{m})" for m in range(1, len(kind.unknowns))]
+            names.append(f"f({el.name})")
+            if len(kind.unknowns) > 1:          # (a kind of several own unknowns: #1, #2, ...)
+                names += [f"f({el.name}#{m})" for m in range(1, len(kind.unknowns))]
         if kind.drive:
             col[el.name] = len(inputs)
             d = el.etype.derivative
@@ -134,7 +138,7 @@ def _through_terms(el, node_ix, var, col):
         if t.space == U:
             j = col[el.name]
         elif t.local[0] in "pn":
-            node = el.ports[int(t.local[1:])].nodes[t.local[0] == "n"]
+            node = el.nodes[2 * int(t.local[1:]) + (t.local[0] == "n")]
             j = None if node == GROUND else node_ix[node]
         else:
             j = var[el.name] + kind.unknowns.index(t.local)

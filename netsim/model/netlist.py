@@ -13,7 +13,7 @@ from ..read.spelling import suggest
 from ..read.values import Values
 from ..read.yamlpos import LList, LMap, load_text, read_file
 from .library import ElementType, domains, element_types
-from .network import Element, Network, Port
+from .network import Element, Network
 from .parameters import RESERVED, parameters  # noqa: F401  (RESERVED: schema reads it here)
 from .parts import expand
 from .paths import check_table_files, confined_path  # noqa: F401  (tests read it here)
@@ -200,8 +200,8 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
                         cb = _node(net, seen, b, domain)
                     if value is not None and ca != cb and ca is not None and cb is not None \
                             and (not grounded or cb == GROUND):
-                        elements[ename] = Element(ename, et, (Port((ca, cb), domain),), elems,
-                                                  value, None, spec, env)
+                        elements[ename] = Element(ename, et, (ca, cb), elems, value, None,
+                                                  spec, env)
                         continue
         for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0,
                            net.confine):
@@ -273,8 +273,7 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
             raise InputError(f"element {full}: '{etype_name}' has no key '{k}'", spec.where_key(k),
                              suggest(k, allowed) or "keys: " + ", ".join(sorted(allowed)))
     nodes = _nodes(full, spec, et, port_map, prefix)
-    ports = tuple(Port(nodes[2 * k: 2 * k + 2], pt.domain) for k, pt in enumerate(et.ports))
-    el = Element(full, et, ports, pos, raw=spec, env=vals.env, in_part=bool(prefix))
+    el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
     what = f"element {full}"
     if et.param:
         if et.param not in spec:

@@ -25,12 +25,13 @@ class Port(NamedTuple):
 
 @dataclass(slots=True)
 class Element:
-    """One element of the network, in SI, with the kind's coefficient p: its type, its
-    ports and its values. A two-terminal element is the one-port case."""
+    """One element of the network, in SI, with the kind's coefficient p: its type, its nodes
+    (two per port of its type, in the type's order: ``(p, n)`` for a two-terminal element,
+    the one-port case) and its values. `ports` pairs them with each port's domain."""
 
     name: str
     etype: ElementType
-    ports: tuple            # Port per port of its type, in the type's order
+    nodes: tuple            # canonical names, two per port
     site: object            # its Pos; or the mapping that has it under its name (pos when asked)
     value: float | None = None      # the parameter as given (e.g. k in N/m)
     waveform: object = None         # sources: what drives the source, before etype.derivative
@@ -47,12 +48,11 @@ class Element:
         return site
 
     @property
-    def nodes(self) -> tuple:
-        """Every node of its ports in order: ``(p, n)`` for a one-port element."""
-        ports = self.ports
-        if len(ports) == 1:
-            return ports[0].nodes
-        return tuple(n for port in ports for n in port.nodes)
+    def ports(self) -> tuple:
+        """A `Port` per port of its type: its two nodes and its domain. (Made when asked: a
+        large netlist's load builds only the flat node tuples.)"""
+        nodes = self.nodes
+        return tuple(Port(nodes[2 * k: 2 * k + 2], pt.domain) for k, pt in enumerate(self.etype.ports))
 
     @property
     def kind(self) -> str:
