@@ -144,7 +144,7 @@ def solve_costs(E, G, h, with_klu=True):
     out["SuperLU (COLAMD)"] = (tf, _timeit(lambda: lu.solve(b)), lu.L.nnz + lu.U.nnz)
 
     try:
-        from netsim.engine.integrators.linsolve import Factored, _ordering
+        from netsim.engine.integrators.linsolve import Factored, rcm_ordering as _ordering
 
         perm, band = _ordering(E.tocsr(), G.tocsr())
     except ImportError:

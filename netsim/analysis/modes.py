@@ -29,7 +29,7 @@ AXIS_CAP = 1e-7         # ... and so is up to this × |λ| where λ's conditioni
 STATIC_TOL = 1e-8       # a static state: A·y and the across variables below this (scaled)
 
 
-def _eigs(A):
+def snapped_eigenvalues(A):
     """Eigenvalues of A with those within ZERO_TOL of the largest (or of ‖A‖) put at exactly 0
     and the real parts that are rounding of an imaginary-axis pole at exactly 0 (`on_axis`);
     also the raw eigenvalues and ‖A‖∞."""
@@ -132,7 +132,7 @@ def modes(net) -> list:
     from ..engine.signals import prepare
 
     p = prepare(net, [])
-    return group_modes(_eigs(moving_part(p.red.A, p.red.T[:p.system.n_nodes]))[0])
+    return group_modes(snapped_eigenvalues(moving_part(p.red.A, p.red.T[:p.system.n_nodes]))[0])
 
 
 def stages(net) -> list:

@@ -37,7 +37,7 @@ import numpy as np
 
 from ..errors import InputError, Pos, SimulationError
 from .drive import drive_label, output_probe, pick_source, ratio_unit
-from .modes import CANCEL_TOL, ZERO_TOL, _eigs, on_axis
+from .modes import CANCEL_TOL, ZERO_TOL, on_axis, snapped_eigenvalues
 from .responses import Resolvent
 
 TRIM = 1e4 * np.finfo(float).eps   # rounding allowance per coefficient, relative
@@ -294,7 +294,7 @@ def _rational(system, red, pm, j):
     points (which must agree to 1e-6); and the determinant identity. Each is checked against
     direct solves over the band of all poles and zeros; the closer one is kept.
     """
-    lam, raw, norm = _eigs(red.A)
+    lam, raw, norm = snapped_eigenvalues(red.A)
     den = np.real(np.poly(lam)) if lam.size else np.ones(1)
     direct = _Direct(system, j)
     nzp = np.abs(lam[lam != 0])

@@ -154,7 +154,7 @@ class _quiet_stdout:
         os.close(self.saved)
 
 
-def _ordering(E, G):
+def rcm_ordering(E, G):
     """RCM permutation and the (lower, upper) bandwidth it gives, or None if too wide."""
     from scipy.sparse.csgraph import reverse_cuthill_mckee
 

@@ -106,7 +106,7 @@ class RadauMarch:
     def known(self, h, h_max):
         """h, or a step size already factored (a rung of the ladder or an earlier landing
         step) within rounding of it: landing steps differ in their last bits."""
-        for k in [self.st._ladder(h * (1 + 1e-9), h_max), *self.cache]:
+        for k in [self.st.ladder(h * (1 + 1e-9), h_max), *self.cache]:
             if abs(k - h) <= 1e-9 * h:
                 return k
         return h
@@ -165,7 +165,7 @@ def march(st, grid, t_stop, ptol, stol, rtol=None):
     h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
     h_unit = min(h_max, 16 * (grid[1] - grid[0]) if grid.size > 1 else h_max)
     eps = 1e-7 * h_max
-    h0 = st._ladder(h_max * 2.0 ** -START, h_max)
+    h0 = st.ladder(h_max * 2.0 ** -START, h_max)
     tstart = _time.monotonic()
     now = {"t": 0.0, "gi": 0, "h_prev": None}      # what one stretch hands the next
 
@@ -176,7 +176,7 @@ def march(st, grid, t_stop, ptol, stol, rtol=None):
     def advance(x, seg):
         """The steps of one stretch, to its breakpoint `seg.b`; x there."""
         edge, t, gi, h_prev = seg.b, now["t"], now["gi"], now["h_prev"]
-        h = h0 if h_prev is None else max(h0, st._ladder(h_prev / 4, h_max))
+        h = h0 if h_prev is None else max(h0, st.ladder(h_prev / 4, h_max))
         fine, hold = True, 0
         while t < edge:
             h_try = min(h, edge - t)
@@ -200,10 +200,10 @@ def march(st, grid, t_stop, ptol, stol, rtol=None):
                 q += UNIT_POW
             if err > 1.0 and h_try > 1e-12 * t_stop:
                 st.rejected += 1
-                h = st._ladder(h_try * max(0.125, 0.9 * err ** (-1 / q)), h_max)
+                h = st.ladder(h_try * max(0.125, 0.9 * err ** (-1 / q)), h_max)
                 fine, hold = True, HOLD      # and no growth for a while: no rung see-saw
                 continue
-            h = st._ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** (-1 / q)), h_max)
+            h = st.ladder(h_try * min(4.0, 0.9 * max(err, 1e-8) ** (-1 / q)), h_max)
             if hold:
                 h, hold = min(h, h_try), hold - 1
             fine = False

@@ -22,7 +22,7 @@ import numpy as np
 
 from ...errors import SimulationError
 from ..signals import Inputs
-from .linsolve import Factored, Pencil, _ordering, cache_limit, solver_name
+from .linsolve import Factored, Pencil, cache_limit, rcm_ordering, solver_name
 
 PILOT = 128              # steps of the fixed-step pass that measures the scales
 TINY = 1e-30             # states below this fraction of their scale are flushed to zero
@@ -37,7 +37,7 @@ class Stepper:
         self.s = system
         # the unknowns in reverse Cuthill–McKee order once and for all, so that banded
         # solves need no gather and scatter of every right-hand side
-        perm, self.band = _ordering(system.E.tocsr(), system.G.tocsr())
+        perm, self.band = rcm_ordering(system.E.tocsr(), system.G.tocsr())
         self.E = system.E.tocsr()[perm][:, perm].tocsr()
         self.G = system.G.tocsr()[perm][:, perm].tocsr()
         self.B = system.B.tocsr()[perm]
@@ -220,7 +220,7 @@ class Stepper:
         return rtol * scale
 
     @staticmethod
-    def _ladder(h: float, h_max: float) -> float:
+    def ladder(h: float, h_max: float) -> float:
         """The largest step of the binary ladder h_max·2⁻ᵏ not above h (so factors are reused)."""
         if h >= h_max:
             return h_max

@@ -38,7 +38,7 @@ class TrapezoidMarch:
         self.h_max = max(min(t_stop / 16, 16 * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
         self.eps = 1e-7 * self.h_max
         self.xd, self.t, self.gi = np.zeros(st.E.shape[0]), 0.0, 0
-        self.h0 = st._ladder(self.h_max * min(2.0 ** -10, math.sqrt(rtol) / 4), self.h_max)
+        self.h0 = st.ladder(self.h_max * min(2.0 ** -10, math.sqrt(rtol) / 4), self.h_max)
         self.tstart = _time.monotonic()
         self._herm_key, self._herm = None, None
 
@@ -89,9 +89,9 @@ class TrapezoidMarch:
                    if not restart and len(hist) >= 2 else 0.1)
             if err > 1.0 and h_try > 1e-12 * t_stop:
                 st.rejected += 1
-                h = st._ladder(h_try * max(0.2, 0.9 * err ** (-1 / 3)), h_max)
+                h = st.ladder(h_try * max(0.2, 0.9 * err ** (-1 / 3)), h_max)
                 continue
-            h = st._ladder(h_try * min(2.0, 0.9 * max(err, 1e-6) ** (-1 / 3)), h_max)
+            h = st.ladder(h_try * min(2.0, 0.9 * max(err, 1e-6) ** (-1 / 3)), h_max)
             t_new = t + h_try if t + h_try < edge else edge
             closing = t_stop if edge == t_stop else edge - 1e-12 * t_stop  # a jump's sample waits
             if restart:          # record nothing yet: ẋ at the restart needs one more step
