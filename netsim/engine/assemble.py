@@ -129,12 +129,12 @@ def _unknowns(net, probes, initial, names):
     return var, col, inputs, integ, e_integ
 
 
-def _through_terms(el, node_ix, var, col):
-    """The element's through variable (its first port's) as (space, index, value) triples;
-    index None for ground."""
+def _through_terms(el, node_ix, var, col, port: int = 0):
+    """The through variable of the element's port `port` as (space, index, value) triples;
+    index None for ground. (Probes name a one-port element: its port 0.)"""
     kind = KINDS[el.etype.kind]
     out = []
-    for t in kind.through[0]:
+    for t in kind.through[port]:
         if t.space == U:
             j = col[el.name]
         elif t.local[0] in "pn":
