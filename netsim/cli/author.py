@@ -10,14 +10,15 @@ import os
 import sys
 
 from ..report.check_text import as_dict, text   # light: no numpy, pint or networkx at import
+from .common import add_json, add_out, add_set, overrides
 
 
 def register(sub) -> None:
     """Add ``check``, ``schema`` and ``draw`` to an argparse subparsers object."""
     c = sub.add_parser("check", help="validate a netlist and explain the network, without simulating")
     c.add_argument("netlist", help="the netlist file (YAML)")
-    c.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
-    c.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
+    add_json(c, "the summary")
+    add_set(c)
     c.set_defaults(func=cmd_check)
 
     s = sub.add_parser("schema", help="print the JSON Schema of the netlist format (for editors)")
@@ -28,7 +29,7 @@ def register(sub) -> None:
     d.add_argument("netlist", help="the netlist file (YAML)")
     d.add_argument("-o", "--output", metavar="PNG",
                    help="the PNG to write (default DIR/NAME_network.png)")
-    d.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    add_out(d)
     d.add_argument("--single", action="store_true",
                    help="draw only this netlist, not the one it is the analog_of")
     d.set_defaults(func=cmd_draw)
@@ -75,11 +76,9 @@ def cmd_check(args) -> int:
     import netsim
     from ..report.check import explain
 
-    from .common import overrides as _overrides
-
     from ..model.results import check_name
 
-    net = netsim.load(args.netlist, overrides=_overrides(args.set))
+    net = netsim.load(args.netlist, overrides=overrides(args.set))
     check_name(net)   # `run` could not name its results after it
     rep = explain(net)
     if getattr(args, "json", False):

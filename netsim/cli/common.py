@@ -1,5 +1,6 @@
 """What every command module of the command line shares: the exit statuses of the contract,
-the position of a command-line mistake, and the reading of ``--set NAME=VALUE``.
+the position of a command-line mistake, the reading of ``--set NAME=VALUE``, and the options
+several commands take alike (``--out DIR``, ``--set``, ``--json``).
 
 It lives apart from `netsim.cli.main` (the entry point, which imports every command module)
 so that a command module never imports the entry point: no import cycle. Only the standard
@@ -38,3 +39,18 @@ def overrides(pairs) -> dict:
             raise InputError(f"--set {item!r}: write NAME=VALUE, e.g. --set 'b1=45 N*s/m' (quoted: the shell splits at spaces)")
         out[name.strip()] = value.strip()
     return out
+
+
+def add_out(p) -> None:
+    """``--out DIR``: the folder a command writes its results in (default results/)."""
+    p.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+
+
+def add_set(p, help: str = "override a parameter") -> None:
+    """``--set NAME=VALUE`` (repeatable): a parameter's value instead of the netlist's."""
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help=help)
+
+
+def add_json(p, instead_of: str = "the table") -> None:
+    """``--json``: one JSON object on stdout instead of the text."""
+    p.add_argument("--json", action="store_true", help=f"print one JSON object instead of {instead_of}")

@@ -17,7 +17,7 @@ from ..errors import InputError
 from ..model.freq_spec import (AC_KEYS, INPUT_AS, TF_KEYS, ac_outputs, check_fields, input_as,
                                source_name, where)
 from ..report.freq_text import mode_summary, modes_table, tf_report
-from .common import CLI, overrides
+from .common import CLI, add_out, add_set, overrides
 
 
 def register(sub) -> None:
@@ -37,8 +37,8 @@ def register(sub) -> None:
                    help="print the transfer_function JSON object {num, den, poles, zeros}")
     t.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                    help="write a Bode plot (default DIR/NAME_tf.png, as netsim run names it)")
-    t.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
-    t.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    add_set(t)
+    add_out(t)
     t.set_defaults(func=cmd_tf)
 
 

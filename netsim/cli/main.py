@@ -10,7 +10,7 @@ import json
 import os
 import sys
 
-from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, overrides
+from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, add_json, add_out, add_set, overrides
 from .progress import simulation_progress
 
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
@@ -185,11 +185,11 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     r = sub.add_parser("run", help="run a netlist's analyses; print a summary; write CSV (and PNG)")
     r.add_argument("netlist", help="the netlist file (YAML)")
-    r.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    add_out(r)
     r.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                    help="write a PNG of the probes (default DIR/NAME.png)")
-    r.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a parameter")
+    add_json(r)
+    add_set(r)
     r.add_argument("--probe", action="append", metavar="P", help="record this probe (repeatable);"
                    " replaces the netlist's probes")
     r.set_defaults(func=cmd_run)
@@ -200,8 +200,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--tol", type=_positive_float, default=1e-6, help="relative tolerance (default 1e-6)")
     c.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                    help="write the overlay plot (default DIR/A_vs_B.png)")
-    c.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    c.add_argument("--out", default="results", metavar="DIR", help="output directory (default results/)")
+    add_json(c)
+    add_out(c)
     from .study import add_measured_arguments
 
     add_measured_arguments(c)   # B may be a measured CSV (Tables IV/V of the paper)
