@@ -272,12 +272,24 @@ def split_header(text: str) -> tuple:
 
 
 def header_row(lines, delimiter: str | None = ",", error=None):
-    """The first content line of `lines` as the header row: (line number, its cells
-    stripped, the delimiter), or None for a file without one.
+    """The first content line of `lines` as the header row.
 
-    `delimiter` None: the one of ``,`` ``;`` tab the line holds most (``,`` if none). A line
-    CSV cannot read is `error(line number, csv.Error)` raised (the caller's error), or the
-    csv.Error itself without `error`."""
+    Parameters
+    ----------
+    lines : Lines or iterable of (int, str)
+        The content lines (line number, text).
+    delimiter : str or None
+        The cells' separator; None: the one of ``,`` ``;`` tab the line holds most (``,``
+        if it holds none), as a measured CSV is read.
+    error : callable, optional
+        ``error(line number, csv.Error)`` -> the exception to raise for a line CSV cannot
+        read (the caller's own error); without it the csv.Error itself is raised.
+
+    Returns
+    -------
+    tuple or None
+        (line number, the cells stripped, the delimiter); None for a file without a line.
+    """
     first = next(iter(lines), None)
     if first is None:
         return None
@@ -294,11 +306,28 @@ def header_row(lines, delimiter: str | None = ",", error=None):
 
 
 def read_csv(path, parse, limit: int = MAX_BYTES, breaks: str = "all", mistake=Exception):
-    """Open a CSV file bounded (`Lines`) and return `parse(lines)`.
+    """Open a CSV file bounded (`Lines`) and return what `parse(lines)` makes of it.
 
-    A `mistake` that `parse` raises (the caller's error for the file's content) is raised
-    once the rest of the file has been read and decoded: a file that cannot be read or is
-    not UTF-8 says so first (a `ReadError`, as any from opening or reading)."""
+    Parameters
+    ----------
+    path : str or path-like
+        The file; only a regular file is read, at most `limit` bytes.
+    parse : callable
+        ``parse(lines)`` -> the result; it reads the header (`header_row`) and the rows
+        (`read_rows`) and raises the caller's errors for the content.
+    limit : int
+        The most bytes read.
+    breaks : str
+        Where lines break: "all" (``str.splitlines``) or "newline" (LF, CR LF, CR).
+    mistake : type or tuple of types
+        The caller's error for the content: raised only once the rest of the file has been
+        read and decoded, so that a file that cannot be read or is not UTF-8 says so first.
+
+    Raises
+    ------
+    ReadError
+        The file is missing, special, too large, unreadable or not UTF-8.
+    """
     with Lines(path, limit, breaks) as lines:
         try:
             return parse(lines)
@@ -325,11 +354,23 @@ def csv_line(cells) -> str:
 
 
 def write_columns(fh, header, columns, block: int = BLOCK) -> None:
-    """Write the header row, then the float `columns` (equal length) row by row.
+    """Write the header row, then the float `columns` row by row.
 
-    The rows are formatted a block at a time (about `block` values), each value as
-    Python's shortest round-trip `repr`: the memory beyond the columns is one block, not a
-    copy of the whole table."""
+    Parameters
+    ----------
+    fh : text file
+        Opened for writing with newline="" (`atomic_write` opens it so).
+    header : list of str
+        The column headers, `name [unit]`; quoted where a header needs it.
+    columns : sequence of array-like
+        The columns (equal lengths), converted to float.
+    block : int
+        About how many values are formatted at a time: the memory beyond the columns is one
+        block, not a copy of the whole table. The text does not depend on it.
+
+    Each value is written as Python's shortest round-trip `repr` (``0.1``, ``nan``,
+    ``-inf``), rows ending with LF: the same text as `csv_writer` writing the reprs.
+    """
     columns = [np.asarray(c, dtype=float).reshape(-1) for c in columns]
     n = columns[0].size if columns else 0
     width = len(columns)
