@@ -162,6 +162,8 @@ def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
 
 
 def _is_displacement(el) -> bool:
+    """Whether an electrical source's waveform is a derivative of another (the dual of a
+    displacement source, which goes back to one)."""
     raw = el.raw.get("waveform")
     return isinstance(raw, dict) and int(raw.get("derivative", 0)) >= 1 and raw.get("shape") != "constant"
 

@@ -13,6 +13,8 @@ from ..model.probes import GROUND
 
 
 def _embedding(net):
+    """A planar embedding of the network with every element's edge subdivided by a midpoint
+    (so parallel elements make a simple graph); an InputError if it is not planar."""
     import networkx as nx
 
     g = nx.Graph()

@@ -68,6 +68,7 @@ def quantity_text(q, env=None) -> str:
 
 
 def node_text(n) -> str:
+    """A node name as YAML reads it back (JSON-quoted unless it is a plain word)."""
     return "ground" if n == GROUND else json.dumps(n) if not str(n).replace("_", "").isalnum() else str(n)
 
 

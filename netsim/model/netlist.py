@@ -100,6 +100,8 @@ class _no_gc:
 
 
 def _build(doc, file, overrides, probe_override, base=None, confine=None) -> Network:
+    """The validated Network of a netlist document: top-level keys checked, parameters
+    evaluated, elements added (parts expanded), probes and analyses parsed."""
     from .analyses import parse_analyses, parse_probes
 
     if not isinstance(doc, LMap):
@@ -139,6 +141,7 @@ def _text(value) -> str:
 
 
 def _check_top(doc: LMap, file: str):
+    """The format version, the analog keys' shapes and no unknown top-level key."""
     if "netsim" not in doc:
         raise InputError("missing format version: the netlist must start with 'netsim: 1'",
                          Pos(file, 1, 1))

@@ -56,10 +56,12 @@ class Element:
 
     @property
     def kind(self) -> str:
+        """Its kind (`netsim.model.kinds`), from its type."""
         return self.etype.kind
 
     @property
     def domain(self) -> str:
+        """Its type's domain (the domain of each of its ports, for a one-port element)."""
         return self.etype.domain
 
     @property
@@ -90,11 +92,13 @@ class Network:
 
     @property
     def base_dir(self) -> str:
+        """The folder that file names in the netlist are relative to."""
         if self.base is not None:
             return self.base
         return os.path.dirname(os.path.abspath(self.file)) if not self.file.startswith("<") else os.getcwd()
 
     def where(self) -> Pos:
+        """The position of the netlist document itself (for messages about it as a whole)."""
         return self.doc.pos
 
     def where_element(self, el, key=None) -> Pos:

@@ -39,6 +39,7 @@ class ProbeRef:
 
     @property
     def is_node(self) -> bool:
+        """True for a probe of nodes (v, x, a of a node or a difference)."""
         return self.letter in "vxa" and not self.element
 
 
