@@ -1,4 +1,5 @@
 """The exact transfer function G(s) of a network from a source to a probe: poles, zeros, gain.
+(About 400 lines: G(s) and the checks that keep it exact belong together.)
 
 The transfer function comes from the assembled descriptor system (E, G, B and the probe
 maps), reduced exactly to ``ẏ = A·y + Σ_k B_k·u⁽ᵏ⁾``, ``probe = P_y·y + Σ_k P_k·u⁽ᵏ⁾``:
