@@ -138,6 +138,7 @@ def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
         back = derived_row(analogy, el.etype.name) if not to_elec and _is_displacement(el) else None
         if back is not None:                    # a displacement source back to what it came from
             new_type, row = back
+        _check_analog(el, new_type, analogy)
         name = element_name(el.name, new_type, taken)
         nodes = ends[el.name]
         de = DualElement(name, new_type, nodes, origin=f"{el.name} ({el.etype.name})")
@@ -159,6 +160,17 @@ def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
     d.ends = ends
     _pair_probes(d, net, ends)
     return d
+
+
+def _check_analog(el, new_type: str, analogy: str):
+    """The analogy table (data) must map a type to one of its kind's analog kind (the kind
+    table's): else the library is inconsistent, an InputError naming both types."""
+    want = KINDS[el.kind].analog_of(analogy)
+    got = element_types()[new_type].kind
+    if got != want:
+        raise InputError(f"element {el.name}: the {analogy} table maps {el.etype.name} ({el.kind})"
+                         f" to {new_type} ({got}), but the analog of a {el.kind} kind is {want}",
+                         el.pos, "correct components/analogies.yaml")
 
 
 def _is_displacement(el) -> bool:
