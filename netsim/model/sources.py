@@ -38,7 +38,7 @@ def _dims(q):
 def build_waveform(raw, pos, vals: Values, unit: str, what: str, base_dir: str):
     """The source's waveform in SI units of `unit` (before the element's own derivative)."""
     from . import waveforms as wf
-    from ..read.units import Quantity, ureg
+    from ..read.units import Quantity
 
     if not isinstance(raw, dict):  # a number or a value with units: a constant
         return wf.Constant(vals.si(raw, pos, what, unit))
