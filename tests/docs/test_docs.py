@@ -68,12 +68,19 @@ def test_the_paths_the_architecture_names_exist():
         assert not missing, f"{name} names paths that do not exist: {missing}"
 
 
-def test_the_architecture_lists_every_subpackage():
-    """Every package folder under netsim/ has its row or its mention in docs/architecture.md."""
-    text = (ROOT / "docs" / "architecture.md").read_text()
-    for init in sorted((ROOT / "netsim").rglob("__init__.py")):
-        if init.parent == ROOT / "netsim":
-            continue
-        rel = init.parent.relative_to(ROOT / "netsim").as_posix()
-        leaf = rel.split("/")[-1]
-        assert f"netsim/{rel}/" in text or f"`{leaf}/`" in text, f"docs/architecture.md does not mention netsim/{rel}/"
+def test_the_architecture_table_names_every_module_of_its_floor():
+    """Each floor's row of the table in docs/architecture.md names every module (and subpackage)
+    directly in that floor's folder, as `name` or `name/`."""
+    rows = {}
+    for line in (ROOT / "docs" / "architecture.md").read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 4 and cells[1].startswith("`netsim/") and cells[1].endswith("/`"):
+            rows[cells[1].strip("`")] = cells[2]
+    floors = sorted(p.parent for p in (ROOT / "netsim").glob("*/__init__.py"))
+    assert sorted(rows) == [f"netsim/{f.name}/" for f in floors], "one row per floor folder"
+    for folder in floors:
+        names = [p.stem for p in folder.glob("*.py") if p.stem != "__init__"]
+        names += [p.parent.name + "/" for p in folder.glob("*/__init__.py")]
+        row = rows[f"netsim/{folder.name}/"]
+        missing = sorted(n for n in names if f"`{n}`" not in row)
+        assert not missing, f"docs/architecture.md's row of netsim/{folder.name}/ does not name {missing}"
