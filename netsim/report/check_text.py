@@ -1,13 +1,13 @@
 """The summary `netsim check` prints of a network (`text`) and its JSON form (`as_dict`).
 
 What is written comes from `netsim.report.check.explain`: domains, nodes, the elements by
-kind (under the kind's title, `netsim.model.kinds.TITLE`) with their values, the states,
+kind (under the kind's title in `netsim.model.kinds.KINDS`) with their values, the states,
 the analyses, the probes and the parameters. Long lists are cut (`LIST_MAX`, `GROUP_MAX`):
 a network of 10⁵ elements is summarised, not listed. Light: no numpy, pint or networkx.
 """
 from __future__ import annotations
 
-from ..model.kinds import TITLE
+from ..model.kinds import KINDS
 from .si import fmt
 
 LIST_MAX = 40   # names listed per line of `netsim check`; longer lists end "... (N more)"
@@ -28,19 +28,25 @@ def _elements_lines(net) -> list:
     els = list(net.elements.values())
     wn = max(len(e.name) for e in els)
     wt = max(len(e.etype.name) for e in els)
-    wc = max(len(f"{e.nodes[0]} -> {e.nodes[1]}") for e in els)
-    for kind in TITLE:
+    wc = max(len(_connection(e)) for e in els)
+    for kind, what in KINDS.items():
         group = [e for e in els if e.kind == kind]
         if not group:
             continue
-        lines.append(f"  {TITLE[kind]} ({len(group)}):")
+        lines.append(f"  {what.title} ({len(group)}):")
         for e in group[:GROUP_MAX]:
             val = fmt(e.value, e.etype.unit) if e.etype.param else _wave_text(e)
-            conn = f"{e.nodes[0]} -> {e.nodes[1]}"
+            conn = _connection(e)
             lines.append(f"    {e.name:<{wn}}  {e.etype.name:<{wt}}  {conn:<{wc}}  {val}")
         if len(group) > GROUP_MAX:
             lines.append(f"    ... ({len(group) - GROUP_MAX} more; `netsim check --json` lists them all)")
     return lines
+
+
+def _connection(el) -> str:
+    """Its nodes as ``p -> n``, port by port (``p0 -> n0, p1 -> n1`` for two ports)."""
+    nodes = el.nodes
+    return ", ".join(f"{nodes[k]} -> {nodes[k + 1]}" for k in range(0, len(nodes), 2))
 
 
 def _wave_text(el) -> str:

@@ -80,8 +80,8 @@ def draw_network(ax, net, pos=None) -> dict:
     bus = max_off + 0.9
     items = []
     for key, group in pairs.items():
-        for i, el in enumerate(group):
-            a, b = pos[el.nodes[0]], pos[el.nodes[1]]
+        for i, br in enumerate(group):
+            el, a, b = br.el, pos[br.p], pos[br.n]
             off = (i - (len(group) - 1) / 2) * PAR_GAP
             L = math.dist(a, b) or 1.0
             d = ((b[0] - a[0]) / L, (b[1] - a[1]) / L)
@@ -103,10 +103,10 @@ def draw_network(ax, net, pos=None) -> dict:
         ax.plot([x, x], [y, y - bus], color="k", lw=1.2)
         if len(group) > 1:
             ax.plot([x + offs[0], x + offs[-1]], [y - bus, y - bus], color="k", lw=1.2)
-        for el, o in zip(group, offs):
-            top, bottom = (x + o, y - bus), (x + o, y - bus - DROP_LEN)
-            a, b = (top, bottom) if el.nodes[1] == GROUND else (bottom, top)
-            side = 1.0 if el.nodes[1] == GROUND else -1.0   # label to the right either way
+        for br, o in zip(group, offs):
+            el, top, bottom = br.el, (x + o, y - bus), (x + o, y - bus - DROP_LEN)
+            a, b = (top, bottom) if br.n == GROUND else (bottom, top)
+            side = 1.0 if br.n == GROUND else -1.0   # label to the right either way
             items.append(place(ax, el, a, b, is_mechanical(el), label_of(el), side=side))
             ground(ax, x + o, y - bus - DROP_LEN, is_mechanical(el))
     fixed = [b for it in items for b in it["obstacles"]]

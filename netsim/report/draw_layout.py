@@ -9,6 +9,7 @@ from `netsim.report.draw_labels`, the width of a symbol from `netsim.report.draw
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 from ..model import kinds
 from ..model.probes import GROUND
@@ -20,28 +21,44 @@ DROP_MIN = 1.6         # shortest distance between elements that hang from one n
 DROP_DEPTH = 4.6       # from a node to below the ground symbols of its drops
 
 
-def parallel_groups(net) -> dict:
-    """Elements between two nodes, grouped by their pair of nodes."""
-    out = {}
+class Branch(NamedTuple):
+    """One port of an element, drawn as an edge from node `p` to node `n` (an element of one
+    port, a two-terminal element, is one branch)."""
+
+    el: object
+    p: str
+    n: str
+
+
+def branches(net):
+    """Every port of every element as a `Branch`, in netlist order."""
     for el in net.elements.values():
-        a, b = el.nodes
-        if GROUND not in (a, b):
-            out.setdefault(frozenset((a, b)), []).append(el)
+        nodes = el.nodes
+        for k in range(0, len(nodes), 2):
+            yield Branch(el, nodes[k], nodes[k + 1])
+
+
+def parallel_groups(net) -> dict:
+    """Branches between two nodes, grouped by their pair of nodes."""
+    out = {}
+    for br in branches(net):
+        if GROUND not in (br.p, br.n):
+            out.setdefault(frozenset((br.p, br.n)), []).append(br)
     return out
 
 
 def ground_drops(net) -> dict:
-    """node -> (the elements that hang from it to ground, their x offsets under the node,
+    """node -> (the branches that hang from it to ground, their x offsets under the node,
     the left and the right end of the group with its labels, relative to the node)."""
     groups = {}
-    for el in net.elements.values():
-        a, b = el.nodes
+    for br in branches(net):
+        a, b = br.p, br.n
         if GROUND in (a, b) and a != b:
-            groups.setdefault(b if a == GROUND else a, []).append(el)
+            groups.setdefault(b if a == GROUND else a, []).append(br)
     out = {}
     for node, group in groups.items():
         lefts, rights = [], []
-        for el in group:      # the label to the right of each symbol, signs to its left
+        for el in (br.el for br in group):   # the label right of each symbol, signs to its left
             mech = is_mechanical(el)
             half = half_width(el, mech)
             lefts.append(max(half, sign_reach(el, mech)))
@@ -60,8 +77,8 @@ def _edge_need(group, a, b) -> float:
     the node names for an element on the edge, inside the bracket for a parallel one."""
     names = max(text_size(str(a), NODE_FS, True)[0], text_size(str(b), NODE_FS, True)[0])
     need = SPACING
-    for i, el in enumerate(group):
-        w = label_size(label_of(el))[0]
+    for i, br in enumerate(group):
+        w = label_size(label_of(br.el))[0]
         if len(group) > 1:
             need = max(need, (w + 2 * GAP) / 0.6)
         if i - (len(group) - 1) / 2 == 0:
@@ -111,10 +128,9 @@ def layout(net, also=()) -> dict:
 
     g = nx.Graph()
     g.add_nodes_from(net.nodes)
-    for el in net.elements.values():
-        a, b = el.nodes
-        if GROUND not in (a, b):
-            g.add_edge(a, b)
+    for br in branches(net):
+        if GROUND not in (br.p, br.n):
+            g.add_edge(br.p, br.n)
     needs = needs_of([(net, None)] + list(also))
     src_nodes = {n for el in net.elements.values() if el.kind in kinds.SOURCES for n in el.nodes}
     pos, x0 = {}, 0.0

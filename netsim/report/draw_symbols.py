@@ -6,7 +6,8 @@ a zigzag for a through store, a dashpot for a dissipator, hatched ground) or ``c
 domain (its file's ``drawing:`` key in components/); a domain file without one is drawn
 mechanically when its across variable is a velocity. The two source kinds look alike in both
 styles: a circle with + and − (and an x when the source is driven by a derivative of its
-waveform, a displacement source) or with an arrow (p -> n).
+waveform, a displacement source) or with an arrow (p -> n). A kind without a symbol of its
+own is a plain rectangle on each of its ports.
 
 A symbol is a list of polylines in (u, w): u along the edge in [-0.5, 0.5] (times the
 symbol's length), w across it in absolute units; plus circles (u, w, r) and texts (u, w, text).
@@ -89,6 +90,12 @@ def _through_source():
     return [[(-0.5, 0.0), (-0.25, 0.0)], [(0.25, 0.0), (0.5, 0.0)]] + arrow, [(0.0, 0.0, 0.25)], []
 
 
+def _block():
+    """A plain rectangle: a kind with no symbol of its own yet (one per port of the element)."""
+    block = [(-0.35, -0.2), (0.35, -0.2), (0.35, 0.2), (-0.35, 0.2), (-0.35, -0.2)]
+    return [[(-0.5, 0.0), (-0.35, 0.0)], block, [(0.35, 0.0), (0.5, 0.0)]], [], []
+
+
 # kind -> (its mechanical symbol, its circuit symbol)
 _PASSIVE = {kinds.A: (_box, _plates), kinds.T: (_zigzag, _coil),
             kinds.D: (_dashpot, lambda: _zigzag(n=8, amp=0.14))}
@@ -113,7 +120,9 @@ def symbol(el, mech: bool):
         return _PASSIVE[el.kind][0 if mech else 1]()
     if el.kind == kinds.ACROSS_SOURCE:
         return _across_source("x" if el.etype.derivative else "")
-    return _through_source()
+    if el.kind == kinds.THROUGH_SOURCE:
+        return _through_source()
+    return _block()
 
 
 def half_width(el, mech) -> float:
