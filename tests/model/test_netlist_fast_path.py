@@ -144,3 +144,27 @@ def test_ground_in_any_case_on_both_paths(monkeypatch):
         fast = outcome(text)
         if fast[0] == "ok":
             assert not {"GND", "Ground", "gNd"} & set(fast[2]), text
+
+
+def test_ports_on_both_paths(monkeypatch):
+    """Elements with ports: the fast path's elements have the same ports (nodes and domain
+    of each) as the careful path's, one port per two-terminal element."""
+    def ports(text):
+        try:
+            net = netsim.loads(text, file="f.yaml")
+        except NetsimError:             # a random netlist with a mistake: test_random_netlists
+            return []
+        return [(e.name, e.ports) for e in net.elements.values()]
+
+    rnd = random.Random(11)
+    seen = 0
+    for _ in range(60):
+        text = netlist_text(rnd, 15)
+        fast = ports(text)
+        seen += len(fast)
+        with monkeypatch.context() as m:
+            m.setattr(netlist, "_fast_types", lambda types, default_domain: {})
+            assert ports(text) == fast
+        for _name, el_ports in fast:
+            assert len(el_ports) == 1 and el_ports[0].domain in ("translational", "electrical")
+    assert seen > 60
