@@ -134,11 +134,14 @@ def _ports(tname: str, spec, domain: str) -> tuple:
 
 @lru_cache(maxsize=None)
 def domains() -> dict[str, Domain]:
-    """Every domain of the library, by name."""
+    """Every domain of the library, by name (a name two files define is an InputError)."""
     out = {}
     for path in sorted(components_dir().glob("*.yaml")):
         if path.name != "analogies.yaml":
             dom = _load_domain(path)
+            if dom.name in out:             # one domain in two files: one would hide the other
+                raise InputError(f"domain '{dom.name}' is defined twice: in {out[dom.name].file}"
+                                 f" and in {dom.file}", Pos(dom.file, 1, 1))
             out[dom.name] = dom
     return out
 

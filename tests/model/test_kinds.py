@@ -103,3 +103,15 @@ def test_node_count_follows_the_ports():
     el = loads(net("{type: spring, nodes: [a, ground], k: 1}")).elements["X"]
     assert el.nodes == ("a", "ground") and [p.nodes for p in el.ports] == [("a", "ground")]
     assert el.ports[0].domain == "translational"
+
+
+def test_duplicate_domain_name(tmp_path, library_at):
+    """Two files of one domain: an error naming both, not one file hiding the other."""
+    lib = tmp_path / "components"
+    shutil.copytree(COMPONENTS, lib)
+    (lib / "electrical2.yaml").write_text((lib / "electrical.yaml").read_text())
+    library_at(lib)
+    with pytest.raises(InputError, match="domain 'electrical' is defined twice") as err:
+        library.domains()
+    assert str(lib / "electrical.yaml") in err.value.message
+    assert str(lib / "electrical2.yaml") in err.value.message
