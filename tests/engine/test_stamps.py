@@ -103,7 +103,7 @@ def test_through_probe_rows():
 def test_a_two_port_kind_needs_only_the_table_and_the_library(tmp_path, monkeypatch):
     """An ideal transformer (the next issue's coupler, not a kind of netsim yet), added as one
     entry of the kind table and one type of a copy of the library, loads with four nodes in
-    two ports, stamps and simulates with no other code. Reference: by hand, v(in) = n·v(out)
+    two ports, stamps, simulates and has its symbolic transfer function with no other code. Reference: by hand, v(in) = n·v(out)
     and through(b) = −n·through(a): 1 V, n = 2, 10 ohm give v(out) = 0.5 V, i(R) = 0.05 A and
     the source's i(V) = −0.025 A (the power 0.025 W of the resistor)."""
     import shutil
@@ -142,6 +142,10 @@ def test_a_two_port_kind_needs_only_the_table_and_the_library(tmp_path, monkeypa
                                              [1, 0, 0, 0], [1, -2, 0, 0]]
         res = netsim.simulate(net)
         assert np.allclose(res.values[:, -1], [1.0, 0.5, 0.05, -0.025], rtol=1e-12, atol=1e-15)
+        from netsim.analysis.symbolic import symbolic_transfer_function
+
+        tf = symbolic_transfer_function(net, "V", "v(out)")     # the same stamp, in s
+        assert (str(tf.num), str(tf.den)) == ("1", "2")
     finally:
         monkeypatch.delenv("NETSIM_COMPONENTS")
         for fn in caches:
