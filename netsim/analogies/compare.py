@@ -291,7 +291,18 @@ def plan_units(net_a, net_b) -> list:
 
 
 def plan(net_a, net_b) -> tuple:
-    """The pairs (A probe, B probe, factor B→A) and A's probes left unpaired."""
+    """Pair the probes of two netlists, without simulating.
+
+    Parameters
+    ----------
+    net_a, net_b : Network
+
+    Returns
+    -------
+    tuple
+        (pairs, unpaired): pairs are (A's probe, B's probe, factor) with B × factor in A's
+        units; unpaired are A's (or the source's) probe texts with no partner.
+    """
     from ..model.analyses import resolve_probe
 
     b_is_analog = _is_analog_of(net_b, net_a)
@@ -337,7 +348,29 @@ def plan(net_a, net_b) -> tuple:
 
 
 def compare(net_a, net_b, tol: float = 1e-6, progress=None) -> Comparison:
-    """Simulate both netlists on A's time grid and compare the paired probes."""
+    """Simulate both netlists on A's time grid and compare the paired probes.
+
+    Parameters
+    ----------
+    net_a, net_b : Network
+        A and B; when one says `analog_of:` the other, its probes pair through its `map:`
+        and its values are scaled into the other's units (`plan`).
+    tol : float
+        A pair is ok when max |A − B| is at most `tol` times A's RMS.
+    progress : callable, optional
+        Called with the simulated time reached, by each of the two runs.
+
+    Returns
+    -------
+    Comparison
+        The pairs with their RMS values and differences, both signals on A's grid, the
+        units, A's probes left unpaired and the pairs whose units do not correspond.
+
+    Raises
+    ------
+    InputError
+        No probe pairs, or neither netlist has a transient analysis.
+    """
     import copy
 
     from ..engine.transient import simulate_transient

@@ -117,7 +117,27 @@ def _png(net, out_dir, plot, suffix) -> str:
 
 
 def run_analysis(net, kind, analysis, out_dir, plot, as_json):
-    """Run one analysis `ac`, `transfer_function` or `modes`; return (dict_for_json, text)."""
+    """Run one frequency-domain analysis of a netlist for `netsim run`.
+
+    Parameters
+    ----------
+    net : Network
+    kind : {"ac", "transfer_function", "modes"}
+    analysis : netsim.model.analyses.Other
+        Its fields (`spec`) and position.
+    out_dir : str
+        Where the ac CSV (and the PNGs) go.
+    plot : str or None
+        None: no plot; "": the default PNG names; else the PNG (suffixed per analysis
+        when the netlist plots more than one).
+    as_json : bool
+        The caller prints JSON (the text is made either way).
+
+    Returns
+    -------
+    tuple
+        (a JSON-ready dict, the text for the terminal).
+    """
     spec, pos = analysis.spec or {}, analysis.pos
     if kind == "transfer_function":
         check_fields(spec, TF_KEYS, kind)

@@ -63,7 +63,23 @@ def frequency_analyses(net):
 
 
 def explain(net) -> Report:
-    """Everything `netsim check` says about a loaded network (topology errors kept, not raised)."""
+    """Everything `netsim check` says about a loaded network.
+
+    Parameters
+    ----------
+    net : Network
+
+    Returns
+    -------
+    Report
+        Its states, its warnings (`Note`s, in print order) and its `TopologyError` if the
+        network is singular (kept, not raised: `netsim check` prints the rest first).
+
+    Raises
+    ------
+    InputError
+        A frequency analysis, `analog_of`, `map` or `scale` that running would refuse.
+    """
     from ..engine.topology import TopologyError, check
 
     frequency_analyses(net)

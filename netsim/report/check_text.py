@@ -59,7 +59,19 @@ def _wave_text(el) -> str:
 
 
 def text(rep) -> str:
-    """The human summary printed on stdout."""
+    """The summary `netsim check` prints on stdout.
+
+    Parameters
+    ----------
+    rep : netsim.report.check.Report
+        What `explain` found.
+
+    Returns
+    -------
+    str
+        Lines of the netlist's name, domains, nodes, elements by kind, states, analyses,
+        probes and parameters (no newline at the end; the warnings go to stderr apart).
+    """
     from ..model.library import domains
 
     net = rep.net

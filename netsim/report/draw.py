@@ -73,7 +73,20 @@ def place(ax, el, a, b, mech, label, side=1.0, color="k") -> dict:
 
 
 def draw_network(ax, net, pos=None) -> dict:
-    """Draw `net` on a matplotlib axes; returns the node positions used."""
+    """Draw `net` on a matplotlib axes: wires, symbols, ground symbols, node names, labels.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    net : Network
+    pos : dict, optional
+        Node -> (x, y); default `netsim.report.draw_layout.layout(net)`.
+
+    Returns
+    -------
+    dict
+        The node positions used.
+    """
     pos = dict(pos or layout(net))
     pairs, drops = parallel_groups(net), ground_drops(net)
     max_off = max([(len(v) - 1) / 2 * PAR_GAP for v in pairs.values()] + [0.0])
@@ -166,11 +179,24 @@ def _node_map(net, src) -> dict | None:
 
 
 def draw_file(net, png: str, with_source: bool = True) -> tuple:
-    """Write the picture of `net` (beside its `analog_of` network) as PNG, PDF or SVG by the
-    suffix of `png`; returns (path, names drawn).
+    """Write the picture of `net`, beside its `analog_of` network, as PNG, PDF or SVG.
 
     The drawing is at INCH inches per unit (less when it would be wider than MAX_WIDTH,
     with every text smaller in proportion): labels were spaced for exactly that.
+
+    Parameters
+    ----------
+    net : Network
+    png : str
+        The file to write; its suffix picks the format (another suffix: InputError, raised
+        before drawing).
+    with_source : bool
+        Draw the network `net` is the `analog_of` beside it (when its file is there).
+
+    Returns
+    -------
+    tuple
+        (the path written, the names of the networks drawn, left to right).
     """
     from .plotting import _pyplot, image_format, save, wrap
 

@@ -118,11 +118,20 @@ def _extent(needs, n) -> tuple:
 
 
 def layout(net, also=()) -> dict:
-    """Positions (x, y) of the non-ground nodes: chains on a line, else planar or spring
-    layout; spread so that labels and the elements that hang from nodes keep apart.
+    """Positions of the non-ground nodes: chains on a line, else a planar or spring layout,
+    spread so that labels and the elements that hang from nodes keep apart.
 
-    `also`: (network, {node of net: node of network}) of analogs drawn at the same positions,
-    whose labels need room too.
+    Parameters
+    ----------
+    net : Network
+    also : sequence of (Network, dict)
+        Analogs drawn at the same positions, each with its node map {node of net: node of
+        the analog}: their labels need room too.
+
+    Returns
+    -------
+    dict
+        Node -> (x, y) in drawing units; connected components side by side.
     """
     import networkx as nx
 

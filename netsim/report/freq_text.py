@@ -50,7 +50,17 @@ def _db(g) -> str:
 
 
 def modes_table(mode_list) -> list:
-    """Lines describing each mode: pole, f_n, ζ, time constant and what kind of mode it is."""
+    """The table of modes: pole, f_n, ζ, time constant and what kind of motion each is.
+
+    Parameters
+    ----------
+    mode_list : list of netsim.analysis.modes.Mode
+
+    Returns
+    -------
+    list of str
+        The header row and one row per mode, indented four spaces, the last column free.
+    """
     rows = [("pole [1/s]", "f_n [Hz]", "zeta", "tau [s]", "kind")]
     for m in mode_list:
         zeta = "-" if m.damping_ratio is None else f"{m.damping_ratio:.4g}"
@@ -119,7 +129,21 @@ def mode_summary(net, mode_list, stage_list) -> list:
 
 
 def tf_report(net, tf, sym=None) -> str:
-    """The terminal report of a transfer function: G(s), poles, zeros, gains, modes, notes."""
+    """The terminal report of a transfer function (`netsim tf`, `netsim run`'s transfer_function).
+
+    Parameters
+    ----------
+    net : Network
+    tf : netsim.analysis.transfer.TransferFunction
+    sym : tuple, optional
+        (the symbolic G(s), its largest relative difference from `tf`), for ``--symbolic``.
+
+    Returns
+    -------
+    str
+        G(s) as a fraction, poles, zeros, DC gain, the modes of G with the stages, the
+        resonances, |G| and phase at the source's excitation frequencies, and notes.
+    """
     from ..analysis.responses import excitation_frequencies, frequency_range, resonances
     from ..analysis.transfer import poly_text
     from ..analysis.modes import group_modes, stages

@@ -154,6 +154,18 @@ def transient_figure(res):
 
 
 def plot_transient(res, path) -> str:
-    """Write the time plot of a transient result (PNG, PDF or SVG by the suffix)."""
+    """Write the time plot of a transient result, one panel per probe.
+
+    Parameters
+    ----------
+    res : netsim.model.results.TransientResult
+    path : str or os.PathLike
+        PNG, PDF or SVG by its suffix (another suffix: InputError, before drawing).
+
+    Returns
+    -------
+    str
+        The path written (atomically: a temporary file renamed).
+    """
     image_format(path)   # refuse a bad suffix before drawing
     return save(transient_figure(res), path)
