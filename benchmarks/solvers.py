@@ -8,7 +8,7 @@ assembly (`netsim.load`, `netsim.engine.assemble.assemble`), at h = the output s
 (medians of batches, in-process, one core busy):
 - SuperLU (scipy.sparse.linalg.splu, COLAMD column order): `lu.solve(b)`;
 - SuperLU on the RCM-reordered matrix with its natural order;
-- banded LAPACK after RCM as netsim does it: `netsim.engine.linsolve.Factored(...).solve(b)` (dgbtrs
+- banded LAPACK after RCM as netsim does it: `netsim.engine.integrators.linsolve.Factored(...).solve(b)` (dgbtrs
   plus the permutation gather and scatter), and the bare `dgbtrs` call;
 - KLU (PyPI wheel `pyklu`, module PyKLU) when it is importable.
 netsim's per-step cost is its Stepper's run time (pilot march included) divided by the
