@@ -161,7 +161,7 @@ def plot_sweep(plan, out, path) -> str:
     """A line per metric for one varied parameter; a heat map per metric for two."""
     import numpy as np
 
-    from ..report.plotting import _pyplot, save
+    from ..report.plotting import pyplot as _pyplot, save
 
     if len(plan.varies) > 2:
         raise InputError("--plot draws one or two varied parameters", CLI, "the CSV has every point")
@@ -275,7 +275,7 @@ def compare_measured(args) -> int:
 
 def plot_measured(cmp, path) -> str:
     """Overlay of measured (dots) and simulated (line) per pair, the difference beneath."""
-    from ..report.plotting import _pyplot, save
+    from ..report.plotting import pyplot as _pyplot, save
 
     plt = _pyplot()
     n = len(cmp.aligned)

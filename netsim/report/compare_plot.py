@@ -5,7 +5,7 @@ module only draws it. matplotlib is imported when a plot is asked for.
 """
 from __future__ import annotations
 
-from .plotting import _pyplot, image_format, save, si_axis, wrap   # light: matplotlib inside
+from .plotting import image_format, pyplot, save, si_axis, wrap   # light: matplotlib inside
 
 
 def plot_comparison(cmp, path, title: str = "") -> str:
@@ -27,7 +27,7 @@ def plot_comparison(cmp, path, title: str = "") -> str:
         The path written.
     """
     image_format(path)   # refuse a bad suffix before drawing
-    plt = _pyplot()
+    plt = pyplot()
     n = len(cmp.pairs)
     width = 8.0
     fig, axes = plt.subplots(2 * n, 1, sharex=True, figsize=(width, 0.8 + 2.4 * n), squeeze=False,

@@ -198,7 +198,7 @@ def draw_file(net, png: str, with_source: bool = True) -> tuple:
     tuple
         (the path written, the names of the networks drawn, left to right).
     """
-    from .plotting import _pyplot, image_format, save, wrap
+    from .plotting import image_format, pyplot, save, wrap
 
     image_format(png)   # refuse a bad suffix before drawing
     src = _source_of(net) if with_source else None
@@ -209,7 +209,7 @@ def draw_file(net, png: str, with_source: bool = True) -> tuple:
         positions = [p_src, {k: p_src[v] for k, v in nmap.items()}]
     else:
         positions = [layout(n) for n in nets]
-    plt = _pyplot()
+    plt = pyplot()
     fig = plt.figure()
     axes = [fig.add_axes((0.0, 0.0, 1.0, 1.0)) for _ in nets]
     for ax, n, pos in zip(axes, nets, positions):

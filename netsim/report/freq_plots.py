@@ -12,7 +12,7 @@ def bode_figure(title, f, curves, marks=()):
     prefixes; `curves` are (label, unit, H), `marks` (label, Hz) vertical lines."""
     from matplotlib.ticker import EngFormatter, LogLocator, MaxNLocator, NullFormatter
 
-    from .plotting import _pyplot, pretty_unit, wrap
+    from .plotting import pretty_unit, pyplot as _pyplot, wrap
 
     f = np.atleast_1d(np.asarray(f, float))
     units = list(dict.fromkeys(u for _, u, _ in curves))

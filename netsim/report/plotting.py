@@ -12,7 +12,8 @@ FORMATS = ("png", "pdf", "svg")   # what matplotlib writes without extra package
 _METADATA = {"pdf": {"CreationDate": None}, "svg": {"Date": None}}
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib.pyplot on the Agg backend (files only, no display), imported when first asked."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -45,7 +46,7 @@ def save(fig, path, dpi: int = 110) -> str:
         return atomic_write(path, lambda fh: fig.savefig(fh, format=fmt, dpi=dpi,
                                                          metadata=_METADATA.get(fmt)), mode="wb")
     finally:
-        _pyplot().close(fig)
+        pyplot().close(fig)
 
 
 def pretty_unit(unit: str) -> str:
@@ -136,7 +137,7 @@ def wrap(text: str, fontsize: float, width_in: float) -> str:
 
 def transient_figure(res):
     """One time series per probe, stacked with a shared time axis, SI prefixes on the axes."""
-    plt = _pyplot()
+    plt = pyplot()
     n = len(res.probes)
     width = 8.0
     fig, axes = plt.subplots(n, 1, sharex=True, figsize=(width, 1.0 + 1.6 * n), squeeze=False,

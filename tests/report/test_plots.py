@@ -138,7 +138,7 @@ def test_unknown_suffix_is_an_input_error(tmp_path, capsys, argv):
 
 
 def test_save_refuses_before_writing(tmp_path):
-    from netsim.report.plotting import _pyplot, image_format, save
+    from netsim.report.plotting import image_format, pyplot as _pyplot, save
 
     fig = _pyplot().figure()
     with pytest.raises(InputError) as exc:
