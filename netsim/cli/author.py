@@ -64,7 +64,8 @@ def cmd_draw(args) -> int:
         check_writable(args.out, folder=True, what="the drawing")
         check_name(net, args.out)
     png = args.output or os.path.join(args.out, f"{net.name}_network.png")
-    path, names = draw_file(net, png, with_source=not args.single)
+    path, names = draw_file(net, png, with_source=not args.single,
+                            warn=lambda msg: print(f"netsim: warning: {msg}", file=sys.stderr))
     print(f"wrote {path}: {' | '.join(names)}")
     return 0
 

@@ -31,18 +31,25 @@ def _resolve(name: str) -> str:
     return resolve_name(name)
 
 
+def check_plot(path: str) -> None:
+    """An explicit --plot file: a suffix netsim can write, in a place it can write (else an
+    input error at once, before anything is simulated)."""
+    from ..model.results import check_writable
+    from ..report.plotting import image_format
+
+    image_format(path)
+    check_writable(path, what="the plot")
+
+
 def check_outputs(net, out_dir: str, plot: str | None) -> None:
     """Before a run: the results folder, an explicit --plot PNG and the file names derived
     from the netlist's name can all be written (else an input error, and nothing is run)."""
     from ..model.results import check_name, check_writable
 
-    from ..report.plotting import image_format
-
     check_writable(out_dir, folder=True, what="results")
     check_name(net, out_dir)
     if plot:
-        image_format(plot)                  # a suffix netsim cannot write: refused at once
-        check_writable(plot, what="the plot")
+        check_plot(plot)
 
 
 def cmd_run(args) -> int:
@@ -106,18 +113,13 @@ def cmd_compare(args) -> int:
         return compare_measured(args)
     net_a = netsim.load(_resolve(args.a))
     net_b = netsim.load(_resolve(args.b))
-    if args.plot is not None:
+    if args.plot:
+        check_plot(args.plot)
+    elif args.plot is not None:
         from ..model.results import check_writable
 
-        if args.plot:
-            from ..report.plotting import image_format
-
-            image_format(args.plot)
-            check_writable(args.plot, what="the plot")
-        else:
-            check_writable(args.out, folder=True, what="results")
-            check_writable(os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png"),
-                           what="the plot")
+        check_writable(args.out, folder=True, what="results")
+        check_writable(os.path.join(args.out, f"{net_a.name}_vs_{net_b.name}.png"), what="the plot")
     cmp = compare(net_a, net_b, tol=args.tol)
     for p in cmp.unpaired:
         print(f"netsim: warning: probe {p} of {net_a.name} has no partner in {net_b.name}",

@@ -148,21 +148,19 @@ def draw_network(ax, net, pos=None) -> dict:
     return pos
 
 
-def _source_of(net):
-    """The network this netlist is the `analog_of`, or None."""
-    import netsim
+def _source_of(net, warn):
+    """The network this netlist is the `analog_of`, or None (`warn` told why, if it names one)."""
+    from ..model.netlist import load
 
     ref = net.doc.get("analog_of")
     if not isinstance(ref, str):
         return None
     path = os.path.join(net.base_dir, ref)
     if not os.path.isfile(path):
-        import sys
-
-        print(f"netsim: warning: analog_of {ref!r} not found; drawing {net.name} alone",
-              file=sys.stderr)
+        if warn is not None:
+            warn(f"analog_of {ref!r} not found; drawing {net.name} alone")
         return None
-    return netsim.load(path)
+    return load(path)
 
 
 def _node_map(net, src) -> dict | None:
@@ -178,7 +176,7 @@ def _node_map(net, src) -> dict | None:
     return out if set(out) == set(net.nodes) else None
 
 
-def draw_file(net, png: str, with_source: bool = True) -> tuple:
+def draw_file(net, png: str, with_source: bool = True, warn=None) -> tuple:
     """Write the picture of `net`, beside its `analog_of` network, as PNG, PDF or SVG.
 
     The drawing is at INCH inches per unit (less when it would be wider than MAX_WIDTH,
@@ -192,6 +190,9 @@ def draw_file(net, png: str, with_source: bool = True) -> tuple:
         before drawing).
     with_source : bool
         Draw the network `net` is the `analog_of` beside it (when its file is there).
+    warn : callable, optional
+        Called with a message when `analog_of` names a file that is not there (the
+        command line prints it as a warning).
 
     Returns
     -------
@@ -201,7 +202,7 @@ def draw_file(net, png: str, with_source: bool = True) -> tuple:
     from .plotting import image_format, pyplot, save, wrap
 
     image_format(png)   # refuse a bad suffix before drawing
-    src = _source_of(net) if with_source else None
+    src = _source_of(net, warn) if with_source else None
     nets = [src, net] if src is not None else [net]
     nmap = _node_map(net, src) if src is not None else None
     if nmap:
