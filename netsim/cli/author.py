@@ -52,12 +52,12 @@ def cmd_schema(args) -> int:
 
 def cmd_draw(args) -> int:
     """`netsim draw NETLIST [-o PNG]`: the network's picture (with its source network for a dual)."""
-    import netsim
+    from ..model.netlist import load
     from ..report.draw import draw_file
 
     from ..model.results import check_name, check_writable
 
-    net = netsim.load(args.netlist)
+    net = load(args.netlist)
     if args.output:
         check_writable(args.output, what="the drawing")
     else:
@@ -72,14 +72,14 @@ def cmd_draw(args) -> int:
 
 def cmd_check(args) -> int:
     """`netsim check NETLIST`: print the summary; warnings on stderr; 2 on input errors, 3 singular."""
+    from ..model.netlist import load
     import json
 
-    import netsim
     from ..report.check import explain
 
     from ..model.results import check_name
 
-    net = netsim.load(args.netlist, overrides=overrides(args.set))
+    net = load(args.netlist, overrides=overrides(args.set))
     check_name(net)   # `run` could not name its results after it
     rep = explain(net)
     if getattr(args, "json", False):

@@ -44,10 +44,10 @@ def register(sub) -> None:
 
 def cmd_tf(args) -> int:
     """`netsim tf`: print the report (or the JSON object); write the Bode PNG with --plot."""
-    import netsim
+    from ..model.netlist import load
     from ..analysis.transfer import transfer_function
 
-    net = netsim.load(args.netlist, overrides=overrides(args.set))
+    net = load(args.netlist, overrides=overrides(args.set))
     an = net.analyses.get("transfer_function")
     spec = an.spec if an is not None else {}
     check_fields(spec, TF_KEYS, "transfer_function")

@@ -54,10 +54,12 @@ def check_outputs(net, out_dir: str, plot: str | None) -> None:
 
 def cmd_run(args) -> int:
     """Run every analysis of a netlist; print the summary (or JSON); write CSV and PNG."""
-    import netsim
+    from ..engine.transient import simulate_transient
+    from ..model.netlist import load
+    from ..report.plotting import plot_transient
     from ..errors import InputError
 
-    net = netsim.load(args.netlist, overrides=overrides(args.set), probes=args.probe or None)
+    net = load(args.netlist, overrides=overrides(args.set), probes=args.probe or None)
     if not net.analyses:
         raise InputError("the netlist has no analyses to run", net.where(),
                          "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
@@ -77,7 +79,7 @@ def cmd_run(args) -> int:
             continue
         prog = simulation_progress(an.stop, sys.stderr.isatty())
         try:
-            res = netsim.simulate(net, an, progress=prog)
+            res = simulate_transient(net, an, None, prog)
         finally:
             prog.clear()
         csv_path = res.to_csv(os.path.join(out_dir, f"{net.name}.csv"))
@@ -86,7 +88,7 @@ def cmd_run(args) -> int:
         report["analyses"]["transient"] = entry
         if args.plot is not None:
             png = args.plot or os.path.join(out_dir, f"{net.name}.png")
-            netsim.plot(res, png)
+            plot_transient(res, png)
             entry_png = png
         else:
             entry_png = None
@@ -102,7 +104,7 @@ def cmd_run(args) -> int:
 
 def cmd_compare(args) -> int:
     """Simulate two netlists side by side; exit 0 when every pair is within --tol, else 1."""
-    import netsim
+    from ..model.netlist import load
     from ..analogies.compare import compare
     from ..report.compare_plot import plot_comparison
 
@@ -111,8 +113,8 @@ def cmd_compare(args) -> int:
 
         args.a = _resolve(args.a)
         return compare_measured(args)
-    net_a = netsim.load(_resolve(args.a))
-    net_b = netsim.load(_resolve(args.b))
+    net_a = load(_resolve(args.a))
+    net_b = load(_resolve(args.b))
     if args.plot:
         check_plot(args.plot)
     elif args.plot is not None:
@@ -144,18 +146,18 @@ def cmd_compare(args) -> int:
 
 def cmd_dual(args) -> int:
     """Write the analog netlist of the other domain (stdout, or -o FILE)."""
-    import netsim
+    from ..model.netlist import load, loads
     from ..analogies.dual import build, dual_name, write
     from ..model.results import atomic_write, check_name, check_writable
 
-    net = netsim.load(args.netlist, overrides=overrides(args.set))
+    net = load(args.netlist, overrides=overrides(args.set))
     check_name(net, os.path.dirname(args.output or "") or ".",
                len(dual_name(net.name, args.analogy, args.scale)) - len(net.name))
     if args.output:
         check_writable(args.output, what="the netlist")
     d = build(net, args.analogy, args.scale)
     text = write(d, args.output)
-    netsim.loads(text, file=args.output or "<dual>")   # what we write must load
+    loads(text, file=args.output or "<dual>")   # what we write must load
     for p in d.unpaired:
         print(f"netsim: warning: probe {p} has no single {args.analogy} counterpart; left out",
               file=sys.stderr)
@@ -181,7 +183,7 @@ def _positive_float(text):
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="netsim", description="Simulate mechanical and electrical networks written as"
                 " YAML netlists (modified nodal analysis), and their analogs.")
-    import netsim   # the public API's version (this module is the edge above the facade)
+    import netsim   # its version: a constant of the root package (not its API)
 
     p.add_argument("--version", action="version", version=f"netsim {netsim.__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
