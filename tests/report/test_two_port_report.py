@@ -23,7 +23,10 @@ TEXT = ("netsim: 1\nname: tr\ndomain: electrical\nelements:\n"
 
 @pytest.fixture
 def transformer_net(tmp_path, monkeypatch):
-    """The network V -> X (n = 2) -> R, with the transformer kind and type added."""
+    """The network V -> X (n = 2) -> R, with the transformer kind and type added.
+
+    The kind and the library type are test_stamps.py's, written again on purpose until a
+    shared fixture in conftest.py holds them (one test file does not import another)."""
     lib = tmp_path / "components"
     shutil.copytree(Path(__file__).resolve().parents[2] / "components", lib)
     with open(lib / "electrical.yaml", "a") as fh:
