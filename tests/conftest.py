@@ -80,6 +80,9 @@ def run(args, cwd=None) -> tuple:
     return status, out.getvalue(), err.getvalue()
 
 
+# The folders as fixtures: five one-line functions kept explicit (a fixture is found by its
+# function's name; generating them would hide the names tests ask for).
+
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
