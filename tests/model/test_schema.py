@@ -11,7 +11,7 @@ import yaml
 
 jsonschema = pytest.importorskip("jsonschema")
 
-from conftest import OTHER_NETLISTS, ROOT, SHIPPED_NETLISTS  # noqa: E402
+from conftest import OTHER_NETLISTS, ROOT, SHIPPED_NETLISTS, run  # noqa: E402
 from netsim.cli.main import main  # noqa: E402
 from netsim.model.library import element_types, parts  # noqa: E402
 from netsim.model.netlist import TOP_KEYS  # noqa: E402
@@ -45,9 +45,10 @@ def test_checked_in_file_is_current():
         assert fh.read() == schema_text(), "run `python -m netsim.model.schema` to regenerate it"
 
 
-def test_netsim_schema_prints_it(capsys, tmp_path):
-    assert main(["schema"]) == 0
-    assert json.loads(capsys.readouterr().out) == schema()
+def test_netsim_schema_prints_it(tmp_path):
+    status, out, _ = run(["schema"])
+    assert status == 0
+    assert json.loads(out) == schema()
     out = tmp_path / "s.json"
     assert main(["schema", "-o", str(out)]) == 0
     assert json.loads(out.read_text()) == schema()
