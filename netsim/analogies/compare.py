@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..model.kinds import KINDS, A
 from ..model.probes import GROUND, is_ground, parse_probe
 from ..tables import table_text
 
@@ -214,6 +215,9 @@ def _scale_units(analog) -> dict:
     return out
 
 
+ANALOGIES = tuple(name for name, _ in KINDS[A].analog)   # mobility, impedance: the kind table's
+
+
 def _analog_unit(sp, domain: str, analogy: str) -> str:
     """The unit of the probe that stands for source probe `sp` in `domain` under `analogy`:
     mobility keeps the kind (velocity <-> voltage, force <-> current), impedance swaps it
@@ -221,7 +225,7 @@ def _analog_unit(sp, domain: str, analogy: str) -> str:
     from ..model.library import domains
 
     letter, element = sp.ref.letter, bool(sp.ref.element)
-    if analogy == "impedance":
+    if KINDS[A].analog_of(analogy) != A:       # the analogy swaps across and through
         if letter in "xa":
             element = not element
         else:
@@ -270,10 +274,10 @@ def unit_warnings(net_a, net_b, pairs) -> list:
         if dim(ap.unit) == dim(sp.unit):
             continue
         fits = set() if sp.domain == ap.domain else {
-            a for a in ("mobility", "impedance") if dim(_analog_unit(sp, ap.domain, a)) == dim(ap.unit)}
+            a for a in ANALOGIES if dim(_analog_unit(sp, ap.domain, a)) == dim(ap.unit)}
         rows.append((sp, ap, key, fits))
     if rows:
-        best = max(("mobility", "impedance"), key=lambda a: sum(a in r[3] for r in rows))
+        best = max(ANALOGIES, key=lambda a: sum(a in r[3] for r in rows))
         for sp, ap, key, fits in rows:
             if best not in fits:
                 want = _analog_unit(sp, ap.domain, best) if sp.domain != ap.domain else sp.unit
