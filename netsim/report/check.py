@@ -45,7 +45,7 @@ def analog_keys(net) -> list:
     if ref is None:
         out += [Note(doc.where_key(k), f"'{k}' is used only with 'analog_of'") for k in ("map", "scale")
                 if k in doc]
-    from ..analogies.compare import validate_analog
+    from ..analogies.pairing import validate_analog
 
     validate_analog(net)                # the same checks and messages as `netsim compare`
     return out

@@ -400,7 +400,7 @@ def test_compare_warns_when_units_differ_by_name(tmp_path):
 def test_compare_analogs_pair_without_unit_warnings(tmp_path):
     """The paper's mobility analog (scale with units: m/s per V, N per A) and both
     generated duals correspond: no warning, in either order."""
-    from netsim.analogies.compare import plan_units
+    from netsim.analogies.pair_units import plan_units
     from netsim.analogies.dual import build, write
 
     mech, elec = netsim.load(str(MECH)), netsim.load(str(ELEC))
@@ -416,7 +416,7 @@ def test_compare_unit_warnings_with_analog_of(tmp_path):
     """With analog_of, a map entry that pairs a displacement with a voltage (the scale
     says m/s per V) or a force with a voltage does not correspond; a bare-number scale
     stands for the analogy's units (mobility: m/s <-> V, N <-> A)."""
-    from netsim.analogies.compare import plan_units
+    from netsim.analogies.pair_units import plan_units
 
     mech = netsim.load(str(MECH))
     text = ELEC.read_text().replace("analog_of: rail2dof_mech.yaml", f"analog_of: {MECH}")
