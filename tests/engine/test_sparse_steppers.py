@@ -2,7 +2,7 @@
 adaptive trapezoid) against the exact dense engine and closed forms.
 
 Reference: netsim's dense path (exact DAE->ODE reduction, DOP853 at rtol 1e-10), itself
-checked against closed forms and solve_ivp in test_references.py and test_rail2dof.py.
+checked against closed forms and solve_ivp in test_closed_forms.py, test_sign_conventions.py, test_reduction_closed_forms.py and test_rail2dof.py.
 Tolerance: every probe within 5 × rtol × its peak at rtol 1e-4 ("of the order of rtol").
 """
 import copy

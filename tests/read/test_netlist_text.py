@@ -7,7 +7,7 @@
   netlists inside one folder (symbolic links followed: a link to /dev/zero is outside too);
   files' contents are echoed in messages only as short escaped excerpts
   (`netsim.errors.excerpt`). (Tables that are devices, pipes or folders: the table reader's,
-  tests/test_hardening_files.py.)
+  tests/read/test_files_read_and_written.py.)
 - The netlist file: a device, FIFO or directory is refused before anything is read, and at
   most `netsim.read.yamlpos.MAX_BYTES` bytes are read, counted as they are read.
 

@@ -98,7 +98,7 @@ class Integrator:
         ysc, psc = self._pilot(y0, t_stop, method)
         tol_y = self._atol(ysc, psc, rtol, atol)
         # BDF's error estimate is the loosest of scipy's: it missed 0.1·rtol by 25x on an
-        # undamped oscillator (tests/test_stiff_scales.py), so it is asked for ten times more
+        # undamped oscillator (tests/engine/test_scale_free_reduction.py), so it is asked for ten times more
         tighter = 0.1 if method == "BDF" else 1.0
         return self._sweep(y0, grid, t_stop, method, tighter * 0.1 * rtol, tighter * tol_y)[0]
 
