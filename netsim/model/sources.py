@@ -1,6 +1,6 @@
 """From a source's `waveform:` entry (with units and positions) to a `Waveform` in SI.
 
-The maths of each shape lives in `waveforms`; here are the keys each shape takes, their
+The maths of each shape lives in `waveforms` (a delay on any shape in `delayed`); here are the keys each shape takes, their
 defaults and dimensions, and the check that `derivative` and `gain` turn the waveform's
 unit into the source's.
 """
@@ -16,18 +16,23 @@ from ..read.values import Values
 
 # key -> (role, default); role 'value' shares the waveform's own unit.
 SHAPES = {
-    "constant": {"value": ("value", None)},
-    "step": {"value": ("value", None), "at": ("time", 0.0), "initial": ("value", 0.0)},
+    "constant": {"value": ("value", None), "delay": ("time", 0.0)},
+    "step": {"value": ("value", None), "at": ("time", 0.0), "initial": ("value", 0.0),
+             "delay": ("time", 0.0)},
     "sine": {"amplitude": ("value", None), "frequency": ("frequency", None),
              "phase": ("angle", 0.0), "offset": ("value", 0.0), "delay": ("time", 0.0)},
     "pulse": {"low": ("value", 0.0), "high": ("value", None), "delay": ("time", 0.0),
               "rise": ("time", 0.0), "fall": ("time", 0.0), "width": ("time", math.inf),
               "period": ("time", math.inf)},
-    "pwl": {"points": ("points", None)},
-    "table": {"file": ("file", None), "time": ("column", None), "value": ("column", None)},
+    "pwl": {"points": ("points", None), "delay": ("time", 0.0)},
+    "table": {"file": ("file", None), "time": ("column", None), "value": ("column", None),
+              "delay": ("time", 0.0)},
     "crank_slider": {"crank": ("length", None), "rod": ("length", None),
-                     "speed": ("speed", None), "phase": ("angle", 0.0)},
+                     "speed": ("speed", None), "phase": ("angle", 0.0), "delay": ("time", 0.0)},
 }
+# Every shape takes `delay` (issue 14, A4): a sine's and a pulse's is their own key (the
+# shape starts at `delay`); the others are wrapped in `delayed.Delayed`.
+OWN_DELAY = {"sine", "pulse"}
 COMMON = {"shape", "gain", "derivative"}
 
 
@@ -127,6 +132,10 @@ def build_waveform(raw, pos, vals: Values, unit: str, what: str, base_dir: str):
                 wave_q = Quantity(1.0, "m")
         except ValueError as exc:
             raise InputError(f"{ws}: {exc}", raw.pos) from None
+    if shape not in OWN_DELAY and shape != "constant" and si["delay"] > 0.0:
+        from .delayed import Delayed    # (a delayed constant is the same constant)
+
+        wave = Delayed(wave, si["delay"])
 
     deriv = raw.get("derivative", 0)
     if deriv not in (0, 1, 2) or isinstance(deriv, bool):
