@@ -194,3 +194,34 @@ def test_contract_example_loads_and_runs(tmp_path):
             th = w * (t - 0.4)
             ref = R * math.cos(th) + math.sqrt(l * l - (R * math.sin(th)) ** 2) - (R + l)
             assert abs(float(r[xi]) - ref) <= 1e-9 * 2 * R, t
+
+
+@pytest.mark.parametrize("method", ["auto", "radau5", "trapezoid", "dop853", "radau"])
+def test_every_method_lands_on_the_delayed_step(method):
+    """A step at 0 delayed by 1.00437 ms (between output samples) is, to every integrator, the
+    step at 1.00437 ms: the same input, the same breakpoint. Reference: the run of `at: 1.00437 ms`
+    with the same method, within 1e-13 of peak (and the RC closed form within 1e-7 of peak)."""
+    net = RC_NET.replace("rtol: 1e-10}", f"rtol: 1e-9, method: {method}}}")
+    a = simulate(net.format(wave="{shape: step, value: 5 V, delay: 1.00437 ms}"))
+    b = simulate(net.format(wave="{shape: step, value: 5 V, at: 1.00437 ms}"))
+    assert a.method == b.method
+    for p in a.probes:
+        check_probe(a, p, b[p], tol=1e-13)
+    d, t = 1.00437e-3, a.t
+    check_probe(a, "v(out)", np.where(t >= d, 5.0 * (1 - np.exp(-(t - d) / TAU)), 0.0), tol=1e-7)
+
+
+def test_delayed_table_into_rc(tmp_path):
+    """A `table` (time [ms], value [V]: a 0 → 5 V ramp over 1 ms, then held) delayed by 2.00311 ms
+    is the delayed pwl ramp: the same RC closed form as test_delayed_pwl_ramp_into_rc, 1e-8 of peak."""
+    (tmp_path / "ramp.csv").write_text("time [ms],value [V]\n0,0\n1,5\n")
+    p = tmp_path / "rc.yaml"
+    p.write_text(RC_NET.format(wave="{shape: table, file: ramp.csv, delay: 2.00311 ms}"))
+    res = simulate(p)
+    V, T, d = 5.0, 1e-3, 2.00311e-3
+    a = V / T
+    s = res.t - d
+    vT = a * (T - TAU * (1 - math.exp(-T / TAU)))
+    ref = np.where(s < 0, 0.0, np.where(s < T, a * (s - TAU * (1 - np.exp(-np.clip(s, 0, None) / TAU))),
+                                         V + (vT - V) * np.exp(-(s - T) / TAU)))
+    check_probe(res, "v(out)", ref, tol=1e-8)
