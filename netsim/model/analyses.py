@@ -126,7 +126,7 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
         raise InputError(str(exc), pos, hint) from None
     if ref.letter in "xa" and len(ref.targets) == 1 and ref.targets[0] not in net.node_domain \
             and ref.targets[0] in net.elements:
-        ref = ProbeRef(ref.text, ref.letter, ref.targets, element=True)  # x(E), a(E)
+        ref = ProbeRef(ref.text, ref.letter, ref.targets, element=True, alias=ref.alias)  # x(E), a(E)
     if ref.is_node:
         doms = set()
         for n in ref.targets:
@@ -138,7 +138,10 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
             doms.add(net.node_domain[n])
         if len(doms) > 1:
             raise InputError(f"probe {ref.text}: the nodes are in different domains", pos)
-        dom = doms.pop() if doms else next(iter(net.node_domain.values()))
+        if not doms and ref.alias and ref.alias not in net.node_domain.values():
+            raise InputError(f"probe {ref.text}: '{ref.text.split('(')[0].strip()}' is a"
+                             f" {ref.alias} symbol, and the network has no {ref.alias} node", pos)
+        dom = doms.pop() if doms else (ref.alias or next(iter(net.node_domain.values())))
     else:
         el = net.elements.get(ref.targets[0])
         if el is None:
@@ -148,7 +151,21 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
             raise InputError(f"probe {ref.text}: the rate of a {el.etype.name}'s through variable"
                              " needs the second derivative of its across variable; not available", pos)
         dom = el.domain
+    if ref.alias and ref.alias != dom:
+        _alias_error(ref, dom, pos)
     return Probe(ref, domains()[dom].probe_unit(ref.letter, ref.element), dom, pos)
+
+
+def _alias_error(ref: ProbeRef, dom: str, pos: Pos):
+    """A domain's own symbol written on a node or element of another domain."""
+    d = domains()[dom]
+    generic = {"v": "across", "f": "through", "x": "integral", "a": "rate"}[ref.letter]
+    own = getattr(d, generic).get("symbol") or ref.letter
+    what = "element" if ref.letter == "f" or ref.element else "node"
+    symbol = ref.text.split("(", 1)[0].strip()
+    raise InputError(f"probe {ref.text}: '{symbol}' is a {ref.alias} symbol, but {what}"
+                     f" '{ref.targets[0]}' is {dom}", pos,
+                     f"write {own}({', '.join(ref.targets)})")
 
 
 def parse_probes(net, override=None) -> list:

@@ -1,4 +1,10 @@
-"""Probe syntax: `v(node)`, `x(node)`, `a(node)`, `f(element)`/`i(element)` and differences `v(a,b)`."""
+"""Probe syntax: `v(node)`, `x(node)`, `a(node)`, `f(element)`/`i(element)` and differences `v(a,b)`.
+
+The generic letters work in every domain. Each domain file's own symbols (`w`, `phi`,
+`alpha`, `tau` of rotational; `p`, `q` of hydraulic; `T`, `heat` of thermal) are aliases
+of them for nodes and elements of that domain only: the alias is read here, the domain it
+belongs to kept in `ProbeRef.alias` and checked against the network (`analyses`).
+"""
 from __future__ import annotations
 
 import re
@@ -8,6 +14,28 @@ GROUND_NAMES = ("ground", "gnd", "0")   # in any letter case: GND, Ground, ...
 GROUND = "ground"
 
 _PROBE = re.compile(r"^\s*([vxafi])\s*\(\s*([^,()]+?)\s*(?:,\s*([^,()]+?)\s*)?\)\s*$")
+_ALIASED = re.compile(r"^\s*([A-Za-z]+)\s*\(\s*([^,()]+?)\s*(?:,\s*([^,()]+?)\s*)?\)\s*$")
+_GENERIC = {"across": "v", "through": "f", "integral": "x", "rate": "a"}
+
+
+def aliases() -> dict:
+    """symbol -> (generic letter, domain) for every domain symbol of the library that is not
+    itself a generic letter (`w` -> ("v", "rotational"), `heat` -> ("f", "thermal"), ...)."""
+    global _ALIASES
+    if _ALIASES is None:
+        from .library import domains
+
+        out = {}
+        for dom in domains().values():
+            for var, letter in _GENERIC.items():
+                sym = getattr(dom, var).get("symbol")
+                if sym and sym not in "vxafi":
+                    out[str(sym)] = (letter, dom.name)
+        _ALIASES = out
+    return _ALIASES
+
+
+_ALIASES = None
 
 
 def is_ground(text: str) -> bool:
@@ -36,6 +64,7 @@ class ProbeRef:
     letter: str                    # 'v', 'x', 'a' (node probes) or 'f' (element; i is f)
     targets: tuple                 # (node,) / (node_a, node_b) / (element,)
     element: bool = False          # x(E) / a(E): integral / rate of E's through variable
+    alias: str = ""                # the domain whose own symbol was written (w: rotational)
 
     @property
     def is_node(self) -> bool:
@@ -49,6 +78,10 @@ def parse_probe(text) -> ProbeRef:
         raise ValueError(f"a probe is written like v(node) or f(element), not {text!r}")
     m = _PROBE.match(text)
     if not m:
+        m = _ALIASED.match(text)
+        known = aliases().get(m.group(1)) if m else None
+        if known is not None:
+            return _aliased(text, m, *known)
         raise ValueError(
             f"cannot read probe '{text}': write v(node), x(node), a(node), f(element),"
             " i(element) or a difference such as v(a,b)")
@@ -61,3 +94,21 @@ def parse_probe(text) -> ProbeRef:
         return ProbeRef(text.strip(), "f", (first,))
     nodes = (canonical_node(first),) if second is None else (canonical_node(first), canonical_node(second))
     return ProbeRef(text.strip(), letter, nodes)
+
+
+def _aliased(text: str, m, letter: str, domain: str) -> ProbeRef:
+    """The ProbeRef of a domain symbol's probe: the generic letter, `alias` its domain."""
+    first, second = m.group(2), m.group(3)
+    if letter == "f":
+        if second is not None:
+            raise ValueError(f"probe '{text}': {m.group(1)}(...) takes one element name")
+        return ProbeRef(text.strip(), "f", (first,), alias=domain)
+    nodes = (canonical_node(first),) if second is None else (canonical_node(first), canonical_node(second))
+    return ProbeRef(text.strip(), letter, nodes, alias=domain)
+
+
+def probe_pattern() -> str:
+    """The JSON-Schema pattern of a probe's text: a generic letter or a domain's own symbol,
+    then parentheses (what `parse_probe` reads; the schema checks only this shape)."""
+    symbols = "|".join(sorted(aliases(), key=lambda s: (-len(s), s)))
+    return r"^\s*(?:[vxafi]" + (f"|{symbols}" if symbols else "") + r")\s*\(.*\)\s*$"

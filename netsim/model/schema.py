@@ -18,6 +18,8 @@ from __future__ import annotations
 import json
 import os
 
+from .probes import probe_pattern
+
 DRAFT = "https://json-schema.org/draft/2020-12/schema"
 SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netlist.schema.json")
 # ground and gnd in any letter case (GND, Ground), and 0, are the reference node
@@ -39,7 +41,7 @@ def _defs() -> dict:
                  "anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]},
         "nodes": {"type": "array", "items": {"$ref": "#/$defs/node"}, "minItems": 2, "maxItems": 2,
                   "description": "[p, n]: the through variable is positive from p to n"},
-        "probe": {"type": "string", "pattern": r"^\s*[vxafi]\s*\(.*\)\s*$",
+        "probe": {"type": "string", "pattern": probe_pattern(),
                   "description": "v(node), x(node), a(node), f(element), i(element), or a"
                                  " difference such as v(a,b) (quote it in a flow list)"},
         "waveform": _waveform(),
@@ -206,11 +208,24 @@ def _top() -> dict:
     return {k: known[k] for k in TOP_KEYS}
 
 
+def _default_domain() -> list:
+    """`domain: D` is the default of every element without its own `domain:` (contract A1):
+    such an element's type must be one of D's (or a part), as netsim checks it."""
+    from .library import domains
+
+    return [{"if": {"properties": {"domain": {"const": name}}, "required": ["domain"]},
+             "then": {"properties": {"elements": {"additionalProperties": {"anyOf": [
+                 {"required": ["domain"]},
+                 {"properties": {"type": {"enum": list(dom.types) + ["part"]}}}]}}}}}
+            for name, dom in domains().items()]
+
+
 def schema() -> dict:
     """The JSON Schema (draft 2020-12) of a netlist, as a dict."""
     defs = _defs()
     defs["element"] = _element()
     return {
+        "allOf": _default_domain(),
         "$schema": DRAFT,
         "$id": "urn:netsim:netlist:1",
         "title": "netsim netlist, format version 1",

@@ -11,6 +11,8 @@ position, the message, a hint), in the order `netsim check` prints them:
 * an across source that is non-zero at t = 0 directly across an across store (the source
   wins at t = 0, no impulse is simulated), or one whose waveform jumps while its
   derivative drives the node (an impulse);
+* a thermal network that would start at 0 K (ground is absolute zero: a heat capacity with
+  no initial temperature starts there);
 * too few output points to see anything, or very many; very many smooth segments.
 """
 from __future__ import annotations
@@ -191,7 +193,42 @@ def source_at_start(net) -> list:
                                 f"{src.name} is {v0:.4g} {unit} at t = 0, directly"
                                 f" across {el.name}: the source wins at t = 0 (no impulse is simulated)",
                                 "start the waveform at 0 to see the network take it up"))
-    return out
+    return out + thermal_at_zero(net)
+
+
+def thermal_at_zero(net) -> list:
+    """Heat capacities whose node the transient starts at 0 K: in the thermal domain ground is
+    absolute zero (so that T reads in kelvin), and a store without an `initial:` value starts
+    at 0, which is legal but almost never meant (a Simscape or Modelica user gives every
+    thermal mass a start temperature). A node held by a temperature source, or given by a
+    `v`/`T` of itself in `initial:`, is not flagged. (Called from `source_at_start`: both are
+    about the state the run starts from.)"""
+    tr = net.analyses.get("transient")
+    if tr is None:
+        return []
+    given = {pr.ref.targets[0] for pr, _, _ in tr.initial
+             if pr.ref.letter == "v" and not pr.ref.element and len(pr.ref.targets) == 1}
+    held = {n for s in net.elements.values() if s.kind == kinds.ACROSS_SOURCE and "ground" in s.nodes
+            for n in s.nodes}
+    cold = [el for el in net.elements.values()
+            if el.kind == kinds.A and el.domain == "thermal"
+            and any(n != "ground" and n not in given and n not in held for n in el.nodes)]
+    if not cold:
+        return []
+    nodes = list(dict.fromkeys(n for el in cold for n in el.nodes if n != "ground"))
+    spec = tr_spec(net)
+    pos = spec.where("initial") if spec is not None and "initial" in spec else (tr.pos or net.where())
+    names = ", ".join(el.name for el in cold)
+    return [Note(pos, f"the thermal network starts at 0 K: {names} ({', '.join(nodes)}) has no"
+                      " initial temperature, and ground is absolute zero",
+                 f"give it one, e.g. initial: {{T({nodes[0]}): 20 degC}}")]
+
+
+def tr_spec(net):
+    """The netlist's `transient:` mapping (for positions), or None."""
+    an = net.doc.get("analyses")
+    spec = an.get("transient") if hasattr(an, "get") else None
+    return spec if hasattr(spec, "where") else None
 
 
 def impulses(net) -> list:
