@@ -100,3 +100,44 @@ def test_transfer_functions(name, pole, gain):
     assert out["poles"][0][0] == pytest.approx(pole, rel=1e-9)
     assert out["poles"][0][1] == 0.0
     assert out["num"][-1] / out["den"][-1] == pytest.approx(gain, rel=1e-9)
+
+
+# The T-kind types of the new domains, inline: J on a torsion spring k from w0 swings as
+# w = w0·cos(ωn t), ωn = √(k/J), and the spring's torque is tau = k·φ = w0·√(k·J)·sin(ωn t);
+# a fluid inertance I discharging a capacitance C from p0: p = p0·cos(ωn t), ωn = 1/√(I·C),
+# q = p0·√(C/I)·sin(ωn t).
+TORSION = """\
+netsim: 1
+elements:
+  J1: {type: inertia, nodes: [hub], J: 0.02 kg*m^2}
+  K1: {type: torsion_spring, nodes: [hub, ground], k: 8 N*m/rad}
+analyses:
+  transient: {stop: 1 s, step: 1 ms, rtol: 1e-10, initial: {w(hub): 3 rad/s}}
+probes: [w(hub), tau(K1)]
+"""
+SLOSH = """\
+netsim: 1
+elements:
+  C1: {type: fluid_capacitance, nodes: [tank], C: 1e-9 m^3/Pa}
+  L1: {type: fluid_inertance, nodes: [tank, ground], I: 4e6 Pa*s^2/m^3}
+analyses:
+  transient: {stop: 1 s, step: 1 ms, rtol: 1e-10, initial: {p(tank): 1e5 Pa}}
+probes: [p(tank), q(L1)]
+"""
+
+
+def test_torsion_spring_and_fluid_inertance_oscillate():
+    import numpy as np
+
+    from conftest import check_probe, simulate
+
+    res = simulate(TORSION)
+    t = np.asarray(res.t)
+    wn = math.sqrt(8 / 0.02)
+    check_probe(res, "w(hub)", 3 * np.cos(wn * t))
+    check_probe(res, "tau(K1)", 3 * math.sqrt(8 * 0.02) * np.sin(wn * t))
+    res = simulate(SLOSH)
+    t = np.asarray(res.t)
+    wn = 1 / math.sqrt(4e6 * 1e-9)
+    check_probe(res, "p(tank)", 1e5 * np.cos(wn * t))
+    check_probe(res, "q(L1)", 1e5 * math.sqrt(1e-9 / 4e6) * np.sin(wn * t))
