@@ -141,3 +141,38 @@ def test_torsion_spring_and_fluid_inertance_oscillate():
     wn = 1 / math.sqrt(4e6 * 1e-9)
     check_probe(res, "p(tank)", 1e5 * np.cos(wn * t))
     check_probe(res, "q(L1)", 1e5 * math.sqrt(1e-9 / 4e6) * np.sin(wn * t))
+
+
+# The across sources of the new domains. An angle source phi = A·sin(Ω t) on a damper b to
+# ground imposes w = A·Ω·cos(Ω t) and the damper's torque b·w; a pressure step P at t0
+# through R into C gives p = P·(1 − exp(−(t − t0)/(RC))) after t0, q(R) = (P − p)/R.
+SOURCES = """\
+netsim: 1
+elements:
+  S1: {type: angle_source, nodes: [arm, ground],
+       waveform: {shape: sine, amplitude: 0.3 rad, frequency: 5 rad/s}}
+  B1: {type: rotary_damper, nodes: [arm, ground], b: 2 N*m*s/rad}
+  P1: {type: pressure_source, nodes: [line, ground],
+       waveform: {shape: step, value: 3 bar, at: 0.1 s}}
+  R1: {type: fluid_resistance, nodes: [line, tank], R: 1e9 Pa*s/m^3}
+  C1: {type: fluid_capacitance, nodes: [tank], C: 1e-10 m^3/Pa}
+analyses:
+  transient: {stop: 1 s, step: 1 ms, rtol: 1e-10}
+probes: [w(arm), phi(arm), tau(B1), p(tank), q(R1)]
+"""
+
+
+def test_angle_and_pressure_sources():
+    import numpy as np
+
+    from conftest import check_probe, simulate
+
+    res = simulate(SOURCES)
+    t = np.asarray(res.t)
+    check_probe(res, "w(arm)", 0.3 * 5 * np.cos(5 * t))
+    check_probe(res, "phi(arm)", 0.3 * np.sin(5 * t))
+    check_probe(res, "tau(B1)", 2 * 0.3 * 5 * np.cos(5 * t))
+    tau = 1e9 * 1e-10
+    p = np.where(t >= 0.1, 3e5 * (1 - np.exp(-(t - 0.1) / tau)), 0.0)
+    check_probe(res, "p(tank)", p)
+    check_probe(res, "q(R1)", np.where(t >= 0.1, (3e5 - p) / 1e9, 0.0))
