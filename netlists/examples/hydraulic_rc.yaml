@@ -26,7 +26,7 @@ elements:
   pump: {type: flow_source, nodes: [ground, chamber], waveform: 0}   # idle: 0 m^3/s
 analyses:
   transient:
-    stop: 0.5 s
+    stop: 5*tau               # five time constants: 0.5 s
     step: 1 ms
     rtol: 1e-9
     initial: {p(chamber): p0}

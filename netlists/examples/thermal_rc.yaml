@@ -32,7 +32,7 @@ elements:
   P:   {type: heat_flow_source, nodes: [ground, case], waveform: P}   # 10 W into case
 analyses:
   transient:
-    stop: 100 s               # five time constants
+    stop: 5*tau               # five time constants: 100 s
     step: 0.1 s
     rtol: 1e-9
     initial: {T(case): Ta}    # start at room temperature, not 0 K
