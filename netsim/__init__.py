@@ -47,16 +47,9 @@ def simulate(net, analysis=None, probes=None, progress=None):
     progress : callable, optional
         Called now and then with the simulated time reached (s).
     """
-    from .model.analyses import resolve_probe
-    from .errors import InputError as _IE
-    from .engine.transient import simulate_transient
+    from .engine.transient import simulate as _simulate
 
-    tr = analysis if analysis is not None else net.analyses.get("transient")
-    if tr is None:
-        raise _IE("the netlist has no transient analysis", net.where(),
-                  "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
-    prs = None if probes is None else [resolve_probe(net, p, net.where()) for p in probes]
-    return simulate_transient(net, tr, prs, progress)
+    return _simulate(net, analysis, probes, progress)
 
 
 def plot(res, path):

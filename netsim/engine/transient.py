@@ -196,3 +196,20 @@ def simulate_transient(net, tr, probes=None, progress=None):
     return TransientResult(net.name, net.title, grid, [p.text for p in probes],
                            [p.unit for p in probes], values, method=integ.used,
                            seconds=_time.perf_counter() - t0)
+
+
+def simulate(net, analysis=None, probes=None, progress=None):
+    """The netlist's own transient analysis (or `analysis`), with probes given as text.
+
+    What `netsim.simulate` (the README's) and the studies run. Parameters as
+    `netsim.simulate`: `analysis` defaults to the netlist's `transient` (an InputError at the
+    netlist when it has none), `probes` are probe texts resolved against the network.
+    """
+    from ..model.analyses import resolve_probe
+
+    tr = analysis if analysis is not None else net.analyses.get("transient")
+    if tr is None:
+        raise InputError("the netlist has no transient analysis", net.where(),
+                         "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
+    prs = None if probes is None else [resolve_probe(net, p, net.where()) for p in probes]
+    return simulate_transient(net, tr, prs, progress)

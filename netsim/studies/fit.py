@@ -135,7 +135,7 @@ def fit(netlist: str, measured, free: list, mapping=None, fixed=None, shift=None
     from ..model.netlist import load
     from .align import Aligner
     from .measure import pair_probes
-    from .simulation import simulate as run
+    from ..engine.transient import simulate as run
 
     fixed = dict(fixed or {})
     net0 = load(netlist, overrides=fixed or None)

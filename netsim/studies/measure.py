@@ -327,7 +327,7 @@ def compare_with_measured(net, measured: Measured, mapping=None, shift=None, max
                           window=(None, None), detrend="none", bandpass=None, comfort=False,
                           max_error=None, progress=None) -> MeasuredComparison:
     """Simulate a network and compare its probes with measured columns (see the module text)."""
-    from .simulation import simulate
+    from ..engine.transient import simulate
 
     pairs = pair_probes(net, measured, mapping)
     probes = list(dict.fromkeys(p for p, _ in pairs))

@@ -22,7 +22,7 @@ def run_point(task: dict) -> dict:
     from ..errors import NetsimError
     from ..model.netlist import loads
     from .comfort import metric_value
-    from .simulation import simulate
+    from ..engine.transient import simulate
 
     t0 = time.perf_counter()
     row = {"point": task["point"], "status": "ok", "error": ""}
