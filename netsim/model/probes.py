@@ -77,34 +77,30 @@ def parse_probe(text) -> ProbeRef:
     if not isinstance(text, str):
         raise ValueError(f"a probe is written like v(node) or f(element), not {text!r}")
     m = _PROBE.match(text)
-    if not m:
-        m = _ALIASED.match(text)
-        known = aliases().get(m.group(1)) if m else None
-        if known is not None:
-            return _aliased(text, m, *known)
+    if m:
+        letter = "f" if m.group(1) == "i" else m.group(1)
+        return _ref(text, m, letter, "", "f(...) and i(...) take")
+    m = _ALIASED.match(text)
+    known = aliases().get(m.group(1)) if m else None
+    if known is None:
         raise ValueError(
             f"cannot read probe '{text}': write v(node), x(node), a(node), f(element),"
             " i(element) or a difference such as v(a,b)")
-    letter, first, second = m.group(1), m.group(2), m.group(3)
-    if letter == "i":
-        letter = "f"
-    if letter == "f":
-        if second is not None:
-            raise ValueError(f"probe '{text}': f(...) and i(...) take one element name")
-        return ProbeRef(text.strip(), "f", (first,))
-    nodes = (canonical_node(first),) if second is None else (canonical_node(first), canonical_node(second))
-    return ProbeRef(text.strip(), letter, nodes)
+    letter, domain = known
+    return _ref(text, m, letter, domain, f"{m.group(1)}(...) takes")
 
 
-def _aliased(text: str, m, letter: str, domain: str) -> ProbeRef:
-    """The ProbeRef of a domain symbol's probe: the generic letter, `alias` its domain."""
+def _ref(text: str, m, letter: str, alias: str, takes: str) -> ProbeRef:
+    """The ProbeRef of a matched probe: `letter` the generic one, `alias` the domain whose own
+    symbol was written ('' for a generic letter); `takes` names the letter in the error of an
+    element probe given two names."""
     first, second = m.group(2), m.group(3)
     if letter == "f":
         if second is not None:
-            raise ValueError(f"probe '{text}': {m.group(1)}(...) takes one element name")
-        return ProbeRef(text.strip(), "f", (first,), alias=domain)
+            raise ValueError(f"probe '{text}': {takes} one element name")
+        return ProbeRef(text.strip(), "f", (first,), alias=alias)
     nodes = (canonical_node(first),) if second is None else (canonical_node(first), canonical_node(second))
-    return ProbeRef(text.strip(), letter, nodes, alias=domain)
+    return ProbeRef(text.strip(), letter, nodes, alias=alias)
 
 
 def probe_pattern() -> str:
