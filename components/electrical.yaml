@@ -34,3 +34,31 @@ elements:
     kind: through_source
     unit: A
     nodes: [p, n]
+  # SPICE's controlled sources (E, G, H, F): a source with `control: PROBE` and `gain:` in
+  # place of a waveform, its value gain * PROBE(t) (contract extension A2)
+  vcvs:                     # E: v(p) - v(n) = gain * v(cp, cn)
+    kind: across_source
+    unit: V
+    control: true
+    nodes: [p, n]
+  vccs:                     # G: i = gain * v(cp, cn), flowing p -> n through the source
+    kind: through_source
+    unit: A
+    control: true
+    nodes: [p, n]
+  ccvs:                     # H: v(p) - v(n) = gain * i(Vsense)
+    kind: across_source
+    unit: V
+    control: true
+    nodes: [p, n]
+  cccs:                     # F: i = gain * i(Vsense)
+    kind: through_source
+    unit: A
+    control: true
+    nodes: [p, n]
+  mutual_inductance:        # SPICE's K: M = k*sqrt(L1*L2), 0 < |k| <= 1, dots on first nodes
+    kind: mutual
+    parameter: {name: k, unit: ""}
+    p: direct
+    signed: true
+    couples: inductors

@@ -16,7 +16,7 @@ from operator import attrgetter
 import numpy as np
 import scipy.sparse as sp
 
-from ..model.kinds import ACROSS_STORE, DX, KINDS, THROUGH_STORE, U, X, coefficient
+from ..model.kinds import ACROSS_STORE, C, DX, KINDS, THROUGH_STORE, U, X, coefficient
 from ..model.probes import GROUND
 
 
@@ -84,13 +84,32 @@ def _locals(els, kind, node_ix, var, col) -> dict:
     return out
 
 
-def _stamp(mats: dict, els, kind, node_ix, var, col):
-    """Every entry of `kind.stamp` for all the elements `els` of that kind, as arrays."""
+def _stamp(mats: dict, els, kind, node_ix, var, col, control=None):
+    """Every entry of `kind.stamp` for all the elements `els` of that kind, as arrays; an
+    entry on a control (a controlled source's) is laid in per element by `control(el, row,
+    coef)`."""
     ix = _locals(els, kind, node_ix, var, col)
     p = np.array([np.nan if el.value is None else el.p for el in els], dtype=float)
     for e in kind.stamp:
+        if e.matrix == "C":
+            for el, row, pk in zip(els, ix[e.row].tolist(), p.tolist()):
+                if row >= 0:
+                    control(el, row, coefficient(e.coef, pk))
+            continue
         val = np.broadcast_to(coefficient(e.coef, p), p.shape)
         mats[e.matrix].add_arrays(ix[e.row], ix[e.col], val)
+
+
+def _couple(E, net, els, var):
+    """The mutual terms of couplings: M·d(j2)/dt in j1's row and M·d(j1)/dt in j2's
+    (each coupled T-kind element's row is p·dj/dt − across = 0)."""
+    from ..model.controlled import mutual
+
+    for el in els:
+        m = mutual(net, el)
+        j1, j2 = (var[name] for name in el.coupled)
+        E.add(j1, j2, m)
+        E.add(j2, j1, m)
 
 
 def _unknowns(net, probes, initial, names):
@@ -123,18 +142,25 @@ def _unknowns(net, probes, initial, names):
                 names.append(f"x({n})")
     e_integ = {}   # element -> index of the integral of its through variable (x(E) probes)
     for pr in list(probes) + [pr for pr, _, _ in initial]:
-        if pr.ref.element and pr.ref.letter == "x" and pr.ref.targets[0] not in e_integ:
-            e_integ[pr.ref.targets[0]] = len(names)
-            names.append(f"x({pr.ref.targets[0]})")
+        key = (pr.ref.targets[0], pr.ref.port or 0)     # (element, port)
+        if pr.ref.element and pr.ref.letter == "x" and key not in e_integ:
+            e_integ[key] = len(names)
+            names.append(f"x({pr.ref.targets[0]}{'' if pr.ref.port is None else '#%d' % pr.ref.port})")
     return var, col, inputs, integ, e_integ
 
 
-def _through_terms(el, node_ix, var, col, port: int = 0):
+def _through_terms(el, node_ix, var, col, port: int = 0, net=None, seen=()):
     """The through variable of the element's port `port` as (space, index, value) triples;
-    index None for ground. (Probes name a one-port element: its port 0.)"""
+    index None for ground. (Probes name a one-port element: its port 0.) A controlled
+    source's through is its gain times its control's terms (`net` needed)."""
     kind = KINDS[el.etype.kind]
     out = []
     for t in kind.through[port]:
+        c = coefficient(t.coef, el.p)
+        if t.space == C:
+            out += [(sp_, j, c * v) for sp_, j, v in
+                    _control_terms(net, el, node_ix, var, col, seen)]
+            continue
         if t.space == U:
             j = col[el.name]
         elif t.local[0] in "pn":
@@ -142,8 +168,25 @@ def _through_terms(el, node_ix, var, col, port: int = 0):
             j = None if node == GROUND else node_ix[node]
         else:
             j = var[el.name] + kind.unknowns.index(t.local)
-        out.append((t.space, j, coefficient(t.coef, el.p)))
+        out.append((t.space, j, c))
     return out
+
+
+def _control_terms(net, el, node_ix, var, col, seen=()):
+    """The control probe of a controlled source as (space, index, value) triples: an
+    across (node difference) or a through (of any element, a port of a coupler)."""
+    from ..errors import SimulationError
+
+    ref = el.control.ref
+    if ref.letter == "v":
+        return [(X, node_ix[n], s) for n, s in zip(ref.targets, (1.0, -1.0)) if n != GROUND]
+    other = net.elements[ref.targets[0]]
+    if other.name in seen or other is el:
+        loop = list(seen) + [el.name]
+        raise SimulationError(f"the controlled sources {', '.join(dict.fromkeys(loop))} control"
+                              " each other's through variables in a loop: the network has no"
+                              " unique solution")
+    return _through_terms(other, node_ix, var, col, ref.port or 0, net, tuple(seen) + (el.name,))
 
 
 def assemble(net, probes=None, initial=()) -> System:
@@ -162,14 +205,25 @@ def assemble(net, probes=None, initial=()) -> System:
     by_kind: dict = {}
     for el in net.elements.values():
         by_kind.setdefault(el.etype.kind, []).append(el)
+
+    def control(el, row, coef):             # coef × the control's terms into row `row`
+        for space, j, v in _control_terms(net, el, node_ix, var, col):
+            if space == U:
+                B.add(row, j, -coef * v)
+            else:
+                (E if space == DX else G).add(row, j, coef * v)
+
     for k, els in by_kind.items():
-        _stamp(mats, els, KINDS[k], node_ix, var, col)
+        if KINDS[k].couples:
+            _couple(E, net, els, var)
+        else:
+            _stamp(mats, els, KINDS[k], node_ix, var, col, control)
     for node, j in integ.items():
         E.add(j, j, 1.0)
         G.add(j, node_ix[node], -1.0)
-    for name, q in e_integ.items():  # q̇ = through variable of the element
+    for (name, port), q in e_integ.items():  # q̇ = through variable of the element's port
         E.add(q, q, 1.0)
-        for space, j, c in _through_terms(net.elements[name], node_ix, var, col):
+        for space, j, c in _through_terms(net.elements[name], node_ix, var, col, port, net):
             if space == U:
                 B.add(q, j, c)
             else:
@@ -184,9 +238,9 @@ def assemble(net, probes=None, initial=()) -> System:
         if ref.element:
             el = net.elements[ref.targets[0]]
             if ref.letter == "x":
-                Cx.add(r, e_integ[el.name], 1.0)
+                Cx.add(r, e_integ[el.name, ref.port or 0], 1.0)
                 continue
-            for space, j, c in _through_terms(el, node_ix, var, col):   # a(E)
+            for space, j, c in _through_terms(el, node_ix, var, col, ref.port or 0, net):  # a(E)
                 if space in rate_of:
                     rate_of[space].add(r, j, c)
             continue
@@ -202,14 +256,15 @@ def assemble(net, probes=None, initial=()) -> System:
                 else:
                     Cx.add(r, integ[node], s)
             continue
-        for space, j, c in _through_terms(net.elements[ref.targets[0]], node_ix, var, col):
+        for space, j, c in _through_terms(net.elements[ref.targets[0]], node_ix, var, col,
+                                          ref.port or 0, net):
             value_of[space].add(r, j, c)
 
     x0 = np.zeros(n)
     xinit = {}
     for pr, value, _ in initial:
         if pr.ref.element:
-            x0[e_integ[pr.ref.targets[0]]] = value
+            x0[e_integ[pr.ref.targets[0], pr.ref.port or 0]] = value
         elif pr.ref.letter == "x":
             xinit[pr.ref.targets[0]] = value
             if pr.ref.targets[0] in integ:
@@ -226,7 +281,7 @@ def assemble(net, probes=None, initial=()) -> System:
     e0 = Em @ x0   # the stored quantities the start must keep: charges, momenta, fluxes
     pairs = [pr for pr, _, _ in initial if pr.ref.letter == "v" and len(pr.ref.targets) == 2]
     touched = (net.elements.values() if pairs else   # else only x(E) integrals need fixing
-               [net.elements[name] for name in e_integ])
+               [net.elements[name] for name, _ in e_integ])
     for el in touched:
         if KINDS[el.kind].state != ACROSS_STORE:
             continue
@@ -242,8 +297,9 @@ def assemble(net, probes=None, initial=()) -> System:
             e0[a_] += dq
         if b_ is not None:
             e0[b_] -= dq
-        if el.name in e_integ:         # its x(E) starts at x0 whatever the initial charge
-            e0[e_integ[el.name]] = x0[e_integ[el.name]] - el.p * want
+        q = e_integ.get((el.name, 0))
+        if q is not None:              # its x(E) starts at x0 whatever the initial charge
+            e0[q] = x0[q] - el.p * want
     nu = len(inputs)
     return System(Em, G.matrix((n, n)), B.matrix((n, nu)), inputs, names,
                   Cx.matrix((m, n)), Cd.matrix((m, n)), Du.matrix((m, nu)), x0, probes,

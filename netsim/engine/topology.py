@@ -123,8 +123,14 @@ def index_one(net) -> bool:
     """True when the network has no loop of across sources and A-kind elements and no
     cut-set of through sources and T-kind elements: then E·ẋ + G·x = B·u is index 1.
 
-    The same answer as `netsim.engine.stepper.index_one` (networkx), without building a graph."""
+    The same answer as `netsim.engine.stepper.index_one` (networkx), without building a graph.
+    A network with couplers, controlled sources or couplings is not judged by its graph
+    (their constraints tie ports the graph does not join): False, so the exact reduction
+    decides."""
     g = _Graph(net)
+    if any(not KINDS[k].passive and not KINDS[k].drive for k in set(g.kinds)) or \
+            any(el.etype.couples for el in net.elements.values()):
+        return False
     labels = g.labels(_across_store)
     uf = UnionFind()
     for el in _of_kind(net, ACROSS_SOURCE):

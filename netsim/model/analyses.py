@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..errors import InputError, Pos
 from .kinds import A, T
@@ -124,9 +124,12 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
         if isinstance(text, str) and text.count("(") != text.count(")"):
             hint = 'in a YAML flow list a comma splits items: quote it, as in "v(a,b)"'
         raise InputError(str(exc), pos, hint) from None
+    if len(ref.targets) == 1 and ref.targets[0] not in net.node_domain \
+            and ref.targets[0] not in net.elements and "." in ref.targets[0]:
+        ref = _port_ref(net, ref, pos)                                  # f(X.a), v(X.b)
     if ref.letter in "xa" and len(ref.targets) == 1 and ref.targets[0] not in net.node_domain \
             and ref.targets[0] in net.elements:
-        ref = ProbeRef(ref.text, ref.letter, ref.targets, element=True, alias=ref.alias)  # x(E), a(E)
+        ref = replace(ref, element=True)                                # x(E), a(E)
     if ref.is_node:
         doms = set()
         for n in ref.targets:
@@ -147,13 +150,42 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
         if el is None:
             raise InputError(f"probe {ref.text}: no element '{ref.targets[0]}'", pos,
                              suggest(ref.targets[0], net.elements))
+        ports = el.etype.ports
+        if len(ports) != 1 and ref.port is None:
+            if not ports:
+                raise InputError(f"probe {ref.text}: {el.name} is a {el.etype.name}, which has no"
+                                 " through variable of its own", pos)
+            names = " or ".join(f"{ref.text.split('(')[0].strip()}({el.name}.{pt.name})"
+                                for pt in ports)
+            raise InputError(f"probe {ref.text}: {el.name} is a {el.etype.name} with ports"
+                             f" {', '.join(pt.name for pt in ports)}; name the port", pos,
+                             f"write {names}")
         if ref.letter == "a" and el.kind == A:
             raise InputError(f"probe {ref.text}: the rate of a {el.etype.name}'s through variable"
                              " needs the second derivative of its across variable; not available", pos)
-        dom = el.domain
+        dom = ports[ref.port or 0].domain
     if ref.alias and ref.alias != dom:
         _alias_error(ref, dom, pos)
     return Probe(ref, domains()[dom].probe_unit(ref.letter, ref.element), dom, pos)
+
+
+def _port_ref(net, ref: ProbeRef, pos: Pos) -> ProbeRef:
+    """A probe of a port of a multi-port element (a coupler), ``X.a``: f, x and a read the
+    port's through variable (as of a one-port element), v its across (the difference of its
+    two nodes). Returned unchanged when X is not a multi-port element."""
+    name, _, port = ref.targets[0].rpartition(".")
+    el = net.elements.get(name)
+    if el is None or len(el.etype.ports) < 2:
+        return ref
+    names = [pt.name for pt in el.etype.ports]
+    if port not in names:
+        raise InputError(f"probe {ref.text}: {el.name} ({el.etype.name}) has no port '{port}'",
+                         pos, suggest(port, names) or "ports: " + ", ".join(names))
+    k = names.index(port)
+    if ref.letter == "v":
+        a, b = el.nodes[2 * k: 2 * k + 2]
+        return replace(ref, targets=(a, b))
+    return replace(ref, targets=(name,), port=k)
 
 
 def _alias_error(ref: ProbeRef, dom: str, pos: Pos):

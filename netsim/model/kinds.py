@@ -30,13 +30,20 @@ T = "T"                                 # through store: d(through)/dt = across 
 D = "D"                                 # dissipator: through = across / p
 ACROSS_SOURCE = "across_source"         # imposes across(p) - across(n) = u(t)
 THROUGH_SOURCE = "through_source"       # drives its through variable u(t) from p to n
+TRANSFORMER = "transformer"             # two ports: across(a) = p·across(b), through(b) = -p·through(a)
+GYRATOR = "gyrator"                     # two ports: through(a) = p·across(b), through(b) = -p·across(a)
+CONTROLLED_ACROSS = "controlled_across_source"    # across(p) - across(n) = p·control(t)
+CONTROLLED_THROUGH = "controlled_through_source"  # through = p·control(t), from p to n
+MUTUAL = "mutual"                       # no port: couples two T-kind elements' rows by M = p
 
 # What a kind stores (its state): the across difference, the through variable, or nothing.
 ACROSS_STORE = "across"
 THROUGH_STORE = "through"
 
-# The three spaces a linear form reads: the unknowns x, their rates ẋ, the drives u.
-X, DX, U = "x", "dx", "u"
+# The spaces a linear form reads: the unknowns x, their rates ẋ, the drives u, and the
+# control of a controlled source (its probe's own linear form over x, ẋ and u, laid in when
+# the element is stamped: `netsim.engine.assemble`).
+X, DX, U, C = "x", "dx", "u", "c"
 
 
 @dataclass(frozen=True)
@@ -76,6 +83,9 @@ class Kind:
     state: str | None = None    # ACROSS_STORE, THROUGH_STORE or None
     admittance: tuple | None = None   # (power of s, power of p): through = s^a·p^b·across
     analog: tuple = ()          # (analogy, kind) pairs: the kind of its analog
+    coupler: bool = False       # an ideal two-port joining two domains (transformer, gyrator)
+    controlled: bool = False    # a source whose value is p × a probe of the network
+    couples: int = 0            # a port-less kind that couples this many T-kind elements
 
     @property
     def ports(self) -> int:
@@ -96,7 +106,7 @@ class Kind:
         for k, terms in enumerate(self.through):
             for node, sign in ((f"p{k}", 1), (f"n{k}", -1)):
                 for t in terms:
-                    matrix = {X: "G", DX: "E", U: "B"}[t.space]
+                    matrix = {X: "G", DX: "E", U: "B", C: "C"}[t.space]
                     turn = -sign if t.space == U else sign
                     out.append(Entry(matrix, node, t.local, _signed(t.coef, turn)))
         return tuple(out) + tuple(self.rows)
@@ -105,7 +115,9 @@ class Kind:
     def probes(self) -> tuple:
         """The probe letters an element of this kind answers: f (its through), x (its
         integral), and a (its rate) unless the rate needs ẍ (an A kind's through is p·ẋ)."""
-        rate = all(t.space != DX for terms in self.through for t in terms)
+        if not self.through:
+            return ()
+        rate = all(t.space not in (DX, C) for terms in self.through for t in terms)
         return ("f", "x", "a") if rate else ("f", "x")
 
     def analog_of(self, analogy: str) -> str:
@@ -179,6 +191,38 @@ KINDS = {
                          through=((Term(U, "u", "1"),),), drive=True,
                          analog=tuple(zip(_MOBILITY_IMPEDANCE, (THROUGH_SOURCE, ACROSS_SOURCE)))),
 }
+
+# the couplers: port a is (p0, n0), port b (p1, n1); neither stores anything
+KINDS[TRANSFORMER] = Kind(
+    TRANSFORMER, "couplers", "across(a) = p·across(b), through(b) = -p·through(a)",
+    through=((Term(X, "j0", "1"),), (Term(X, "j0", "-p"),)), unknowns=("j0",),
+    rows=(Entry("G", "j0", "p0", "1"), Entry("G", "j0", "n0", "-1"),
+          Entry("G", "j0", "p1", "-p"), Entry("G", "j0", "n1", "p")),
+    analog=tuple(zip(_MOBILITY_IMPEDANCE, (TRANSFORMER, TRANSFORMER))), coupler=True)
+KINDS[GYRATOR] = Kind(
+    GYRATOR, "couplers", "through(a) = p·across(b), through(b) = -p·across(a)",
+    through=(_across("p", 1), _across("-p", 0)),
+    analog=tuple(zip(_MOBILITY_IMPEDANCE, (GYRATOR, GYRATOR))), coupler=True)
+# controlled sources: `control` (a probe's linear form, space C) in place of the drive u
+KINDS[CONTROLLED_ACROSS] = Kind(
+    CONTROLLED_ACROSS, "controlled sources", "across(p) - across(n) = p·control(t)",
+    through=((Term(X, "j0", "1"),),), unknowns=("j0",),
+    rows=(Entry("G", "j0", "p0", "1"), Entry("G", "j0", "n0", "-1"),
+          Entry("C", "j0", "c", "-p")),
+    analog=tuple(zip(_MOBILITY_IMPEDANCE, (CONTROLLED_ACROSS, CONTROLLED_THROUGH))),
+    controlled=True)
+KINDS[CONTROLLED_THROUGH] = Kind(
+    CONTROLLED_THROUGH, "controlled sources", "through = p·control(t), from p to n",
+    through=((Term(C, "c", "p"),),),
+    analog=tuple(zip(_MOBILITY_IMPEDANCE, (CONTROLLED_THROUGH, CONTROLLED_ACROSS))),
+    controlled=True)
+# coupled inductors: M·d(through of the other)/dt in each one's T-kind row
+KINDS[MUTUAL] = Kind(MUTUAL, "couplings", "M = p: each row gains M·d(other's through)/dt",
+                     through=(), couples=2)
+
+# a controlled source's kind, by the kind of its type (a source driven by a waveform)
+CONTROLLED = {ACROSS_SOURCE: CONTROLLED_ACROSS, THROUGH_SOURCE: CONTROLLED_THROUGH}
+COUPLERS = tuple(k for k, kind in KINDS.items() if kind.coupler)     # transformer, gyrator
 
 PASSIVE = tuple(k for k, kind in KINDS.items() if kind.passive)      # A, T, D
 SOURCES = tuple(k for k, kind in KINDS.items() if kind.drive)        # the two source kinds

@@ -4,7 +4,8 @@ The engine knows only the element *kinds* (`netsim.model.kinds`); which element 
 which domain has which kind, parameter, unit and ports is written in YAML files, so a new
 domain is a new file. A type's `nodes:` lists its terminals, two per port (``[p, n]``: one
 port); a type of several ports names them and their domains with `ports:` (a mapping
-port name -> domain, in the order of `nodes:`), which no type of today's library needs.
+port name -> domain, in the order of `nodes:`): the couplers of `couplers.yaml`, a file of
+types (`couplers:`) rather than a domain, each joining two domains.
 """
 from __future__ import annotations
 
@@ -41,6 +42,9 @@ class ElementType:
     grounded: bool = False         # second node must be ground (a mass)
     derivative: int = 0            # a source driven by this derivative of its waveform
     ports: tuple = ()              # PortType per port, in the order of the netlist's nodes
+    signed: bool = False           # the parameter may be negative (never 0): a coupler's ratio
+    control: bool = False          # a controlled-source alias: `control:` + `gain:` only (vcvs)
+    couples: str = ""              # a port-less type's key naming the elements it couples
 
     @property
     def terminals(self) -> tuple:
@@ -95,24 +99,34 @@ def components_dir() -> Path:
         raise InputError("netsim's component library (components/) was not found") from None
 
 
+def _types(entries, domain: str | None) -> dict:
+    """The element types of an `elements:` (or `couplers:`) mapping; `domain` None for
+    types whose `ports:` name their domains (a coupler's own domain is its port a's)."""
+    types = {}
+    for tname, spec in entries.items():
+        kind = spec["kind"]
+        if kind not in KINDS:
+            raise InputError(f"element type '{tname}': unknown kind '{kind}'", spec.where("kind"))
+        param = spec.get("parameter") or {}
+        ports = _ports(tname, spec, domain)
+        types[tname] = ElementType(
+            name=tname, domain=domain or ports[0].domain, kind=kind, param=param.get("name"),
+            unit=str(param.get("unit", spec.get("unit", ""))),
+            reciprocal=spec.get("p") == "reciprocal", grounded=bool(spec.get("grounded")),
+            derivative=int(spec.get("derivative", 0)), ports=ports,
+            signed=bool(spec.get("signed")), control=bool(spec.get("control")),
+            couples=str(spec.get("couples", "")),
+        )
+    return types
+
+
 def _load_domain(path: Path) -> Domain:
     """One domain file: its variables and its element types."""
     from ..read.yamlpos import load_file
 
     doc = load_file(str(path))
     name = doc["domain"]
-    types = {}
-    for tname, spec in doc["elements"].items():
-        kind = spec["kind"]
-        if kind not in KINDS:
-            raise InputError(f"element type '{tname}': unknown kind '{kind}'", spec.where("kind"))
-        param = spec.get("parameter") or {}
-        types[tname] = ElementType(
-            name=tname, domain=name, kind=kind, param=param.get("name"),
-            unit=str(param.get("unit", spec.get("unit", ""))),
-            reciprocal=spec.get("p") == "reciprocal", grounded=bool(spec.get("grounded")),
-            derivative=int(spec.get("derivative", 0)), ports=_ports(tname, spec, name),
-        )
+    types = _types(doc["elements"], name)
     return Domain(name, dict(doc["across"]), dict(doc["through"]), dict(doc["integral"]),
                   dict(doc["rate"]), types, dict(doc["through_integral"]), dict(doc["through_rate"]),
                   str(path))
@@ -122,6 +136,8 @@ def _ports(tname: str, spec, domain: str) -> tuple:
     """The ports of a type: its `nodes:` two by two, in `domain` (or in the domains its
     `ports:` mapping names, one per pair); the count must be what its kind has."""
     terminals = tuple(str(t) for t in spec.get("nodes", ("p", "n")))
+    if KINDS[spec["kind"]].couples:             # (a coupling of other elements: no port)
+        return ()
     named = spec.get("ports") or {"": domain}
     want = KINDS[spec["kind"]].ports
     if len(terminals) != 2 * len(named) or len(named) != want:
@@ -133,16 +149,47 @@ def _ports(tname: str, spec, domain: str) -> tuple:
 
 
 @lru_cache(maxsize=None)
+def _files() -> tuple:
+    """The library's YAML files other than the analogies: (domain files, coupler files)."""
+    from ..read.yamlpos import load_file
+
+    doms, couplers = [], []
+    for path in sorted(components_dir().glob("*.yaml")):
+        if path.name == "analogies.yaml":
+            continue
+        if "couplers" in load_file(str(path)):
+            couplers.append(path)
+        else:
+            doms.append(path)
+    return tuple(doms), tuple(couplers)
+
+
+@lru_cache(maxsize=None)
+def couplers() -> dict[str, ElementType]:
+    """The two-port types joining domains (`couplers.yaml`), by type name."""
+    from ..read.yamlpos import load_file
+
+    out = {}
+    for path in _files()[1]:
+        for tname, et in _types(load_file(str(path))["couplers"], None).items():
+            bad = [pt.domain for pt in et.ports if pt.domain not in domains()]
+            if bad:
+                raise InputError(f"coupler type '{tname}': unknown domain '{bad[0]}'",
+                                 Pos(str(path), 1, 1))
+            out[tname] = et
+    return out
+
+
+@lru_cache(maxsize=None)
 def domains() -> dict[str, Domain]:
     """Every domain of the library, by name (a name two files define is an InputError)."""
     out = {}
-    for path in sorted(components_dir().glob("*.yaml")):
-        if path.name != "analogies.yaml":
-            dom = _load_domain(path)
-            if dom.name in out:             # one domain in two files: one would hide the other
-                raise InputError(f"domain '{dom.name}' is defined twice: in {out[dom.name].file}"
-                                 f" and in {dom.file}", Pos(dom.file, 1, 1))
-            out[dom.name] = dom
+    for path in _files()[0]:
+        dom = _load_domain(path)
+        if dom.name in out:             # one domain in two files: one would hide the other
+            raise InputError(f"domain '{dom.name}' is defined twice: in {out[dom.name].file}"
+                             f" and in {dom.file}", Pos(dom.file, 1, 1))
+        out[dom.name] = dom
     return out
 
 
@@ -167,6 +214,12 @@ def _all_types() -> dict:
                                  " element type names are unique across the library",
                                  Pos(dom.file, 1, 1))
             out[tname] = et
+    for tname, et in couplers().items():
+        if tname in out:
+            raise InputError(f"element type '{tname}' is defined twice: as a coupler and in"
+                             f" {domains()[out[tname].domain].file}; element type names are"
+                             " unique across the library", Pos(components_dir().name, 1, 1))
+        out[tname] = et
     return out
 
 
@@ -190,3 +243,11 @@ def parts() -> dict[str, Part]:
             raise InputError("a part file needs 'part:', 'ports:' and 'elements:'", Pos(str(path), 1, 1))
         out[name] = Part(name, str(path), doc)
     return out
+
+
+def clear_caches():
+    """Forget everything read from the library (for a test that points `NETSIM_COMPONENTS`
+    at another folder, and back; what is derived from `domains()`, such as the probe
+    aliases, follows its new value)."""
+    for fn in (_files, couplers, domains, analogies, _all_types, parts):
+        fn.cache_clear()

@@ -127,6 +127,10 @@ def _build(doc, file, overrides, probe_override, base=None, confine=None) -> Net
                   base=None if base is None else os.path.abspath(os.fspath(base)),
                   confine=None if confine is None else os.path.realpath(os.fspath(confine)))
     _add_elements(net, elems, vals, default_domain)
+    if any(el.control is not None or el.coupled for el in net.elements.values()):
+        from .controlled import resolve
+
+        resolve(net)
     net.probes = parse_probes(net, probe_override)
     net.analyses = parse_analyses(net)
     return net
@@ -262,29 +266,33 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
         raise InputError(f"element {full}: unknown element type '{etype_name}'", spec.where("type"),
                          suggest(etype_name, list(types) + ["part"]))
     et = types[etype_name]
-    dom = spec.get("domain", default_domain)
-    if dom is not None and dom != et.domain:
+    dom = spec.get("domain")        # (the netlist's `domain:` is only a default: a type fixes its own)
+    if dom is not None and dom != et.domain and not len(et.ports) > 1:
         if not isinstance(dom, str) or dom not in domains():
             raise InputError(f"element {full}: unknown domain '{dom}'", spec.where("domain"),
                              suggest(dom, domains()))
-        where = spec.where("domain") if "domain" in spec else spec.where("type")
         raise InputError(f"element {full}: '{etype_name}' is a {et.domain} element, not {dom}",
-                         where, f"add 'domain: {et.domain}' to the element" if "domain" not in spec else None)
-    allowed = {"type", "nodes", "domain"} | ({et.param} if et.param else {"waveform"})
+                         spec.where("domain"))
+    allowed = _keys(et)
     for k in spec:
         if k not in allowed:
             raise InputError(f"element {full}: '{etype_name}' has no key '{k}'", spec.where_key(k),
                              suggest(k, allowed) or "keys: " + ", ".join(sorted(allowed)))
+    what = f"element {full}"
+    if et.couples:
+        yield _coupling(full, spec, et, pos, vals, prefix)
+        return
     nodes = _nodes(full, spec, et, port_map, prefix)
     el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
-    what = f"element {full}"
     if et.param:
         if et.param not in spec:
-            raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit})", spec.pos)
-        el.value = vals.si_known(spec[et.param], et.unit, positive=True)
-        if el.value is None:
-            el.value = vals.si(spec[et.param], spec.where(et.param), f"{what} {et.param}",
-                               et.unit, positive=True)
+            raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit or 'a number'})",
+                             spec.pos)
+        el.value = _param(vals, spec, et, what)
+    elif "control" in spec or "gain" in spec or et.control:
+        from .controlled import controlled
+
+        controlled(el, spec, vals, what, prefix, port_map)
     else:
         if "waveform" not in spec:
             raise InputError(f"{what}: missing 'waveform' (a number or a mapping with 'shape:')",
@@ -295,6 +303,58 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
         el.waveform = build_waveform(spec["waveform"], spec.where("waveform"), vals, et.unit,
                                      f"{what} waveform", base_dir)
     yield el
+
+
+def _keys(et: ElementType) -> set:
+    """The keys an element of type `et` may have."""
+    if et.couples:
+        return {"type", "domain", et.couples, et.param}
+    if et.param:
+        return {"type", "nodes", "domain", et.param}
+    if et.control:
+        return {"type", "nodes", "domain", "control", "gain"}
+    from .controlled import can_be_controlled
+
+    return {"type", "nodes", "domain", "waveform"} | (
+        {"control", "gain"} if can_be_controlled(et) else set())
+
+
+def _param(vals: Values, spec: LMap, et: ElementType, what: str) -> float:
+    """The element's parameter in SI: positive, or for a signed one (a coupler's ratio)
+    any finite value but 0."""
+    if not et.signed:
+        value = vals.si_known(spec[et.param], et.unit, positive=True)
+        if value is None:
+            value = vals.si(spec[et.param], spec.where(et.param), f"{what} {et.param}",
+                            et.unit, positive=True)
+        return value
+    value = vals.si(spec[et.param], spec.where(et.param), f"{what} {et.param}", et.unit)
+    if value == 0:
+        raise InputError(f"{what} {et.param}: must not be 0 (a {et.name} of ratio 0 joins"
+                         " nothing)", spec.where(et.param),
+                         "a negative value reverses the port's sense")
+    return value
+
+
+def _coupling(full: str, spec: LMap, et: ElementType, pos, vals: Values, prefix: str):
+    """An element that couples others (a mutual inductance): its `inductors:` named, its
+    coefficient k with 0 < |k| <= 1. The elements are checked once all are read
+    (`netsim.model.controlled.check_couplings`)."""
+    key = et.couples
+    raw = spec.get(key)
+    if not isinstance(raw, list) or len(raw) != 2 or not all(isinstance(n, str) for n in raw):
+        raise InputError(f"element {full}: '{key}' must name two elements, as [L1, L2]",
+                         spec.where(key) if key in spec else spec.pos)
+    if et.param not in spec:
+        raise InputError(f"element {full}: missing parameter '{et.param}'", spec.pos)
+    k = vals.si(spec[et.param], spec.where(et.param), f"element {full} {et.param}", et.unit)
+    if not 0 < abs(k) <= 1:
+        raise InputError(f"element {full} {et.param}: the coupling coefficient must be"
+                         f" 0 < |{et.param}| <= 1, got {k:g}", spec.where(et.param),
+                         f"|{et.param}| = 1 is an ideal coupling")
+    el = Element(full, et, (), pos, k, raw=spec, in_part=bool(prefix))
+    el.coupled = tuple(f"{prefix}{n}" for n in raw)
+    return el
 
 
 def _fast_types(types: dict, default_domain) -> dict:

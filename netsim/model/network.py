@@ -38,6 +38,8 @@ class Element:
     raw: dict = field(default_factory=dict)   # the YAML entry, for writers (dual)
     env: dict = field(default_factory=dict)   # the parameters its values were evaluated in
     in_part: bool = False                     # expanded from a part (raw refers to part parameters)
+    control: object = None                    # a controlled source: its control Probe (value = gain)
+    coupled: tuple = ()                       # a coupling (mutual inductance): the elements it couples
 
     @property
     def pos(self) -> Pos:

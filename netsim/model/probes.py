@@ -20,19 +20,21 @@ _GENERIC = {"across": "v", "through": "f", "integral": "x", "rate": "a"}
 
 def aliases() -> dict:
     """symbol -> (generic letter, domain) for every domain symbol of the library that is not
-    itself a generic letter (`w` -> ("v", "rotational"), `heat` -> ("f", "thermal"), ...)."""
+    itself a generic letter (`w` -> ("v", "rotational"), `heat` -> ("f", "thermal"), ...);
+    worked out once per reading of the library."""
     global _ALIASES
-    if _ALIASES is None:
-        from .library import domains
+    from .library import domains
 
+    doms = domains()
+    if _ALIASES is None or _ALIASES[0] is not doms:
         out = {}
-        for dom in domains().values():
+        for dom in doms.values():
             for var, letter in _GENERIC.items():
                 sym = getattr(dom, var).get("symbol")
                 if sym and sym not in "vxafi":
                     out[str(sym)] = (letter, dom.name)
-        _ALIASES = out
-    return _ALIASES
+        _ALIASES = (doms, out)
+    return _ALIASES[1]
 
 
 _ALIASES = None
@@ -65,6 +67,7 @@ class ProbeRef:
     targets: tuple                 # (node,) / (node_a, node_b) / (element,)
     element: bool = False          # x(E) / a(E): integral / rate of E's through variable
     alias: str = ""                # the domain whose own symbol was written (w: rotational)
+    port: int | None = None        # f/x/a of a multi-port element: which port (X.b: 1)
 
     @property
     def is_node(self) -> bool:

@@ -90,7 +90,24 @@ def _waveform() -> dict:
 def _element_branch(et) -> dict:
     """The `if type == NAME then ...` branch of one element type of the library."""
     props = {"type": {"const": et.name}, "domain": {"const": et.domain}}
-    if et.grounded:
+    if et.couples:                  # a coupling of two elements by name (mutual inductance)
+        props.pop("domain")
+        props[et.couples] = {"type": "array", "minItems": 2, "maxItems": 2,
+                             "items": {"type": "string"},
+                             "description": "the two elements it couples, as [L1, L2]"}
+        props[et.param] = {**_VALUE, "description": f"coupling coefficient, 0 < |{et.param}| <= 1"}
+        return {"if": {"properties": {"type": {"const": et.name}}, "required": ["type"]},
+                "then": {"properties": props, "required": ["type", et.couples, et.param],
+                         "additionalProperties": False,
+                         "description": f"{et.name}: couples two {et.domain} T-kind elements"}}
+    if len(et.ports) > 1:           # a coupler: two nodes per port
+        props.pop("domain")
+        n = len(et.terminals)
+        props["nodes"] = {"type": "array", "minItems": n, "maxItems": n,
+                          "items": {"$ref": "#/$defs/node"},
+                          "description": ", ".join(f"port {pt.name} ({pt.domain}):"
+                                                   f" [{', '.join(pt.nodes)}]" for pt in et.ports)}
+    elif et.grounded:
         props["nodes"] = {"type": "array", "minItems": 1, "maxItems": 2,
                           "prefixItems": [{"$ref": "#/$defs/node"}, GROUND],
                           "description": "[node] or [node, ground]: referenced to the inertial frame"}
@@ -104,10 +121,24 @@ def _element_branch(et) -> dict:
         props["waveform"] = {"$ref": "#/$defs/waveform",
                              "description": f"what the source imposes, in {et.unit}"}
         key = "waveform"
+    then = {"properties": props, "required": ["type", "nodes", key],
+            "additionalProperties": False,
+            "description": f"{et.name}: {et.domain}, kind {et.kind}"}
+    if not et.param and not et.derivative:      # a source: a waveform, or a control and a gain
+        from .controlled import can_be_controlled
+
+        props["control"] = {"$ref": "#/$defs/probe",
+                            "description": "the across or through probe whose value, times"
+                                           " gain, the source imposes"}
+        props["gain"] = {**_VALUE, "description": f"{et.unit} per unit of the control probe"}
+        if et.control:
+            props.pop("waveform")
+            then["required"] = ["type", "nodes", "control", "gain"]
+        elif can_be_controlled(et):
+            then["required"] = ["type", "nodes"]
+            then["oneOf"] = [{"required": ["waveform"]}, {"required": ["control", "gain"]}]
     return {"if": {"properties": {"type": {"const": et.name}}, "required": ["type"]},
-            "then": {"properties": props, "required": ["type", "nodes", key],
-                     "additionalProperties": False,
-                     "description": f"{et.name}: {et.domain}, kind {et.kind}"}}
+            "then": then}
 
 
 def _part_branch(name: str, part) -> dict:

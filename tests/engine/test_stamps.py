@@ -54,7 +54,7 @@ def _system(element: str, domain: str = "electrical", nodes=("a", "b")):
 
 def test_every_kind_has_a_case():
     """A kind added to the table needs its hand-written stamp here."""
-    assert set(CASES) == set(kinds.KINDS)
+    assert set(CASES) | NOT_ONE_PORT == set(kinds.KINDS)
 
 
 @pytest.mark.parametrize("kind", list(CASES))
@@ -100,53 +100,33 @@ def test_through_probe_rows():
         assert getattr(sysm, matrix).toarray()[2:].tolist() == row, kind
 
 
-def test_a_two_port_kind_needs_only_the_table_and_the_library(tmp_path, monkeypatch):
-    """An ideal transformer (the next issue's coupler, not a kind of netsim yet), added as one
-    entry of the kind table and one type of a copy of the library, loads with four nodes in
-    two ports, stamps, simulates and has its symbolic transfer function with no other code. Reference: by hand, v(in) = n·v(out)
-    and through(b) = −n·through(a): 1 V, n = 2, 10 ohm give v(out) = 0.5 V, i(R) = 0.05 A and
-    the source's i(V) = −0.025 A (the power 0.025 W of the resistor)."""
-    import shutil
-    from pathlib import Path
-
+def test_transformer_stamp_and_run():
+    """The library's ideal transformer (kind transformer, couplers.yaml): four nodes in two
+    ports, its MNA rows, a run and its symbolic transfer function. Reference: by hand,
+    v(in) = n·v(out) and through(b) = −n·through(a): 1 V, n = 2, 10 ohm give v(out) = 0.5 V,
+    i(R) = 0.05 A and the source's i(V) = −0.025 A (the power 0.025 W of the resistor)."""
     import netsim
-    from netsim.model import library
-    from netsim.model.kinds import Entry, Kind, Term, X
 
-    lib = tmp_path / "components"
-    shutil.copytree(Path(__file__).resolve().parents[2] / "components", lib)
-    with open(lib / "electrical.yaml", "a") as fh:
-        fh.write("  ideal_transformer:\n    kind: transformer\n    parameter: {name: n, unit: ''}\n"
-                 "    p: direct\n    nodes: [a_p, a_n, b_p, b_n]\n"
-                 "    ports: {a: electrical, b: electrical}\n")
-    transformer = Kind("transformer", "transformers", "across(a) = p·across(b)",
-                       through=((Term(X, "j0", "1"),), (Term(X, "j0", "-p"),)), unknowns=("j0",),
-                       rows=(Entry("G", "j0", "p0", "1"), Entry("G", "j0", "n0", "-1"),
-                             Entry("G", "j0", "p1", "-p"), Entry("G", "j0", "n1", "p")))
-    monkeypatch.setitem(kinds.KINDS, "transformer", transformer)
-    monkeypatch.setenv("NETSIM_COMPONENTS", str(lib))
-    caches = (library.domains, library._all_types, library.parts, library.analogies)
-    for fn in caches:
-        fn.cache_clear()
-    try:
-        net = loads("netsim: 1\nname: tr\ndomain: electrical\nelements:\n"
-                    "  V: {type: voltage_source, nodes: [in, ground], waveform: 1}\n"
-                    "  X: {type: ideal_transformer, nodes: [in, ground, out, ground], n: 2}\n"
-                    "  R: {type: resistor, nodes: [out, ground], R: 10}\n"
-                    "analyses:\n  transient: {stop: 1 ms, step: 0.5 ms}\n"
-                    "probes: [v(in), v(out), i(R), i(V)]\n")
-        assert [p.nodes for p in net.elements["X"].ports] == [("in", "ground"), ("out", "ground")]
-        sysm = assemble(net)
-        assert sysm.names == ["v(in)", "v(out)", "f(V)", "f(X)"]
-        assert sysm.G.toarray().tolist() == [[0, 0, 1, 1], [0, 1 / 10, 0, -2],
-                                             [1, 0, 0, 0], [1, -2, 0, 0]]
-        res = netsim.simulate(net)
-        assert np.allclose(res.values[:, -1], [1.0, 0.5, 0.05, -0.025], rtol=1e-12, atol=1e-15)
-        from netsim.analysis.symbolic import symbolic_transfer_function
+    net = loads("netsim: 1\nname: tr\ndomain: electrical\nelements:\n"
+                "  V: {type: voltage_source, nodes: [in, ground], waveform: 1}\n"
+                "  X: {type: transformer, nodes: [in, ground, out, ground], n: 2}\n"
+                "  R: {type: resistor, nodes: [out, ground], R: 10}\n"
+                "analyses:\n  transient: {stop: 1 ms, step: 0.5 ms}\n"
+                "probes: [v(in), v(out), i(R), i(V), i(X.a), i(X.b), v(X.b)]\n")
+    assert [p.nodes for p in net.elements["X"].ports] == [("in", "ground"), ("out", "ground")]
+    sysm = assemble(net)
+    assert sysm.names == ["v(in)", "v(out)", "f(V)", "f(X)"]
+    assert sysm.G.toarray().tolist() == [[0, 0, 1, 1], [0, 1 / 10, 0, -2],
+                                         [1, 0, 0, 0], [1, -2, 0, 0]]
+    res = netsim.simulate(net)
+    assert np.allclose(res.values[:, -1], [1.0, 0.5, 0.05, -0.025, 0.025, -0.05, 0.5],
+                       rtol=1e-12, atol=1e-15)
+    from netsim.analysis.symbolic import symbolic_transfer_function
 
-        tf = symbolic_transfer_function(net, "V", "v(out)")     # the same stamp, in s
-        assert (str(tf.num), str(tf.den)) == ("1", "2")
-    finally:
-        monkeypatch.delenv("NETSIM_COMPONENTS")
-        for fn in caches:
-            fn.cache_clear()
+    tf = symbolic_transfer_function(net, "V", "v(out)")     # the same stamp, in s
+    assert (str(tf.num), str(tf.den)) == ("1", "2")
+
+
+# the kinds whose elements are not one port between a and b (tested in test_couplers.py)
+NOT_ONE_PORT = {kinds.TRANSFORMER, kinds.GYRATOR, kinds.CONTROLLED_ACROSS,
+                kinds.CONTROLLED_THROUGH, kinds.MUTUAL}

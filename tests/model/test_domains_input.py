@@ -144,13 +144,18 @@ def test_element_domain_must_agree_with_its_type(tmp_path):
 
 
 def test_netlist_domain_is_only_a_default(tmp_path):
-    """`domain: rotational` with rotational elements loads; a translational type in it is an
-    error at its type (the default does not override a type's own domain)."""
+    """`domain: rotational` with rotational elements loads; a translational type in it keeps
+    its own domain (a type fixes its domain, the netlist's key is only a default), so on a
+    node of its own it loads and on the shaft it is the two-domains error at the element."""
     good = net_text("domain: rotational\n" + ROT.replace("INIT", "w(shaft)").replace("PROBES", "w(shaft)"))
     assert netsim.loads(good).node_domain == {"shaft": "rotational"}
+    apart = good.replace("  B1: {type: rotary_damper, nodes: [shaft, ground], b: 0.25 N*m*s/rad}",
+                         "  B1: {type: rotary_damper, nodes: [shaft, ground], b: 0.25 N*m*s/rad}\n"
+                         "  D1: {type: damper, nodes: [x1, ground], b: 0.25 N*s/m}")
+    assert netsim.loads(apart).node_domain == {"shaft": "rotational", "x1": "translational"}
     bad = good.replace("  B1: {type: rotary_damper, nodes: [shaft, ground], b: 0.25 N*m*s/rad}",
                        "  B1: {type: damper, nodes: [shaft, ground], b: 0.25 N*s/m}")
-    errors_at(tmp_path, bad, 5, 14, "'damper' is a translational element, not rotational")
+    errors_at(tmp_path, bad, 5, 3, "node 'shaft' is rotational", "B1 is translational")
 
 
 def test_degC_absolute_and_delta_degC_a_difference():

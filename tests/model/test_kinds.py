@@ -19,8 +19,7 @@ COMPONENTS = Path(__file__).resolve().parents[2] / "components"
 
 
 def _clear():
-    for fn in (library.domains, library._all_types, library.parts, library.analogies):
-        fn.cache_clear()
+    library.clear_caches()
 
 
 @pytest.fixture
@@ -50,24 +49,39 @@ def test_every_type_kind_is_in_the_table():
 
 
 def test_every_type_ports_are_read():
+    """Each domain file's types: their terminals and one port per pair in the file's domain;
+    the coupler file's: two ports in the domains its `ports:` names; a coupling (mutual
+    inductance) has none."""
     types = library.element_types()
     seen = 0
-    for _path, doc in _domain_files():
-        for tname, spec in doc["elements"].items():
+    for path in sorted(COMPONENTS.glob("*.yaml")):
+        doc = load_file(str(path))
+        entries = doc.get("elements") or doc.get("couplers") or {}
+        for tname, spec in entries.items():
             et = types[tname]
+            seen += 1
+            if kinds.KINDS[et.kind].couples:
+                assert et.ports == () and et.couples, tname
+                continue
             assert et.terminals == tuple(spec["nodes"]), tname
             assert len(et.ports) == kinds.KINDS[et.kind].ports == len(spec["nodes"]) // 2
-            assert all(port.domain == doc["domain"] for port in et.ports)
-            seen += 1
+            want = [doc["domain"]] * len(et.ports) if "domain" in doc else list(spec["ports"].values())
+            assert [port.domain for port in et.ports] == want, tname
     assert seen == len(types)
 
 
 def test_kind_table_is_complete():
     """Each kind says its stamp, state, probes, symbolic law and analogs; check's titles."""
     assert set(kinds.TITLE) == set(kinds.KINDS) == {
-        kinds.A, kinds.T, kinds.D, kinds.ACROSS_SOURCE, kinds.THROUGH_SOURCE}
+        kinds.A, kinds.T, kinds.D, kinds.ACROSS_SOURCE, kinds.THROUGH_SOURCE,
+        kinds.TRANSFORMER, kinds.GYRATOR, kinds.CONTROLLED_ACROSS, kinds.CONTROLLED_THROUGH,
+        kinds.MUTUAL}
     for kind in kinds.KINDS.values():
-        assert kind.stamp and kind.title and "f" in kind.probes
+        assert kind.title
+        if kind.couples:                # a coupling of other elements: no port, no probe
+            assert not kind.through and not kind.probes
+            continue
+        assert kind.stamp and "f" in kind.probes
         assert {a for a, _ in kind.analog} == {"mobility", "impedance"}
         assert kind.passive == (kind.name in kinds.PASSIVE)
     assert kinds.KINDS[kinds.A].analog_of("impedance") == kinds.T

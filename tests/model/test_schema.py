@@ -61,8 +61,13 @@ def test_in_sync_with_the_library():
     branches = {b["if"]["properties"]["type"]["const"]: b["then"] for b in el["allOf"]}
     for name, et in element_types().items():
         props = branches[name]["properties"]
-        assert (et.param or "waveform") in props, name
-        assert props["domain"] == {"const": et.domain}
+        assert (et.param or ("control" if et.control else "waveform")) in props, name
+        if len(et.ports) == 1:      # (a coupler's domains are its ports')
+            assert props["domain"] == {"const": et.domain}
+        else:
+            assert "domain" not in props
+            if et.ports:
+                assert props["nodes"]["minItems"] == props["nodes"]["maxItems"] == 2 * len(et.ports)
     part_branch = branches["part"]
     assert set(part_branch["properties"]["part"]["enum"]) == set(parts())
     assert set(s["properties"]) == set(TOP_KEYS)
