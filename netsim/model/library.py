@@ -120,11 +120,8 @@ def _types(entries, domain: str | None) -> dict:
     return types
 
 
-def _load_domain(path: Path) -> Domain:
-    """One domain file: its variables and its element types."""
-    from ..read.yamlpos import load_file
-
-    doc = load_file(str(path))
+def _load_domain(path: Path, doc) -> Domain:
+    """One domain file (its path and its document): its variables and its element types."""
     name = doc["domain"]
     types = _types(doc["elements"], name)
     return Domain(name, dict(doc["across"]), dict(doc["through"]), dict(doc["integral"]),
@@ -150,28 +147,25 @@ def _ports(tname: str, spec, domain: str) -> tuple:
 
 @lru_cache(maxsize=None)
 def _files() -> tuple:
-    """The library's YAML files other than the analogies: (domain files, coupler files)."""
+    """The library's YAML files other than the analogies, read once: ((path, document) of
+    each domain file, (path, document) of each coupler file)."""
     from ..read.yamlpos import load_file
 
     doms, couplers = [], []
     for path in sorted(components_dir().glob("*.yaml")):
         if path.name == "analogies.yaml":
             continue
-        if "couplers" in load_file(str(path)):
-            couplers.append(path)
-        else:
-            doms.append(path)
+        doc = load_file(str(path))
+        (couplers if "couplers" in doc else doms).append((path, doc))
     return tuple(doms), tuple(couplers)
 
 
 @lru_cache(maxsize=None)
 def couplers() -> dict[str, ElementType]:
     """The two-port types joining domains (`couplers.yaml`), by type name."""
-    from ..read.yamlpos import load_file
-
     out = {}
-    for path in _files()[1]:
-        for tname, et in _types(load_file(str(path))["couplers"], None).items():
+    for path, doc in _files()[1]:
+        for tname, et in _types(doc["couplers"], None).items():
             bad = [pt.domain for pt in et.ports if pt.domain not in domains()]
             if bad:
                 raise InputError(f"coupler type '{tname}': unknown domain '{bad[0]}'",
@@ -184,8 +178,8 @@ def couplers() -> dict[str, ElementType]:
 def domains() -> dict[str, Domain]:
     """Every domain of the library, by name (a name two files define is an InputError)."""
     out = {}
-    for path in _files()[0]:
-        dom = _load_domain(path)
+    for path, doc in _files()[0]:
+        dom = _load_domain(path, doc)
         if dom.name in out:             # one domain in two files: one would hide the other
             raise InputError(f"domain '{dom.name}' is defined twice: in {out[dom.name].file}"
                              f" and in {dom.file}", Pos(dom.file, 1, 1))
