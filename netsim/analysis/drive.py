@@ -57,15 +57,17 @@ def pick_source(net, name=None, pos: Pos | None = None):
 
 
 def drive_label(net, src) -> tuple:
-    """(probe text, ASCII unit) of what a source drives: v(p[,n]) for an across source,
-    f(SRC) for a through source (its domain's units)."""
+    """(probe text, ASCII unit) of what a source drives, in its domain's own symbols: the
+    across it imposes for an across source (``v(in)``, ``w(shaft)``, ``p(ch)``), its through
+    variable for a through source (``f(F1)``, ``i(I1)``, ``tau(M)``, ``q(Q)``)."""
     from ..model.library import domains
 
     dom = domains()[src.domain]
     if src.kind == ACROSS_SOURCE:
         p, n = src.nodes
-        return (f"v({p})" if n == "ground" else f"v({p},{n})"), dom.probe_unit("v")
-    return f"f({src.name})", dom.probe_unit("f")
+        sym = dom.across.get("symbol") or "v"
+        return (f"{sym}({p})" if n == "ground" else f"{sym}({p},{n})"), dom.probe_unit("v")
+    return f"{dom.through.get('symbol') or 'f'}({src.name})", dom.probe_unit("f")
 
 
 def output_probe(net, output, pos, src=None):
@@ -88,12 +90,14 @@ def output_probe(net, output, pos, src=None):
 
 
 def ratio_unit(out: str, inp: str) -> str:
-    """``out/inp`` with parentheses where needed; "1" for equal units."""
+    """``out/inp``, each side in parentheses where it holds a product or quotient
+    (``(rad/s)/V``, ``m/(m/s)``); "1" for equal units."""
     if out == inp:
         return "1"
     if not inp:
         return out
-    return f"{out}/({inp})" if any(c in inp for c in "*/") else f"{out}/{inp}"
+    num = f"({out})" if "/" in out else out
+    return f"{num}/({inp})" if any(c in inp for c in "*/") else f"{num}/{inp}"
 
 
 def stage_labels(domain: str) -> dict:

@@ -132,14 +132,81 @@ def modes(net) -> list:
     from ..engine.signals import prepare
 
     p = prepare(net, [])
-    return group_modes(snapped_eigenvalues(moving_part(p.red.A, p.red.T[:p.system.n_nodes]))[0])
+    return group_modes(snapped_eigenvalues(moving_part(p.red.A, motion_rows(net, p)))[0])
+
+
+def motion_rows(net, prep):
+    """The rows of the reduced states' map that say whether something moves (`moving_part`'s
+    C): every node's across variable; but across a gyrator (a piston) the roles of across and
+    through swap, so in a part of the network an odd number of gyrators away from a
+    mechanical domain (a velocity across) the through variables of its T-kind elements stand
+    in for its nodes' across: a fluid capacitance on a piston is a spring of the rod, and a
+    pressure held between it and the rod's spring is a pre-stress, not a motion."""
+    system, T_ = prep.system, prep.red.T
+    parity = _gyrator_parity(net)
+    if not any(parity.values()):
+        return T_[:system.n_nodes]
+    rows = [T_[i] for i, n in enumerate(net.nodes) if not parity.get(n)]
+    for el in net.elements.values():
+        if el.kind == T and any(parity.get(n) for n in el.nodes):
+            rows.append(T_[system.names.index(f"f({el.name})")])
+    return np.array(rows).reshape(len(rows), T_.shape[1])
+
+
+def _gyrator_parity(net) -> dict:
+    """node -> True where the node is an odd number of gyrators away from the network's
+    mechanical nodes (across quantity a velocity), False elsewhere; {} where that is not one
+    consistent answer (a loop of gyrators of both parities) or no gyrator is present."""
+    from collections import deque
+
+    from ..model.kinds import GYRATOR, KINDS
+    from ..model.library import domains
+
+    if not any(el.kind == GYRATOR for el in net.elements.values()):
+        return {}
+    edges: dict = {n: [] for n in net.nodes}
+
+    def join(a_nodes, b_nodes, flip):
+        for a in (n for n in a_nodes if n != "ground"):     # ground: every domain's reference
+            for b in (n for n in b_nodes if n != "ground" and n != a):
+                edges[a].append((b, flip))
+                edges[b].append((a, flip))
+
+    for el in net.elements.values():
+        if KINDS[el.kind].coupler:                          # each port alike; a to b: flip
+            join(el.nodes[:2], el.nodes[:2], False)
+            join(el.nodes[2:], el.nodes[2:], False)
+            join(el.nodes[:2], el.nodes[2:], el.kind == GYRATOR)
+        else:
+            join(el.nodes, el.nodes, False)
+    doms = domains()
+    mech = [n for n in net.nodes if "velocity" in str(doms[net.node_domain[n]].across.get("quantity"))]
+    parity: dict = {}
+    for start in mech + list(net.nodes):
+        if start in parity:
+            continue
+        parity[start] = False
+        todo = deque([start])
+        while todo:
+            a = todo.popleft()
+            for b, flip in edges[a]:
+                want = parity[a] ^ flip
+                if b not in parity:
+                    parity[b] = want
+                    todo.append(b)
+                elif parity[b] != want:
+                    return {}
+    return parity
 
 
 def stages(net) -> list:
     """Each mass (A-kind element) on its own spring ∥ damper (T ∥ D) stage: ζ = b / (2√(k·m)).
 
     The estimate treats the rest of the network as rigid; a stage is given to the mass at the
-    end of the T ∥ D pair farther from ground (the carried mass). Returns dicts with the
+    end of the T ∥ D pair farther from ground (the carried mass). A mass on a coupler's port
+    and an inductor of a mutual inductance have no such stage (the coupler reflects the other
+    side's elements onto it): their damping is the modes' own, from the reduced system
+    (`modes`). Returns dicts with the
     element names (keys "mass", "spring", "damper": the roles, whatever the domain; the
     words of the network's own domain are `netsim.analysis.drive.stage_labels`) and
     ``damping_ratio``, ``natural_frequency_hz``.
@@ -147,13 +214,17 @@ def stages(net) -> list:
     import networkx as nx
 
     from ..engine.topology import graph
+    from ..model.kinds import KINDS
 
     g = graph(net, skip_kinds=(A,))
     dist = nx.single_source_shortest_path_length(g, "ground")
     els = list(net.elements.values())
-    mass_at = {e.nodes[0]: e for e in els if e.kind == A and e.nodes[1] == "ground"}
+    ported = {n for e in els if KINDS[e.kind].coupler for n in e.nodes} - {"ground"}
+    coupled = {n for e in els if KINDS[e.kind].couples for n in e.coupled}
+    mass_at = {e.nodes[0]: e for e in els if e.kind == A and e.nodes[1] == "ground"
+               and e.nodes[0] not in ported}
     out = []
-    for t in (e for e in els if e.kind == T):
+    for t in (e for e in els if e.kind == T and e.name not in coupled):
         for d in (e for e in els if e.kind == D and set(e.nodes) == set(t.nodes)):
             ends = sorted(t.nodes, key=lambda n: -dist.get(n, math.inf) if n != "ground" else 1)
             m = next((mass_at[n] for n in ends if n in mass_at), None)

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import sympy as sp
 
-from ..errors import Pos
-from ..model.kinds import DX, KINDS, U, sign_power
+from ..errors import Pos, SimulationError
+from ..model.kinds import C, DX, KINDS, U, sign_power
 from ..model.probes import GROUND
 
 
@@ -94,26 +94,53 @@ class _Converter:
         self.net, self.s = net, s
         self.symbols: dict = {}
         self.values: dict = {}
+        self.own: dict = {}            # coupler element -> the symbol of its numeric constant
 
     def symbol(self, name):
         if name not in self.symbols:
             q = self.net.parameters[name]
-            self.symbols[name] = sp.Symbol(name, positive=True)
-            self.values[self.symbols[name]] = float(q.to_base_units().magnitude)
+            value = float(q.to_base_units().magnitude)
+            self.symbols[name] = sp.Symbol(name, **_assumptions(value))
+            self.values[self.symbols[name]] = value
         return self.symbols[name]
 
     def element(self, el):
-        """The element's parameter value as an expression (numeric if it cannot be followed)."""
+        """The element's parameter value (a controlled source's gain) as an expression:
+        numeric if it cannot be followed, except a coupler's constant, which is then a symbol
+        of its own (`coupler_symbol`)."""
         chain = el.name.split(".")[:-1]
+        key = "gain" if el.control is not None else el.etype.param
         try:
-            expr = self.raw(el.raw[el.etype.param], chain)
+            expr = self.raw(el.raw[key], chain)
         except (KeyError, ValueError, TypeError, AttributeError):
             expr = None
         if expr is not None:
             got = float(expr.subs(self.values))
             if abs(got - el.value) <= 1e-9 * abs(el.value):
-                return expr
-        return _number(el.value)
+                return expr if expr.free_symbols or not KINDS[el.kind].coupler else \
+                    self.coupler_symbol(el)
+        return self.coupler_symbol(el) if KINDS[el.kind].coupler else _number(el.value)
+
+    def coupler_symbol(self, el):
+        """A coupler constant written as a number: a symbol named after the type's parameter
+        (``n``, ``K``, ``Bl``, ``A``, ``r``), or ``n_G`` (the element's name after it) when
+        a netlist parameter, the Laplace variable or another coupler has that name."""
+        if el.name in self.own:
+            return self.own[el.name]
+        name = el.etype.param
+        taken = set(self.net.parameters) | {str(x) for x in self.own.values()} | {str(self.s)}
+        if name in taken:
+            name = f"{name}_{el.name.replace('.', '_')}"
+        while name in taken:
+            name += "_"
+        sym = self.own[el.name] = sp.Symbol(name, **_assumptions(el.value))
+        self.values[sym] = float(el.value)
+        return sym
+
+    def coefficient(self, el):
+        """The kind's coefficient p of an element as an expression (1/value if reciprocal)."""
+        v = self.element(el)
+        return 1 / v if el.etype.reciprocal else v
 
     def raw(self, raw, chain):
         """Convert a raw YAML value written at part-nesting `chain` (None if not possible)."""
@@ -183,6 +210,12 @@ def _part_env(net, chain):
     return dict.fromkeys(parts()[inst["part"]].spec.get("parameters") or {})
 
 
+def _assumptions(value: float) -> dict:
+    """Sympy assumptions of a parameter symbol: positive, or only real for a negative value
+    (a coupler's ratio may be negative)."""
+    return {"positive": True} if value > 0 else {"real": True, "nonzero": value != 0}
+
+
 def _number(v):
     """An exact rational of a float's shortest decimal text (0.025 -> 1/40)."""
     v = float(v)
@@ -205,42 +238,13 @@ def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = 
     s = sp.Symbol(name)
     conv = _Converter(net, s)
     nodes = {n: i for i, n in enumerate(net.nodes)}
-    unknown = {}                        # element -> index of its first own unknown
-    for el in net.elements.values():    # passive kinds are admittances: no unknowns of theirs
-        kind = KINDS[el.kind]
-        if not kind.passive and kind.unknowns:
-            unknown[el.name] = len(nodes) + len(unknown)
-    n = len(nodes) + len(unknown)
-    M = sp.zeros(n, n)
-    rhs = sp.zeros(n, 1)
-    adm = {}
-    for el in net.elements.values():
-        kind = KINDS[el.kind]
-        if kind.passive:
-            a, b = (_index(nodes, node) for node in el.ports[0].nodes)
-            v = conv.element(el)
-            p = 1 / v if el.etype.reciprocal else v
-            s_power, p_power = kind.admittance
-            y = s ** s_power * p ** p_power
-            adm[el.name] = y
-            for i, j, sign in ((a, a, 1), (b, b, 1), (a, b, -1), (b, a, -1)):
-                if i is not None and j is not None:
-                    M[i, j] += sign * y
-            continue
-        local = _locals(el, kind, nodes, unknown)
-        for e in kind.stamp:       # the kind's MNA stamp in the Laplace domain: E·s + G = B
-            i, j = local[e.row], local[e.col]
-            c = _coefficient(e.coef, el)
-            if e.matrix == "B":
-                if el is src and i is not None:
-                    rhs[i] += c
-            elif i is not None and j is not None:
-                M[i, j] += c * s if e.matrix == "E" else c
-    y = _probe_expr(net, probe, _Cramer(M, rhs, s), nodes, unknown, adm, src, s)
+    st = _Stamper(net, conv, nodes, src, s)
+    st.stamp()
+    y = _probe_expr(probe, _Cramer(st.M, st.rhs, s), st, s)
     if input_as == "waveform" and src.etype.derivative:
         y = y * s ** src.etype.derivative
     num, den = sp.fraction(sp.cancel(sp.together(y)))
-    num, den = _tidy(sp.expand(num), sp.expand(den), s)
+    num, den = _tidy(sp.expand(num), sp.expand(den), s, conv.values)
     label = src.name if input_as == "waveform" and src.etype.derivative else _drive_label(net, src)[0]
     return SymbolicTF(num, den, s, conv.values, probe.text, label)
 
@@ -250,20 +254,124 @@ def _index(nodes: dict, node):
     return None if node == GROUND else nodes[node]
 
 
-def _locals(el, kind, nodes: dict, unknown: dict) -> dict:
-    """The rows of the local names of a kind's stamp for `el` (None: ground, or the drive)."""
-    out = {"u": None}
-    for k, port in enumerate(el.ports):
-        out[f"p{k}"], out[f"n{k}"] = (_index(nodes, node) for node in port.nodes)
-    for m, name in enumerate(kind.unknowns):
-        out[name] = unknown[el.name] + m
-    return out
+class _Stamper:
+    """The Laplace-domain MNA matrix M (= s·E + G) and right-hand side of a network, with
+    symbolic coefficients: passive elements as admittances, the other kinds by their
+    `Kind.stamp` (a coupler's constant p a symbol: `_Converter.coefficient`), a controlled
+    source's control entries (space C) as its probe's linear form (as
+    `netsim.engine.assemble._control_terms` does numerically), and a coupling's M =
+    k·√(L1·L2) between its two inductors' rows of s·E."""
+
+    def __init__(self, net, conv, nodes, src, s):
+        self.net, self.conv, self.nodes, self.src, self.s = net, conv, nodes, src, s
+        els = net.elements.values()
+        self.coupled = {n for el in els if KINDS[el.kind].couples for n in el.coupled}
+        self.unknown = {}              # element -> row of its first own unknown
+        for el in els:                 # passive kinds are admittances, unless coupled
+            kind = KINDS[el.kind]
+            if kind.unknowns and (not kind.passive or el.name in self.coupled):
+                self.unknown[el.name] = len(nodes) + len(self.unknown)
+        n = len(nodes) + len(self.unknown)
+        self.M, self.rhs, self.adm = sp.zeros(n, n), sp.zeros(n, 1), {}
+
+    def stamp(self):
+        """Lay every element into M and rhs."""
+        for el in self.net.elements.values():
+            kind = KINDS[el.kind]
+            if kind.couples:
+                self._couple(el)
+            elif kind.passive and el.name not in self.coupled:
+                self._admittance(el, kind)
+            else:
+                self._kind_stamp(el, kind)
+
+    def _admittance(self, el, kind):
+        a, b = (_index(self.nodes, node) for node in el.ports[0].nodes)
+        s_power, p_power = kind.admittance
+        y = self.adm[el.name] = self.s ** s_power * self.conv.coefficient(el) ** p_power
+        for i, j, sign in ((a, a, 1), (b, b, 1), (a, b, -1), (b, a, -1)):
+            if i is not None and j is not None:
+                self.M[i, j] += sign * y
+
+    def _kind_stamp(self, el, kind):
+        local = self.locals(el, kind)
+        p = self.conv.coefficient(el) if el.value is not None else None
+        for e in kind.stamp:           # E·s + G = B, and C: c times the control's form
+            i, c = local[e.row], _coefficient(e.coef, p)
+            if i is None:
+                continue
+            if e.matrix == "B":
+                self.rhs[i] += c if el is self.src else 0
+            elif e.matrix == "C":
+                form, u = self.control_form(el)
+                for j, v in form.items():
+                    self.M[i, j] += c * v
+                self.rhs[i] -= c * u
+            elif local[e.col] is not None:
+                self.M[i, local[e.col]] += c * self.s if e.matrix == "E" else c
+
+    def _couple(self, el):
+        """M = k·√(L1·L2) times s at both off-diagonal places of the two inductors' rows."""
+        k = self.conv.coefficient(el)
+        l1, l2 = (self.conv.coefficient(self.net.elements[n]) for n in el.coupled)
+        j1, j2 = (self.unknown[n] for n in el.coupled)
+        m = k * sp.sqrt(l1 * l2) * self.s
+        self.M[j1, j2] += m
+        self.M[j2, j1] += m
+
+    def locals(self, el, kind) -> dict:
+        """The rows of the local names of a kind's stamp for `el` (None: ground, the drive)."""
+        out = {"u": None, "c": None}
+        for k, port in enumerate(el.ports):
+            out[f"p{k}"], out[f"n{k}"] = (_index(self.nodes, node) for node in port.nodes)
+        for m, name in enumerate(kind.unknowns):
+            out[name] = self.unknown[el.name] + m
+        return out
+
+    def control_form(self, el, seen=()):
+        """A controlled source's control probe as ({column: coefficient}, drive coefficient)."""
+        ref = el.control.ref
+        if ref.letter == "v":
+            form = {}
+            for node, sign in zip(ref.targets, (1, -1)):
+                if node != GROUND:
+                    form[self.nodes[node]] = form.get(self.nodes[node], 0) + sign
+            return form, 0
+        other = self.net.elements[ref.targets[0]]
+        if other is el or other.name in seen:   # (assemble reports such a loop first)
+            raise SimulationError(f"the controlled sources {', '.join(seen + (el.name,))}"
+                                  " control each other's through variables in a loop")
+        return self.through_form(other, ref.port or 0, tuple(seen) + (el.name,))
+
+    def through_form(self, el, port=0, seen=()):
+        """The through variable of `el`'s port as ({column: coefficient}, drive coefficient)."""
+        if el.name in self.adm:
+            a, b = (_index(self.nodes, node) for node in el.nodes)
+            y = self.adm[el.name]
+            return {i: sg * y for i, sg in ((a, 1), (b, -1)) if i is not None}, 0
+        kind = KINDS[el.kind]
+        local = self.locals(el, kind)
+        p = self.conv.coefficient(el) if el.value is not None else None
+        form, u = {}, sp.Integer(0)
+        for t in kind.through[port]:
+            c = _coefficient(t.coef, p)
+            if t.space == U:
+                u += c if el is self.src else 0
+            elif t.space == C:
+                f2, u2 = self.control_form(el, seen)
+                for j, v in f2.items():
+                    form[j] = form.get(j, 0) + c * v
+                u += c * u2
+            elif local[t.local] is not None:
+                j = local[t.local]
+                form[j] = form.get(j, 0) + c * (self.s if t.space == DX else 1)
+        return form, u
 
 
-def _coefficient(coef: str, el):
-    """A stamp coefficient as an exact sympy number (sources have no p; couplers' is exact)."""
+def _coefficient(coef: str, p):
+    """A stamp coefficient with the element's coefficient expression `p` (None: a source's)."""
     sign, power = sign_power(coef)
-    return sp.Integer(sign) * (_number(el.p) ** power if power else 1)
+    return sp.Integer(sign) * (p ** power if power else 1)
 
 
 class _Cramer:
@@ -284,34 +392,24 @@ class _Cramer:
         return sp.expand(Mi.det(method="berkowitz")) / self._det
 
 
-def _probe_expr(net, probe, x, nodes, unknown, adm, src, s):
+def _probe_expr(probe, x, st, s):
     """The probe in the Laplace domain: v, x = v/s, a = s·v of nodes; f, x(E) = f/s, a(E) = s·f
-    (f: a passive element's admittance times its across; another kind's through variable)."""
+    of an element's (or a coupler port's) through variable (`_Stamper.through_form`)."""
     ref = probe.ref
 
     def v(node):
-        return 0 if node == GROUND else x[nodes[node]]
+        return 0 if node == GROUND else x[st.nodes[node]]
 
     scale = {"v": 1, "f": 1, "x": 1 / s, "a": s}[ref.letter]
     if ref.is_node:
         return scale * (v(ref.targets[0]) - (v(ref.targets[1]) if len(ref.targets) > 1 else 0))
-    el = net.elements[ref.targets[0]]
-    kind = KINDS[el.kind]
-    if kind.passive:
-        return scale * adm[el.name] * (v(el.nodes[0]) - v(el.nodes[1]))
-    local = _locals(el, kind, nodes, unknown)
-    through = 0
-    for t in kind.through[0]:
-        c = _coefficient(t.coef, el)
-        if t.space == U:
-            through += c * sp.Integer(1 if el is src else 0)
-        elif local[t.local] is not None:
-            through += c * x[local[t.local]] * (s if t.space == DX else 1)
-    return scale * through
+    form, u = st.through_form(st.net.elements[ref.targets[0]], ref.port or 0)
+    return scale * (sum((c * x[j] for j, c in form.items()), sp.Integer(0)) + u)
 
 
-def _tidy(num, den, s):
-    """Clear fractions in the coefficients, remove their common factor, positive leading den."""
+def _tidy(num, den, s, values=None):
+    """Clear fractions in the coefficients, remove their common factor, positive leading den
+    (by its sign with the parameter `values`, when sympy cannot tell: L1·L2·(k² − 1))."""
     if num == 0:
         return sp.Integer(0), sp.Integer(1)
     pn, pd = sp.Poly(num, s), sp.Poly(den, s)
@@ -320,7 +418,8 @@ def _tidy(num, den, s):
     pn, pd = pn * lcm, pd * lcm
     g = sp.gcd([sp.expand(c) for c in pn.all_coeffs() + pd.all_coeffs() if c != 0])
     num, den = sp.expand(pn.as_expr() / g), sp.expand(pd.as_expr() / g)
-    if sp.Poly(den, s).LC().could_extract_minus_sign():
+    lc = sp.Poly(den, s).LC()
+    if lc.could_extract_minus_sign() if not values else float(lc.subs(values)) < 0:
         num, den = -num, -den
     return num, den
 
