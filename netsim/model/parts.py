@@ -73,10 +73,14 @@ def expand(full: str, spec: LMap, vals: Values, port_map: dict, prefix: str, dep
     except InputError as exc:
         # a mistake in a value the instance passed belongs at the instance, not in the part file
         culprit = _culprit(exc, part["elements"], blame, env)
-        if culprit is None:
+        if culprit is not None:
+            raise InputError(f"{exc.message} (from {pname}'s parameter '{culprit}' given here)",
+                             blame[culprit], exc.hint) from None
+        port = _port_culprit(exc, lib[pname].file, inner_map)
+        if port is None:
             raise
-        raise InputError(f"{exc.message} (from {pname}'s parameter '{culprit}' given here)",
-                         blame[culprit], exc.hint) from None
+        raise InputError(f"{exc.message} (from {pname}'s port '{port}' connected here)",
+                         given.where(port), exc.hint) from None
 
 
 def _culprit(exc, elems, blame, env):
@@ -97,3 +101,18 @@ def _culprit(exc, elems, blame, env):
                 return None
             return next((n for n in names if n in blame), None)
     return None
+
+
+def _port_culprit(exc, part_file: str, inner_map: dict):
+    """The port whose connection a failing inner element of the part file names, if any.
+
+    An inner element that fails on a node the instance chose (a port joined to ground shorts
+    the element behind it) is the instance's mistake, not the part's: the message quotes the
+    node's netlist name, so the first port mapped to a node quoted in a message about nodes
+    is the culprit."""
+    pos = exc.pos
+    if pos is None or not pos.file or "node" not in exc.message:
+        return None
+    if os.path.realpath(pos.file) != os.path.realpath(part_file):
+        return None
+    return next((port for port, node in inner_map.items() if f"'{node}'" in exc.message), None)
