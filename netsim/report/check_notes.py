@@ -29,7 +29,7 @@ STIFF_RATIO = 1e4       # time scales spanning more than this make the system st
 MIN_POINTS, MANY_POINTS = 20, 1_000_000   # output points: too few to see, very many
 # keys whose values are names or files, never expressions over parameters
 _NOT_VALUES = {"type", "nodes", "part", "ports", "shape", "file", "domain", "method", "input",
-               "output", "outputs", "derivative"}
+               "output", "outputs", "derivative", "control", "inductors"}
 
 
 def where(net, el, key=None):
@@ -80,7 +80,7 @@ def node_warnings(net) -> list:
     """Nodes touched by one element only, and nodes joined only by D-kind elements."""
     touching = {n: [] for n in net.nodes}
     for el in net.elements.values():
-        for n in el.nodes:
+        for n in dict.fromkeys(el.nodes):     # a coupler's four nodes may repeat one
             if n in touching:
                 touching[n].append(el)
     out = []
@@ -124,7 +124,11 @@ def time_scales(net) -> list:
 
 
 def stiffness(net) -> list:
-    """A warning when the node time scales span more than STIFF_RATIO."""
+    """A warning when the node time scales span more than STIFF_RATIO (for a network with
+    couplers, controlled sources or couplings, the time scales of the exact reduction)."""
+    st = states(net)
+    if st["method"] == "reduction":
+        return _stiff_reduced(net, st["scales"])
     ts = time_scales(net)
     if len(ts) < 2:
         return []
@@ -137,6 +141,17 @@ def stiffness(net) -> list:
                  f" '{lo[1]}' ({lo[2]}) to {fmt(hi[0], 's')} at node '{hi[1]}': the system is stiff",
                  "check the values at those nodes; a tiny mass or capacitor can simply go, netsim"
                  " handles massless nodes exactly")]
+
+
+def _stiff_reduced(net, scales) -> list:
+    """The stiffness warning from the time scales 1/|λ| of the reduced system's eigenvalues
+    (node sums mean nothing across a gear or a motor)."""
+    if len(scales) < 2 or scales[-1] / scales[0] <= STIFF_RATIO:
+        return []
+    lo, hi = scales[0], scales[-1]
+    return [Note(net.where(), f"time scales span {hi / lo:.3g}x, from {fmt(lo, 's')} to"
+                 f" {fmt(hi, 's')} (eigenvalues of the reduced system): the system is stiff",
+                 "check the values of the smallest stores; netsim handles massless nodes exactly")]
 
 
 def suspicious_values(net) -> list:

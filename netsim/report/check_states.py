@@ -5,6 +5,11 @@ earlier across stores already fix that difference (a loop); one that stores its 
 variable (T) is a state unless through sources and other through stores alone fix it (a
 cut-set, e.g. springs in series through a massless node). Counted with the engine's own
 disjoint sets (`netsim.engine.topology.UnionFind`), without assembling anything.
+
+Couplers, controlled sources and couplings break those rules (a gear makes one of two
+inertias redundant; a DC motor's inductor is a state with no A/D path around it): for a
+network with any of them the order comes from the engine's exact reduction, and the stores
+that are states are picked by rank on it (`exact_states`).
 """
 from __future__ import annotations
 
@@ -40,7 +45,10 @@ def states(net) -> dict:
     dict
         ``across`` and ``through``: (state label, element name) of the states;
         ``fixed_across``, ``fixed_through``: the same of the stores that are not states;
-        ``integrals``: the x(...) labels; ``order``: how many states.
+        ``integrals``: the x(...) labels; ``order``: how many states; ``method``:
+        ``"graph"`` (the rules above) or ``"reduction"`` (`exact_states`, for a network
+        with couplers, controlled sources or couplings); ``failed``: why the reduction
+        could not run, or None.
     """
     els = list(net.elements.values())
     ua = UnionFind()
@@ -76,6 +84,84 @@ def states(net) -> dict:
             label = f"x({t})"
             if t != "ground" and label not in integrals:
                 integrals.append(label)
-    return {"across": across, "through": through, "integrals": integrals,
-            "fixed_across": fixed_a, "fixed_through": fixed_t,
-            "order": len(across) + len(through)}
+    graph = {"across": across, "through": through, "integrals": integrals,
+             "fixed_across": fixed_a, "fixed_through": fixed_t,
+             "order": len(across) + len(through), "method": "graph", "failed": None}
+    return exact_states(net, graph) if has_couplers(net) else graph
+
+
+def has_couplers(net) -> bool:
+    """Does `net` have a coupler, a controlled source or a coupling (a mutual inductance)?
+    Then the graph rules of `states` do not hold: a gear makes one of two inertias redundant,
+    a motor's inductor is a state although the graph sees no A/D path around it."""
+    for el in net.elements.values():
+        k = kinds.KINDS[el.kind]
+        if k.coupler or k.controlled or k.couples:
+            return True
+    return False
+
+
+_LAST = [None, None]     # (network, its exact states): check and its stiffness note share one
+
+
+def exact_states(net, graph: dict) -> dict:
+    """The states of a network with couplers, controlled sources or couplings, from the
+    engine's exact reduction (`netsim.engine.signals.prepare`).
+
+    The order is the size of the reduced ODE. The stores (A and T kinds, as `graph` lists
+    them) are then taken in netlist order, and one is a state when its stored variable is
+    independent of the states already taken (its row of the probe map on the reduced
+    state raises the rank); the others are fixed by them and the sources (the second of two
+    inertias on a gear).
+
+    Parameters
+    ----------
+    net : Network
+    graph : dict
+        What the graph rules found (`states`): its labels, integrals and store order.
+
+    Returns
+    -------
+    dict
+        As `states`, with ``method`` ``"reduction"`` and ``scales``, the time scales
+        1/|λ| of the reduced system's eigenvalues, ascending; when the reduction cannot run (a
+        singular network, which `netsim check` reports apart) ``method`` is ``"graph"`` and
+        ``failed`` says why.
+    """
+    if _LAST[0] is net:
+        return _LAST[1]
+    import numpy as np
+
+    from ..engine.signals import prepare
+    from ..errors import SimulationError
+    from ..model.analyses import resolve_probe
+
+    stores = [("across", lab, name) for lab, name in graph["across"] + graph["fixed_across"]]
+    stores += [("through", lab, name) for lab, name in graph["through"] + graph["fixed_through"]]
+    rank = {name: i for i, name in enumerate(net.elements)}
+    stores.sort(key=lambda s: rank[s[2]])
+    texts = [f"f({name})" if side == "through" else lab for side, lab, name in stores]
+    pos = net.where()
+    try:
+        prep = prepare(net, [resolve_probe(net, t, pos) for t in texts])
+    except SimulationError as exc:
+        return dict(graph, method="graph", failed=str(exc).splitlines()[0])
+    A = prep.red.A
+    order = A.shape[0]
+    lam = np.abs(np.linalg.eigvals(A)) if order else np.zeros(0)
+    scales = sorted(float(1.0 / x) for x in lam if x > 0 and np.isfinite(x))
+    basis = np.zeros((0, order))
+    out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
+               method="reduction", failed=None, scales=scales)
+    Py = prep.probe_map.Py
+    scale = np.abs(Py).max(axis=0) if Py.size else np.ones(order)
+    Py = Py / np.where(scale > 0, scale, 1.0)       # columns alike: the rank test is fair
+    for (side, lab, name), row in zip(stores, Py):
+        norm = np.linalg.norm(row)
+        rest = row - basis.T @ (basis @ row) if norm else row
+        new = norm > 0 and np.linalg.norm(rest) > 1e-9 * norm and len(basis) < order
+        if new:
+            basis = np.vstack([basis, rest / np.linalg.norm(rest)])
+        out[side if new else f"fixed_{side}"].append((lab, name))
+    _LAST[:] = [net, out]
+    return out

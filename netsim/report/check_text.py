@@ -28,14 +28,16 @@ def _elements_lines(net) -> list:
     els = list(net.elements.values())
     wn = max(len(e.name) for e in els)
     wt = max(len(e.etype.name) for e in els)
-    wc = max(len(_connection(e)) for e in els)
+    plain = [len(_connection(e)) for e in els if not KINDS[e.kind].coupler]
     for kind, what in KINDS.items():
         group = [e for e in els if e.kind == kind]
         if not group:
             continue
+        # couplers' port lists are long: aligned among themselves, not widening the rest
+        wc = max([len(_connection(e)) for e in group] if what.coupler or not plain else plain)
         lines.append(f"  {what.title} ({len(group)}):")
         for e in group[:GROUP_MAX]:
-            val = fmt(e.value, e.etype.unit) if e.etype.param else _wave_text(e)
+            val = _value_text(e, net)
             conn = _connection(e)
             lines.append(f"    {e.name:<{wn}}  {e.etype.name:<{wt}}  {conn:<{wc}}  {val}")
         if len(group) > GROUP_MAX:
@@ -44,9 +46,69 @@ def _elements_lines(net) -> list:
 
 
 def _connection(el) -> str:
-    """Its nodes as ``p -> n``, port by port (``p0 -> n0, p1 -> n1`` for two ports)."""
+    """Its nodes as ``p -> n``, port by port: a coupler's ports with their names and
+    domains (``a (electrical): m2 -> ground, b (rotational): rotor -> ground``); a
+    coupling's elements (``L1, L2``)."""
     nodes = el.nodes
+    if el.coupled:
+        return ", ".join(el.coupled)
+    if KINDS[el.kind].coupler:
+        return ", ".join(f"{pt.name} ({pt.domain}): {nodes[2 * k]} -> {nodes[2 * k + 1]}"
+                         for k, pt in enumerate(el.etype.ports))
     return ", ".join(f"{nodes[k]} -> {nodes[k + 1]}" for k in range(0, len(nodes), 2))
+
+
+def _value_text(el, net) -> str:
+    """What `check` lists as an element's value: its parameter, a source's waveform, a
+    controlled source's gain and control, a coupling's k and M."""
+    if el.control is not None:
+        return f"gain {gain_text(el)} \u00d7 {el.control.ref.text}"
+    if el.coupled:
+        return f"k {el.value:.4g}" + (f", M {fmt(m, 'H')}" if (m := mutual_m(el, net)) else "")
+    return fmt(el.value, el.etype.unit) if el.etype.param else _wave_text(el)
+
+
+def _factors(unit: str, sign: int, out: dict) -> None:
+    """Add the exponents of an ASCII unit (``N*m``, ``m^3/s``, ``V*s/rad``) times `sign` to
+    `out` (one ``/`` at most, as the library writes units)."""
+    num, _, den = unit.partition("/")
+    for part, s in ((num, sign), (den, -sign)):
+        for f in filter(None, (x.strip("() ") for x in part.split("*"))):
+            base, _, exp = f.partition("^")
+            if base != "1":
+                out[base] = out.get(base, 0) + s * (int(exp) if exp else 1)
+
+
+def unit_ratio(top: str, bottom: str) -> str:
+    """The ASCII unit top/bottom with common factors cancelled: a gain's unit from the
+    source's unit and its control's (``N`` over ``m/s`` is ``N*s/m``; ``V`` over ``V`` is
+    ``""``)."""
+    exps = {}
+    _factors(top, 1, exps)
+    _factors(bottom, -1, exps)
+
+    def side(items):
+        return "*".join(b if e == 1 else f"{b}^{e}" for b, e in items)
+
+    num = side((b, e) for b, e in exps.items() if e > 0)
+    den = side((b, -e) for b, e in exps.items() if e < 0)
+    if not den:
+        return num
+    return f"{num or '1'}/{den if '*' not in den else '(' + den + ')'}"
+
+
+def gain_text(el) -> str:
+    """A controlled source's gain with its unit, e.g. ``2000 N*s/m``."""
+    return fmt(el.value, unit_ratio(el.etype.unit, el.control.unit))
+
+
+def mutual_m(el, net):
+    """M = k·√(L1·L2) of a coupling, from its two inductors' values (None if not known)."""
+    try:
+        l1, l2 = (net.elements[n].value for n in el.coupled)
+        return el.value * (l1 * l2) ** 0.5
+    except (KeyError, TypeError):
+        return None
 
 
 def _wave_text(el) -> str:
@@ -87,15 +149,20 @@ def text(rep) -> str:
     st = rep.states
     ni = len(st["integrals"])
     L.append(f"states: order {st['order']}" + (f", plus {ni} integral{'s' if ni != 1 else ''} for"
-                                              " x probes" if ni else "") + ":")
+                                              " x probes" if ni else "") + _how(st) + ":")
     L.append(f"  across (A-kind):  {len(st['across'])}  " + _some(s for s, _ in st["across"]))
     L.append(f"  through (T-kind): {len(st['through'])}  " + _some(s for s, _ in st["through"]))
     if ni:
         L.append(f"  integrals:        {ni}  " + _some(st["integrals"]))
-    if st["fixed_across"]:
+    if st["method"] == "reduction":
+        if st["fixed_across"] or st["fixed_through"]:
+            L.append("  not states (fixed by the other stores and the sources, through couplers,"
+                     " controlled sources or couplings): "
+                     + _some(n for _, n in st["fixed_across"] + st["fixed_through"]))
+    elif st["fixed_across"]:
         L.append("  not states (fixed by across sources or other A-kind elements): "
                  + _some(n for _, n in st["fixed_across"]))
-    if st["fixed_through"]:
+    if st["fixed_through"] and st["method"] != "reduction":
         L.append("  not states (fixed by through sources or other T-kind elements in a cut-set): "
                  + _some(n for _, n in st["fixed_through"]))
     L += _analyses_lines(net)
@@ -103,6 +170,17 @@ def text(rep) -> str:
     if net.parameters:
         L.append(f"parameters ({len(net.parameters)}): " + _some(net.parameters))
     return "\n".join(L)
+
+
+def _how(st) -> str:
+    """How the order was found, when not by the graph rules alone (a network with couplers,
+    controlled sources or couplings)."""
+    if st.get("method") == "reduction":
+        return (" (from the exact reduction: the graph rules do not hold with couplers,"
+                " controlled sources or couplings)")
+    if st.get("failed"):
+        return f" (by the graph rules, which couplers defeat: the exact reduction failed: {st['failed']})"
+    return ""
 
 
 def _analyses_lines(net) -> list:
@@ -122,15 +200,41 @@ def _analyses_lines(net) -> list:
     return out
 
 
+def _element_dict(e, net) -> dict:
+    """One element of `netsim check --json`: type, kind, nodes, value and unit; a coupler's
+    ports (name, domain, nodes), a controlled source's control and gain, a coupling's
+    elements, k and M."""
+    out = {"type": e.etype.name, "kind": e.kind, "nodes": list(e.nodes), "value": e.value,
+           "unit": e.etype.unit}
+    if KINDS[e.kind].coupler:
+        out["ports"] = [{"name": pt.name, "domain": pt.domain, "nodes": list(e.nodes[2 * k:2 * k + 2])}
+                        for k, pt in enumerate(e.etype.ports)]
+    if e.control is not None:
+        out.update(control=e.control.ref.text, gain=e.value,
+                   gain_unit=unit_ratio(e.etype.unit, e.control.unit))
+    if e.coupled:
+        out.update(couples=list(e.coupled), k=e.value, M=mutual_m(e, net))
+    return out
+
+
+def _states_dict(st) -> dict:
+    """The states of `netsim check --json`; with how they were found and the stores that
+    are not states, for a network with couplers, controlled sources or couplings."""
+    out = {"order": st["order"], "across": [s for s, _ in st["across"]],
+           "through": [s for s, _ in st["through"]], "integrals": st["integrals"]}
+    if st.get("method") == "reduction" or st.get("failed"):
+        out.update(method=st["method"], failed=st["failed"],
+                   not_states=[n for _, n in st["fixed_across"] + st["fixed_through"]])
+    return out
+
+
 def as_dict(rep) -> dict:
     """The report as a JSON-ready dict (`netsim check --json`)."""
     net, st = rep.net, rep.states
     return {"netlist": net.name, "file": net.file, "nodes": list(net.nodes),
             "domains": sorted(set(net.node_domain.values())),
-            "elements": {e.name: {"type": e.etype.name, "kind": e.kind, "nodes": list(e.nodes),
-                                  "value": e.value, "unit": e.etype.unit} for e in net.elements.values()},
-            "states": {"order": st["order"], "across": [s for s, _ in st["across"]],
-                       "through": [s for s, _ in st["through"]], "integrals": st["integrals"]},
+            "elements": {e.name: _element_dict(e, net) for e in net.elements.values()},
+            "states": _states_dict(st),
             "analyses": list(net.analyses), "probes": [p.text for p in net.probes],
             "warnings": [n.line() for n in rep.warnings],
             "topology": None if rep.topology is None else rep.topology.lines()[0]}

@@ -30,7 +30,7 @@ def test_check_lists_each_port(transformer_net):
     rep = explain(transformer_net)
     out = text(rep)
     assert "  couplers (1):" in out
-    assert "    X  transformer     in -> ground, out -> ground  2\n" in out
+    assert "    X  transformer     a (electrical): in -> ground, b (electrical): out -> ground  2\n" in out
     assert rep.states["order"] == 0 and rep.topology is None
     assert as_dict(rep)["elements"]["X"]["nodes"] == ["in", "ground", "out", "ground"]
 
