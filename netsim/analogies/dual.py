@@ -112,8 +112,37 @@ def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
     return wave
 
 
-def build(net, analogy: str = "mobility", scale: float = 1.0) -> Dual:
-    """The dual of a loaded network under `analogy` (mobility or impedance), scale S."""
+def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
+    """The dual of a loaded network under `analogy` (mobility or impedance), scale S.
+
+    Parameters
+    ----------
+    net : Network
+    analogy : str
+        "mobility" or "impedance".
+    scale : float or dict
+        The impedance scale S, or a mapping domain -> S (its "*" the default of the others).
+    domains : list of str, optional
+        The domains to convert into electrical (default every non-electrical one).
+    to : str, optional
+        The domain an electrical network goes back to (today's one-domain dual).
+
+    Returns
+    -------
+    Dual or MultiDual
+        A network of several domains, couplers or controlled sources, or of a domain other
+        than translational and electrical, is `netsim.analogies.multi`'s; a one-domain
+        translational or electrical network is written as it always was.
+    """
+    from .multi import build_multi, needs_multi
+
+    if isinstance(scale, dict) and (to is not None or not needs_multi(net, scale, domains)):
+        scale = float(scale.get(to, scale.get("*", 1.0)))
+    if to is None and needs_multi(net, scale, domains):
+        return build_multi(net, analogy, scale, domains)
+    if to is not None and to != sides(analogy)[0]:
+        raise InputError(f"dual --to {to}: an electrical network goes back to"
+                         f" {sides(analogy)[0]} only", net.where())
     doms = set(net.node_domain.values())
     if len(doms) != 1:
         raise InputError("dual: the netlist must have exactly one domain", net.where())
@@ -236,6 +265,10 @@ def _through(d: Dual) -> str:
 
 def write(d: Dual, out_path: str | None) -> str:
     """The dual as netlist text (readable, commented)."""
+    if not isinstance(d, Dual):
+        from .multi_write import write_multi
+
+        return write_multi(d, out_path)
     src = d.source
     base = os.path.dirname(os.path.abspath(out_path)) if out_path else os.getcwd()
     rel = os.path.relpath(os.path.abspath(src.file), base) if not src.file.startswith("<") else src.file
@@ -300,7 +333,12 @@ def write(d: Dual, out_path: str | None) -> str:
 
 def dual_name(name: str, analogy: str, scale: float) -> str:
     """The generated netlist's name: NAME_ANALOGY, and _sS when the scale is not the default 1
-    (so the duals at two scales write two results): `rail2dof_mech_mobility_s100`."""
+    (so the duals at two scales write two results): `rail2dof_mech_mobility_s100`; a mapping
+    of per-domain scales names each scale that is not 1."""
+    if isinstance(scale, dict):
+        from .multi_write import dual_name_multi
+
+        return dual_name_multi(name, analogy, {k: float(v) for k, v in scale.items()})
     if scale == 1:
         return f"{name}_{analogy}"
     short = f"{scale:g}"

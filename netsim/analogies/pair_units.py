@@ -52,12 +52,11 @@ def unit_warnings(net_a, net_b, pairs) -> list:
                            " 'scale:' if it is an analog)")
         return out
     analog, source = (net_b, net_a) if b_is_analog else (net_a, net_b)
-    scales = scale_units(analog)
     rows = []   # (source probe, analog probe, scale key, analogies that explain the pair)
     for pa, pb, _ in pairs:
         sp, ap = (pa, pb) if b_is_analog else (pb, pa)
         key = "through" if sp.ref.letter == "f" or sp.ref.element else "across"
-        us = scales[key]
+        us = scale_units(analog, sp.domain)[key]
         if us is not None:
             if dim(ap.unit) * us.dimensionality != dim(sp.unit):
                 out.append(f"probe {sp.text} [{sp.unit}] of {source.name} is paired with"

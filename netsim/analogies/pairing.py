@@ -2,7 +2,8 @@
 
 A netlist that says `analog_of:` the other pairs its probes through `map:` (probe: probe,
 node: node or element: element) and converts its values into the other's units with
-`scale: {across: S1, through: S2}`; otherwise probes pair by name. `plan` makes the pairs
+`scale: {across: S1, through: S2}` (or one such mapping per domain, keyed by the domain of
+the other's probe); otherwise probes pair by name. `plan` makes the pairs
 without simulating; `validate_analog` checks an analog's own `map` and `scale` (what
 `netsim check` says of them).
 """
@@ -91,40 +92,77 @@ def _translate(text, nodes: dict, elems: dict):
 def validate_analog(analog) -> None:
     """The checks `compare` makes of an analog netlist's own `scale` and `map` (InputError at
     the key that is wrong), without the other netlist: what `netsim check` says of them."""
-    scale_factors(analog)
+    scale_table(analog)
     Mapping(analog, None)
 
 
-def scale_factors(analog) -> tuple:
-    from ..read.values import Values
+def _scale_entries(analog) -> dict:
+    """The `scale:` mapping as {domain: its {across, through} mapping}: the flat form under
+    the key None (it applies to every probe), the per-domain form under each domain."""
+    from ..model.library import domains
 
     raw = analog.doc.get("scale") or {}
     if not isinstance(raw, dict):
-        raise InputError("'scale' must be {across: S1, through: S2}", analog.doc.where("scale"))
-    vals = Values(analog.parameters)
-    out = []
-    for k in ("across", "through"):
-        if k in raw:
-            q = vals.quantity(raw[k], raw.where(k), f"scale {k}")
-            out.append(float(q.to_base_units().magnitude))
-        else:
-            out.append(1.0)
-    for k in raw:
-        if k not in ("across", "through"):
-            raise InputError(f"scale: unknown key '{k}'", raw.where_key(k), "keys: across, through")
-    return tuple(out)
+        raise InputError("'scale' must be {across: S1, through: S2}, or one such mapping per"
+                         " domain", analog.doc.where("scale"))
+    if not raw or any(k in ("across", "through") for k in raw):
+        for k in raw:
+            if k not in ("across", "through"):
+                raise InputError(f"scale: unknown key '{k}'", raw.where_key(k), "keys: across, through")
+        return {None: raw}
+    out = {}
+    for k, v in raw.items():
+        if k not in domains():
+            raise InputError(f"scale: '{k}' is no domain", raw.where_key(k),
+                             "keys: across, through; or a domain's name with {across, through}")
+        if not isinstance(v, dict):
+            raise InputError(f"scale {k}: must be {{across: S1, through: S2}}", raw.where(k))
+        for key in v:
+            if key not in ("across", "through"):
+                raise InputError(f"scale {k}: unknown key '{key}'", v.where_key(key),
+                                 "keys: across, through")
+        out[str(k)] = v
+    return out
 
 
-def scale_units(analog) -> dict:
-    """The unit each `scale` entry was written with, or None for a bare number or no entry."""
+def scale_table(analog) -> dict:
+    """{domain: (across factor, through factor)} in SI of the analog's `scale:`; the flat
+    form's factors under the key None. A domain it does not name has factors (1, 1)."""
     from ..read.values import Values
 
-    raw = analog.doc.get("scale") or {}
+    vals = Values(analog.parameters)
+    out = {}
+    for dom, raw in _scale_entries(analog).items():
+        pair = []
+        for k in ("across", "through"):
+            if k in raw:
+                q = vals.quantity(raw[k], raw.where(k), f"scale {k}")
+                pair.append(float(q.to_base_units().magnitude))
+            else:
+                pair.append(1.0)
+        out[dom] = tuple(pair)
+    return out
+
+
+def scale_factors(analog, domain: str | None = None) -> tuple:
+    """(across, through) factors of the analog's `scale:` for a probe of `domain` (the flat
+    form's for every domain)."""
+    table = scale_table(analog)
+    return table.get(None) or table.get(domain) or (1.0, 1.0)
+
+
+def scale_units(analog, domain: str | None = None) -> dict:
+    """The unit each `scale` entry for `domain` was written with, or None for a bare number
+    or no entry."""
+    from ..read.values import Values
+
+    entries = _scale_entries(analog)
+    raw = entries.get(None, entries.get(domain)) or {}
     vals = Values(analog.parameters)
     out = {}
     for k in ("across", "through"):
         out[k] = None
-        if isinstance(raw, dict) and k in raw:
+        if k in raw:
             q = vals.quantity(raw[k], raw.where(k), f"scale {k}")
             if not q.dimensionless:
                 out[k] = q.units
@@ -152,7 +190,7 @@ def plan(net_a, net_b) -> tuple:
     if b_is_analog or a_is_analog:
         analog, source = (net_b, net_a) if b_is_analog else (net_a, net_b)
         mp = Mapping(analog, source)
-        s_across, s_through = scale_factors(analog)
+        table = scale_table(analog)
         cands = [(p.text, mp.to_analog(p.text)) for p in source.probes]
         seen = {_key(c[0]) for c in cands}
         for p in analog.probes:  # the analog's own probes that pair with the source too
@@ -171,6 +209,7 @@ def plan(net_a, net_b) -> tuple:
                 unpaired.append(s_text)
                 continue
             through = sp.ref.letter == "f" or sp.ref.element       # x(E), a(E) are through-like
+            s_across, s_through = table.get(None) or table.get(sp.domain) or (1.0, 1.0)
             f = s_through if through else s_across                 # analog × f = source
             if b_is_analog:
                 pairs.append((sp, ap, f))

@@ -50,11 +50,14 @@ def _faces(net, emb):
     return side, faces
 
 
-def face_nodes(net, table) -> tuple:
+def face_nodes(net, table, grounded=None, prefix: str = "m") -> tuple:
     """Ends of each dual element (face on one side, face on the other) and the named faces.
 
     The face that becomes ground is the one that meets the most elements whose dual must
-    be grounded (masses), else the largest face touching ground: the outer mesh.
+    be grounded (masses), else the largest face touching ground: the outer mesh. `net` may
+    be a view of one domain's sub-network (`elements`, `name`, `where`); `grounded` then
+    names its branches whose dual must be grounded (default: from `table`), and the other
+    faces are named `prefix` + 1, 2, ...
     """
     from ..model.library import element_types
 
@@ -68,8 +71,10 @@ def face_nodes(net, table) -> tuple:
             raise InputError(
                 f"element {name} is a bridge (it alone joins two parts of {net.name}), so its"
                 " impedance dual would be shorted", el.pos, "use --analogy mobility")
-    grounded = [n for n, el in net.elements.items()
-                if element_types()[table[el.etype.name][0]].grounded]
+    if grounded is None:
+        grounded = [n for n, el in net.elements.items()
+                    if element_types()[table[el.etype.name][0]].grounded]
+    grounded = list(grounded)
     touching = [i for i, f in enumerate(faces)
                 if any(GROUND in net.elements[e].nodes for e in f)] or list(range(len(faces)))
     if grounded:
@@ -92,7 +97,7 @@ def face_nodes(net, table) -> tuple:
         if i == ground:
             names[i] = GROUND
         else:
-            names[i] = f"m{k}"
+            names[i] = f"{prefix}{k}"
             k += 1
     out = {n: (names[b], names[a]) if flip else (names[a], names[b]) for n, (a, b) in ends.items()}
     labelled = {names[i]: f for i, f in enumerate(faces)}

@@ -153,3 +153,46 @@ def unit_text(unit: str) -> str:
 def number_text(x: float) -> str:
     """A number as short as it can be written without loss."""
     return f"{x:.17g}" if float(f"{x:.17g}") == x and len(f"{x:.17g}") < len(repr(x)) else repr(x)
+
+
+def domain_rows(analogy: str, domain: str) -> dict:
+    """type -> (electrical type, row) of one domain's rows of an analogy, towards electrical:
+    the translational rows are the analogy's own entry, the other domains' rows their
+    domain's entry (`rotational: {mobility: ..., impedance: ...}`); {} for a domain the
+    table has no rows for."""
+    table = analogies()
+    elec = sides(analogy)[1]
+    if domain == sides(analogy)[0]:
+        spec = table[analogy]["elements"]
+    else:
+        spec = ((table.get(domain) or {}).get(analogy) or {}).get("elements") or {}
+    return {name: (row[elec], row) for name, row in spec.items()}
+
+
+def units_text(num: list, den: list) -> str:
+    """The unit of the product of the units in `num` over the product of those in `den`,
+    written as `unit_text` writes it (``units_text(["A", "m/s"], ["N", "V"])`` is
+    ``A·m·N^-1·s^-1·V^-1``); "" when every unit is empty."""
+    top, bottom = [], []
+    for unit, into, other in [(u, top, bottom) for u in num] + [(u, bottom, top) for u in den]:
+        n, d = _split(unit) if unit else ([], [])
+        into += n
+        other += d
+    text = "*".join(top) + "".join("/" + t for t in bottom)
+    return unit_text(text) if text else ""
+
+
+def value_text(rule: str, x: str, S: float, src_unit: str, dst_unit: str) -> str:
+    """The analog's parameter from the source's text `x` under a row's value rule, with the
+    units that make it read in the analog's unit: divide x/S, multiply x·S, invert S/x,
+    reciprocal 1/(S·x)."""
+    s = number_text(S)
+    if rule == "divide":
+        return f"({x}) / ({s} {units_text([src_unit], [dst_unit])})"
+    if rule == "multiply":
+        return f"({x}) * ({s} {units_text([dst_unit], [src_unit])})"
+    if rule == "invert":
+        return f"({s} {units_text([dst_unit, src_unit], [])}) / ({x})"
+    if rule == "reciprocal":
+        return f"1 / (({x}) * ({s} {units_text([], [dst_unit, src_unit])}))"
+    raise ValueError(f"unknown value rule {rule!r}")
