@@ -130,9 +130,8 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
     Returns
     -------
     Dual or MultiDual
-        A network of several domains, couplers or controlled sources, or of a domain other
-        than translational and electrical, is `netsim.analogies.multi`'s; a one-domain
-        translational or electrical network is written as it always was.
+        `netsim.analogies.multi`'s for several domains, couplers, controlled sources or a
+        domain other than these two; today's one-domain networks as they always were.
     """
     from .multi import build_multi, needs_multi
 
@@ -140,6 +139,9 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
         scale = float(scale.get(to, scale.get("*", 1.0)))
     if to is None and needs_multi(net, scale, domains):
         return build_multi(net, analogy, scale, domains)
+    if to is not None and set(net.node_domain.values()) != {sides(analogy)[1]}:
+        raise InputError(f"dual --to {to}: only an electrical network is converted back",
+                         net.where(), "without --to, every other domain is converted into electrical")
     if to is not None and to != sides(analogy)[0]:
         raise InputError(f"dual --to {to}: an electrical network goes back to"
                          f" {sides(analogy)[0]} only", net.where())
@@ -338,7 +340,8 @@ def dual_name(name: str, analogy: str, scale: float) -> str:
     if isinstance(scale, dict):
         from .multi_write import dual_name_multi
 
-        return dual_name_multi(name, analogy, {k: float(v) for k, v in scale.items()})
+        return dual_name_multi(name, analogy, {("s" if k == "*" else k): float(v)
+                                               for k, v in scale.items()})
     if scale == 1:
         return f"{name}_{analogy}"
     short = f"{scale:g}"
@@ -397,19 +400,3 @@ def _initial(d: Dual, src) -> dict:
                 if off:
                     out[dual] = off
     return {k: v for k, v in out.items()}
-
-
-def _dual_probe(d: Dual, pr):
-    """The dual probe of a state that is not among the source's probes."""
-    inv = {v: k for k, v in d.elem_map.items()}
-    if d.analogy == "mobility":
-        return f"{_through(d)}({inv[pr.ref.targets[0]]})" if pr.ref.letter == "f" else pr.text
-    if pr.ref.letter == "v":
-        return None
-    if pr.ref.letter == "f":
-        de = next(x for x in d.elements if x.name == inv[pr.ref.targets[0]])
-        a, b = de.nodes
-        return f"v({a})" if b == GROUND else None
-    return None
-
-

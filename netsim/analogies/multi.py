@@ -174,7 +174,7 @@ def _copy(d, el):
     ae = AnalogElement(el.name, el.etype.name, tuple(el.raw.get("nodes") or ()), fields,
                        origin=f"{el.name} (as it is)")
     if el.control is not None and d.converted(el.control.domain):
-        ae.nodes = el.nodes[:2]
+        ae.origin = f"{el.name} (its control mapped)"
         _controlled(d, ae, el, el.etype.unit, 1.0)
     d.elements.append(ae)
     d.branch[el.name] = (el.name, "")
@@ -243,38 +243,49 @@ def _coupler(d, el, taken):
         P = f"1 / ({P})"
     na, nb = tuple(d.ends[f"{el.name}.a"]), tuple(d.ends[f"{el.name}.b"])
     origin = f"{el.name} ({et.name})"
-    if rel.ideal:
-        new_type = next(t for t, ct in couplers().items() if ct.kind == rel.shape
-                        and all(pt.domain == ELECTRICAL for pt in ct.ports))
-        ct = couplers()[new_type]
-        name = element_name(el.name, new_type, taken)
+    doms = [ELECTRICAL if d.converted(p.domain) else p.domain for p in (a, b)]
+    kept = [t for t, ct in couplers().items() if ct.kind == rel.shape
+            and [pt.domain for pt in ct.ports] == doms]
+    if rel.ideal and kept:
+        ct = couplers()[kept[0]]
+        name = element_name(el.name, kept[0], taken)
         value = mono_text(rel.m1, P)
         if ct.reciprocal:
             value = f"(1 {units_text([ct.unit], [])}) / ({value})"
         elif ct.unit:
             value = f"({value}) * 1 {units_text([ct.unit], [])}"
-        d.elements.append(AnalogElement(name, new_type, na + nb, {ct.param: value}, origin))
+        d.elements.append(AnalogElement(name, kept[0], na + nb, {ct.param: value}, origin))
         d.branch[f"{el.name}.a"], d.branch[f"{el.name}.b"] = (name, ".a"), (name, ".b")
         return
-    elec = domains()[ELECTRICAL]
-    src = {k: next(t for t, st in element_types().items() if st.domain == ELECTRICAL
-                   and st.kind == k and not st.control and not st.derivative)
-           for k in ("across_source", "through_source")}
+    _source_pair(d, el, rel, P, (na, nb), doms, taken,
+                 "its ports are at different scales" if kept else
+                 f"no {rel.shape} type joins {doms[0]} and {doms[1]}")
+
+
+def _source_pair(d, el, rel, P, nodes, doms, taken, why):
+    """The controlled sources a coupler's analog laws are: transformer shape, an across
+    source at port a controlled by port b's across and a through source at port b controlled
+    by port a's through; gyrator shape, two through sources each controlled by the other
+    port's across. Each source is of its port's analog domain."""
+    def source(domain, kind):
+        return next(t for t, st in element_types().items() if st.domain == domain
+                    and st.kind == kind and not st.control and not st.derivative)
+
     first = "across_source" if rel.shape == TRANSFORMER else "through_source"
-    names = [element_name(f"{el.name}.{p}", src[k], taken)
-             for p, k in (("a", first), ("b", "through_source"))]
-    ctrl_a = _v(nb)
-    ctrl_b = f"i({names[0]})" if rel.shape == TRANSFORMER else _v(na)
-    for name, nodes, kind, ctrl, m, cvar in (
-            (names[0], na, first, ctrl_a, rel.m1, "across"),
-            (names[1], nb, "through_source", ctrl_b, rel.m2,
-             "through" if rel.shape == TRANSFORMER else "across")):
-        out_unit = (elec.across if kind == "across_source" else elec.through)["unit"]
-        unit = units_text([out_unit], [getattr(elec, cvar)["unit"]])
+    kinds = (first, "through_source")
+    names = [element_name(f"{el.name}.{p}", source(doms[k], kinds[k]), taken)
+             for k, p in enumerate("ab")]
+    controls = ((_v(nodes[1]), 1, "across"),
+                (f"i({names[0]})", 0, "through") if rel.shape == TRANSFORMER
+                else (_v(nodes[0]), 0, "across"))
+    for k, (ctrl, other, cvar), m in zip(range(2), controls, (rel.m1, rel.m2)):
+        mine = domains()[doms[k]]
+        out_unit = (mine.across if kinds[k] == "across_source" else mine.through)["unit"]
+        unit = units_text([out_unit], [getattr(domains()[doms[other]], cvar)["unit"]])
         gain = mono_text(m, P) + (f" * 1 {unit}" if unit else "")
-        d.elements.append(AnalogElement(name, src[kind], nodes, {"control": ctrl, "gain": gain},
-                                        origin + f" port {'ab'[names.index(name)]}, a controlled"
-                                        " source (its ports are at different scales)"))
+        d.elements.append(AnalogElement(
+            names[k], source(doms[k], kinds[k]), nodes[k], {"control": ctrl, "gain": gain},
+            f"{el.name} ({el.etype.name}) port {'ab'[k]}, a controlled source ({why})"))
     d.branch[f"{el.name}.a"], d.branch[f"{el.name}.b"] = (names[0], ""), (names[1], "")
 
 
