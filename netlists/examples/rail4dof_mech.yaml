@@ -39,9 +39,11 @@
 #   pitch:  -7.1836, -9.3303, -27.287, -216.53 1/s
 # With a = b and equal halves the two never mix: the transfer function from the front rail to
 # the bounce v(body) is half the paper's eq. (22) (DC gain 0.5: one rail lifts half the body's
-# centre), and the pitch poles cancel out of it (`netsim tf` says so).
+# centre), and the pitch poles cancel out of it (`netsim tf` says so). The ac analysis drives the
+# front rail alone: at 74 rpm the body's centre moves 0.58 times the rail and the body pitches
+# 3.2 rad per metre of rail (1/(2a) = 2.86 rad/m at low frequency: the body tilts over its wheelbase).
 #
-#   netsim run netlists/examples/rail4dof_mech.yaml --plot   transient, transfer function, modes
+#   netsim run netlists/examples/rail4dof_mech.yaml --plot   transient, transfer function, modes, ac
 #   netsim check netlists/examples/rail4dof_mech.yaml         the network explained
 netsim: 1
 name: rail4dof_mech
@@ -82,6 +84,8 @@ elements:
 analyses:
   transient: {stop: 6 s, step: 1 ms, rtol: 1e-9}
   transfer_function: {input: Y_front, output: v(body)}   # body bounce per front rail velocity
-  modes:                                                # four modes, rails held still
+  modes:                                                # eight poles, rails held still
+  ac: {start: 0.1 Hz, stop: 100 Hz, points: 50, input: Y_front,  # Bode plots per front rail velocity
+       outputs: [v(body), w(body_pitch), v(bogie_front), v(bogie_rear)]}
 probes: [x(body), a(body), phi(body_pitch), w(body_pitch), x(bogie_front), x(bogie_rear),
          v(rail_front), v(rail_rear)]        # bounce, pitch, both bogies, both excitations

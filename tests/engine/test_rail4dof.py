@@ -20,10 +20,12 @@ References: the eigenvalues of the state matrix [[0, I], [−M⁻¹K, −M⁻¹C
 (1e-9 relative on every one); the paper's eq. (22) denominator (the bounce modes, since each
 half of the body is the paper's 2-DOF model); scipy.integrate.solve_ivp (DOP853, rtol 1e-11) of
 the equations above, split at t = d, sample by sample (1e-7 of the peak; the netlist asks rtol
-1e-9); the crank-slider's closed-form velocity for both rails (1e-12).
+1e-9); the frequency response X(jω) = (K − ω²M + jωC)⁻¹ F by numpy.linalg.solve (1e-9); the
+crank-slider's closed-form velocity for both rails (1e-12).
 """
 from __future__ import annotations
 
+import csv
 import json
 import math
 
@@ -134,19 +136,49 @@ def test_bounce_modes_are_the_papers():
         assert min(abs(r - p) for r in ref) <= 1e-9 * abs(p)
 
 
-def test_modes_in_run_json(tmp_path):
-    """`netsim run --json`: the three analyses; the modes entry's poles are the same 8 poles
-    (1e-9 relative)."""
-    status, out, err = run(["run", NETLIST, "--json", "--out", tmp_path])
+@pytest.fixture(scope="module")
+def run_json(tmp_path_factory):
+    """`netsim run NETLIST --json --out DIR`: (the analyses' JSON, DIR)."""
+    out = tmp_path_factory.mktemp("rail4dof")
+    status, text, err = run(["run", NETLIST, "--json", "--out", out])
     assert status == 0, err
-    doc = json.loads(out)["analyses"]
-    assert {"transient", "transfer_function", "modes"} <= set(doc)
+    return json.loads(text)["analyses"], out
+
+
+def test_modes_in_run_json(run_json):
+    """`netsim run --json`: transient, transfer_function, modes and ac; the modes entry's poles
+    are the same 8 poles (1e-9 relative)."""
+    doc, _out = run_json
+    assert set(doc) == {"transient", "transfer_function", "modes", "ac"}
     poles = []
     for md in doc["modes"]["modes"]:
         p = complex(*md["pole"])
         n = md.get("multiplicity", 1)
         poles += [p] * n + ([p.conjugate()] * n if p.imag else [])
     match(poles, reference_poles(), 1e-9)
+
+
+def test_ac_against_direct_solve(run_json):
+    """The ac analysis (front rail alone) against X(jω) = (K − ω²M + jωC)⁻¹ [0, 0, k2 + jωb2, 0]
+    per metre of front rail: the velocity ratios v/v(rail_front) are the displacement ratios and
+    w(pitch)/v(rail_front) = θ/y_f. Magnitude and phase at every frequency, 1e-9 relative
+    (phase 1e-9 rad)."""
+    doc, _out = run_json
+    with open(doc["ac"]["csv"], newline="") as fh:
+        rows = list(csv.reader(fh))
+    head, data = rows[0], np.array(rows[1:], dtype=float)
+    f = data[:, 0]
+    assert head[0] == "f [Hz]" and f[0] == pytest.approx(0.1) and f[-1] == pytest.approx(100.0)
+    M, C, K = matrices()
+    ref = np.array([np.linalg.solve(K - (2 * np.pi * ff) ** 2 * M + 2j * np.pi * ff * C,
+                                    [0, 0, K2 + 2j * np.pi * ff * B2, 0]) for ff in f])
+    for j, probe in enumerate(["v(body)", "w(body_pitch)", "v(bogie_front)", "v(bogie_rear)"]):
+        mag = data[:, next(i for i, h in enumerate(head) if h.startswith(f"|{probe}|"))]
+        phase = data[:, head.index(f"{probe} phase [deg]")]
+        assert np.abs(mag - np.abs(ref[:, j])).max() <= 1e-9 * np.abs(ref[:, j]).max(), probe
+        dphi = np.angle(np.exp(1j * np.radians(phase)) / np.exp(1j * np.angle(ref[:, j])))
+        assert np.abs(dphi).max() <= 1e-9, probe
+    assert np.abs(ref[0, 1]) == pytest.approx(1 / WHEELBASE, rel=1e-2)   # the rigid-tilt limit
 
 
 def rail(t):
