@@ -4,8 +4,9 @@ and s = 0 told apart from rounding, and the static states of spring loops left o
 Rounding moves an undamped pole off the imaginary axis by about ``n·eps·‖A‖·κ`` (κ the
 eigenvalue's condition number): a real part below that, or below ``AXIS_TOL``·|λ| (but
 never above ``AXIS_CAP``·|λ|, so damping ratios of 1e-7 and more are always kept), is 0.
-netsim's element values are positive, so every network is passive and such a pole is
-undamped, never unstable.
+netsim's element values are positive, so a network of passive elements and couplers (which
+are lossless) is passive and such a pole is undamped, never unstable; a controlled source can
+make a network active, and only a real part at rounding level is snapped there too.
 
 A loop of T-kind elements through ground (a mass between two walls: two springs from the
 mass to ground) keeps the combination Σ ±f/k of its forces constant: a state in which

@@ -251,7 +251,6 @@ probes: [v(b)]
     ms = modes(net)
     assert [m.kind for m in ms] == ["undamped", "undamped"]
     assert rel([m.natural_frequency for m in ms], np.sqrt(w2)) < TOL
-    assert stages(net) == []
     # the transfer impedance v(b)/i(I1) on the axis against the loop equations solved here
     f = np.array([50.0, 700.0, 3e3, 2e4])
     H, _p, _s = frequency_response(net, f, outputs=["v(b)"])
@@ -289,3 +288,34 @@ def test_input_named_in_its_domains_symbol(src, label, unit, g_unit):
     net = netsim.loads(f"netsim: 1\nname: t\nelements:\n  S:  {src}\n{body}\nprobes: [{out}]\n")
     tf = transfer_function(net, output=out)
     assert tf.input_label == label and tf.input_unit == unit and tf.unit == g_unit
+
+
+def ideal_tanks(k: str) -> str:
+    return f"""
+netsim: 1
+name: tanks1
+elements:
+  I1: {{type: current_source, nodes: [ground, a], waveform: {{shape: step, value: 1 A}}}}
+  L1: {{type: inductor, nodes: [a, ground], L: {L1_} H}}
+  C1: {{type: capacitor, nodes: [a, ground], C: {C1_} F}}
+  R1: {{type: resistor, nodes: [a, ground], R: 100 ohm}}
+  L2: {{type: inductor, nodes: [b, ground], L: {L2_} H}}
+  C2: {{type: capacitor, nodes: [b, ground], C: {C2_} F}}
+""" + (f"  K1: {{type: mutual_inductance, inductors: [L1, L2], k: {k}}}\n" if k else "")
+
+
+def test_ideal_coupling_reflects_the_secondary_capacitor():
+    """k = 1: an ideal transformer of ratio √(L1/L2) with L1 magnetizing; C2 is seen on the
+    primary as C2·L2/L1, so one mode: ω² = 1/(L1·C), 2ζω = 1/(R1·C), C = C1 + C2·L2/L1."""
+    net = netsim.loads(ideal_tanks("1") + "probes: [v(b)]\n")
+    c_tot = C1_ + C2_ * L2_ / L1_
+    (m1,) = modes(net)
+    assert m1.natural_frequency == pytest.approx(1 / math.sqrt(L1_ * c_tot), rel=TOL)
+    assert -2 * m1.pole.real == pytest.approx(1 / (100 * c_tot), rel=TOL)
+
+
+def test_no_stage_estimate_for_a_coupled_inductor():
+    """C1 on L1 ∥ R1 is a stage when L1 is alone; coupled to L2 it is not (L2's tank loads it)."""
+    alone = netsim.loads(ideal_tanks("") + "probes: [v(a)]\n")
+    assert [st["mass"] for st in stages(alone)] == ["C1"]
+    assert stages(netsim.loads(ideal_tanks("0.5") + "probes: [v(b)]\n")) == []
