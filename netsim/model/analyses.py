@@ -124,6 +124,13 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
         if isinstance(text, str) and text.count("(") != text.count(")"):
             hint = 'in a YAML flow list a comma splits items: quote it, as in "v(a,b)"'
         raise InputError(str(exc), pos, hint) from None
+    return resolve_ref(net, ref, pos)
+
+
+def resolve_ref(net, ref: ProbeRef, pos: Pos) -> Probe:
+    """A parsed probe checked against the network (its nodes, element or port exist, in the
+    domain its symbol names); messages name `ref.text`, the probe as written, while the
+    targets may be mapped (a controlled source's control inside a part)."""
     if len(ref.targets) == 1 and ref.targets[0] not in net.node_domain \
             and ref.targets[0] not in net.elements and "." in ref.targets[0]:
         ref = _port_ref(net, ref, pos)                                  # f(X.a), v(X.b)
@@ -136,8 +143,10 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
             if n == GROUND:
                 continue
             if n not in net.node_domain:
+                if n in net.elements:
+                    _element_not_node(net, ref, n, pos)
                 raise InputError(f"probe {ref.text}: no node '{n}'", pos,
-                                 suggest(n, net.nodes) or "nodes: " + ", ".join(net.nodes))
+                                 did_you_mean(n, net.nodes, "nodes"))
             doms.add(net.node_domain[n])
         if len(doms) > 1:
             raise InputError(f"probe {ref.text}: the nodes are in different domains", pos)
@@ -148,8 +157,10 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
     else:
         el = net.elements.get(ref.targets[0])
         if el is None:
+            if ref.targets[0] in net.node_domain:
+                _node_not_element(net, ref, ref.targets[0], pos)
             raise InputError(f"probe {ref.text}: no element '{ref.targets[0]}'", pos,
-                             suggest(ref.targets[0], net.elements))
+                             did_you_mean(ref.targets[0], net.elements, "elements"))
         ports = el.etype.ports
         if len(ports) != 1 and ref.port is None:
             if not ports:
@@ -169,10 +180,54 @@ def resolve_probe(net, text, pos: Pos) -> Probe:
     return Probe(ref, domains()[dom].probe_unit(ref.letter, ref.element), dom, pos)
 
 
+def did_you_mean(name: str, names, what: str, most: int = 12) -> str | None:
+    """A did-you-mean hint, or (short names seldom have a close spelling) the names
+    themselves when there are few of them."""
+    hint = suggest(name, names, fold=True)
+    if hint is None and len(names) <= most:
+        hint = f"{what}: " + ", ".join(map(str, names)) if names else None
+    return hint
+
+
+def _symbol(ref: ProbeRef) -> str:
+    """The probe's letter or symbol as written (`tau` of `tau(M.b)`)."""
+    return ref.text.split("(", 1)[0].strip()
+
+
+def _element_not_node(net, ref: ProbeRef, name: str, pos: Pos):
+    """v(E), w(E): an across probe given an element's name."""
+    el, sym = net.elements[name], _symbol(ref)
+    ports = [f"{sym}({name}.{pt.name})" for pt in el.etype.ports] if len(el.etype.ports) > 1 \
+        else [f"{sym}({', '.join(el.nodes)})"] if el.nodes else []
+    raise InputError(f"probe {ref.text}: '{name}' is an element ({el.etype.name}), and"
+                     f" {sym}(...) reads the across variable of nodes", pos,
+                     f"write {' or '.join(ports)} for the across of {name}" if ports else None)
+
+
+def _node_not_element(net, ref: ProbeRef, node: str, pos: Pos):
+    """f(node), tau(node): a through probe given a node's name (the elements on it listed)."""
+    dom = net.node_domain[node]
+    sym = _symbol(ref)
+    own = domains()[dom].through.get("symbol") or "f"
+    on = []
+    for e in net.elements.values():
+        if node in e.nodes and len(e.etype.ports) == 1:
+            on.append(f"{own}({e.name})")
+            if len(on) == 4:
+                break
+    other = f"; '{sym}' is a {ref.alias} symbol" if ref.alias and ref.alias != dom else ""
+    across = domains()[dom].across.get("symbol") or "v"
+    hint = " or ".join(on) + " for the through variable of an element on it, or " if on else ""
+    raise InputError(f"probe {ref.text}: '{node}' is a {dom} node, and {sym}(...) reads the"
+                     f" through variable of an element{other}", pos,
+                     f"write {hint}{across}({node}) for its across")
+
+
 def _port_ref(net, ref: ProbeRef, pos: Pos) -> ProbeRef:
     """A probe of a port of a multi-port element (a coupler), ``X.a``: f, x and a read the
     port's through variable (as of a one-port element), v its across (the difference of its
-    two nodes). Returned unchanged when X is not a multi-port element."""
+    two nodes); a domain's own symbol must be of the port's domain. Returned unchanged when
+    X is not a multi-port element."""
     name, _, port = ref.targets[0].rpartition(".")
     el = net.elements.get(name)
     if el is None or len(el.etype.ports) < 2:
@@ -180,24 +235,24 @@ def _port_ref(net, ref: ProbeRef, pos: Pos) -> ProbeRef:
     names = [pt.name for pt in el.etype.ports]
     if port not in names:
         raise InputError(f"probe {ref.text}: {el.name} ({el.etype.name}) has no port '{port}'",
-                         pos, suggest(port, names) or "ports: " + ", ".join(names))
+                         pos, suggest(port, names, fold=True) or "ports: " + ", ".join(names))
     k = names.index(port)
+    dom = el.etype.ports[k].domain
+    if ref.alias and ref.alias != dom:
+        _alias_error(ref, dom, pos, f"port {port} of {el.name} (a {el.etype.name})", ref.targets)
     if ref.letter == "v":
         a, b = el.nodes[2 * k: 2 * k + 2]
         return replace(ref, targets=(a, b))
     return replace(ref, targets=(name,), port=k)
 
 
-def _alias_error(ref: ProbeRef, dom: str, pos: Pos):
-    """A domain's own symbol written on a node or element of another domain."""
-    d = domains()[dom]
+def _alias_error(ref: ProbeRef, dom: str, pos: Pos, what: str = "", targets=None):
+    """A domain's own symbol written on a node, element or port (`what`) of another domain."""
     generic = {"v": "across", "f": "through", "x": "integral", "a": "rate"}[ref.letter]
-    own = getattr(d, generic).get("symbol") or ref.letter
-    what = "element" if ref.letter == "f" or ref.element else "node"
-    symbol = ref.text.split("(", 1)[0].strip()
-    raise InputError(f"probe {ref.text}: '{symbol}' is a {ref.alias} symbol, but {what}"
-                     f" '{ref.targets[0]}' is {dom}", pos,
-                     f"write {own}({', '.join(ref.targets)})")
+    own = getattr(domains()[dom], generic).get("symbol") or ref.letter
+    what = what or ("element" if ref.letter == "f" or ref.element else "node") + f" '{ref.targets[0]}'"
+    raise InputError(f"probe {ref.text}: '{_symbol(ref)}' is a {ref.alias} symbol, but {what}"
+                     f" is {dom}", pos, f"write {own}({', '.join(targets or ref.targets)})")
 
 
 def parse_probes(net, override=None) -> list:

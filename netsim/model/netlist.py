@@ -126,11 +126,11 @@ def _build(doc, file, overrides, probe_override, base=None, confine=None) -> Net
     net = Network(name, title, file, {}, [], {}, params, doc, warnings=vals.warnings,
                   base=None if base is None else os.path.abspath(os.fspath(base)),
                   confine=None if confine is None else os.path.realpath(os.fspath(confine)))
-    _add_elements(net, elems, vals, default_domain)
-    if any(el.control is not None or el.coupled for el in net.elements.values()):
+    pending = _add_elements(net, elems, vals, default_domain)
+    if pending:                     # controlled sources and couplings: they name others
         from .controlled import resolve
 
-        resolve(net)
+        resolve(net, pending)
     net.probes = parse_probes(net, probe_override)
     net.analyses = parse_analyses(net)
     return net
@@ -168,7 +168,8 @@ def _check_top(doc: LMap, file: str):
 
 
 def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
-    """Add the netlist's elements to `net`, parts expanded, in order.
+    """Add the netlist's elements to `net`, parts expanded, in order; returns those that
+    name other elements or probes (controlled sources, couplings), to resolve once all are in.
 
     A plain element whose every entry is as expected is added directly (its position is
     only looked up for a message); anything else takes the careful path, `_element`, which
@@ -177,6 +178,7 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
     fast = _fast_types(element_types(), default_domain)
     env = vals.env
     elements = net.elements
+    pending = []
     for ename, spec in elems.items():
         if type(ename) is str and type(spec) is LMap and ename not in elements:
             tname = spec.get("type")
@@ -213,6 +215,9 @@ def _add_elements(net: Network, elems: LMap, vals: Values, default_domain):
         for el in _element(ename, spec, elems, vals, {}, "", default_domain, base_dir, 0,
                            net.confine):
             _add(net, el)
+            if el.control is not None or el.coupled:
+                pending.append(el)
+    return pending
 
 
 def _node(net: Network, seen: dict, raw, domain):
@@ -276,11 +281,18 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
     allowed = _keys(et)
     for k in spec:
         if k not in allowed:
+            from .controlled import key_error
+
+            exc = key_error(et, k, spec, f"element {full}")
+            if exc is not None:
+                raise exc
             raise InputError(f"element {full}: '{etype_name}' has no key '{k}'", spec.where_key(k),
                              suggest(k, allowed) or "keys: " + ", ".join(sorted(allowed)))
     what = f"element {full}"
     if et.couples:
-        yield _coupling(full, spec, et, pos, vals, prefix)
+        from .controlled import coupling
+
+        yield coupling(full, spec, et, pos, vals, prefix)
         return
     nodes = _nodes(full, spec, et, port_map, prefix)
     el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
@@ -292,7 +304,7 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
     elif "control" in spec or "gain" in spec or et.control:
         from .controlled import controlled
 
-        controlled(el, spec, vals, what, prefix, port_map)
+        controlled(el, spec, what, prefix, port_map)
     else:
         if "waveform" not in spec:
             raise InputError(f"{what}: missing 'waveform' (a number or a mapping with 'shape:')",
@@ -334,27 +346,6 @@ def _param(vals: Values, spec: LMap, et: ElementType, what: str) -> float:
                          " nothing)", spec.where(et.param),
                          "a negative value reverses the port's sense")
     return value
-
-
-def _coupling(full: str, spec: LMap, et: ElementType, pos, vals: Values, prefix: str):
-    """An element that couples others (a mutual inductance): its `inductors:` named, its
-    coefficient k with 0 < |k| <= 1. The elements are checked once all are read
-    (`netsim.model.controlled.check_couplings`)."""
-    key = et.couples
-    raw = spec.get(key)
-    if not isinstance(raw, list) or len(raw) != 2 or not all(isinstance(n, str) for n in raw):
-        raise InputError(f"element {full}: '{key}' must name two elements, as [L1, L2]",
-                         spec.where(key) if key in spec else spec.pos)
-    if et.param not in spec:
-        raise InputError(f"element {full}: missing parameter '{et.param}'", spec.pos)
-    k = vals.si(spec[et.param], spec.where(et.param), f"element {full} {et.param}", et.unit)
-    if not 0 < abs(k) <= 1:
-        raise InputError(f"element {full} {et.param}: the coupling coefficient must be"
-                         f" 0 < |{et.param}| <= 1, got {k:g}", spec.where(et.param),
-                         f"|{et.param}| = 1 is an ideal coupling")
-    el = Element(full, et, (), pos, k, raw=spec, in_part=bool(prefix))
-    el.coupled = tuple(f"{prefix}{n}" for n in raw)
-    return el
 
 
 def _fast_types(types: dict, default_domain) -> dict:
@@ -425,9 +416,26 @@ def _add(net: Network, el: Element):
                 node_domain[n] = domain
                 net.nodes.append(n)
             elif d != domain:
-                other = next(e.name for e in net.elements.values() if n in e.nodes)
-                raise InputError(
-                    f"element {el.name}: node '{n}' is {net.node_domain[n]} (element {other}) but"
-                    f" {el.name} is {domain}; domains meet only through a coupling element",
-                    el.pos)
+                _domain_clash(net, el, n, d, port)
+
     net.elements[el.name] = el
+
+
+def _domain_clash(net: Network, el: Element, node: str, domain: str, port):
+    """The error of a node of `domain` used by an element (port) of another: at the element;
+    for a port of a coupler, at that port's node in its `nodes:` list (in a part, at the
+    instance)."""
+    other = next((e.name for e in net.elements.values() if node in e.nodes), el.name)
+    if len(el.etype.ports) == 1:
+        raise InputError(f"element {el.name}: node '{node}' is {domain} (element {other}) but"
+                         f" {el.name} is {port.domain}; domains meet only through a coupling"
+                         " element", el.pos)
+    k = next(k for k, pt in enumerate(el.ports) if pt == port)
+    name = el.etype.ports[k].name
+    at = el.nodes.index(node, 2 * k)
+    raw = el.raw.get("nodes")
+    where = net.where_element(el) if el.in_part or not hasattr(raw, "where") else raw.where(at)
+    raise InputError(f"element {el.name}: port {name} of a {el.etype.name} is {port.domain}, but"
+                     f" node '{node}' is {domain} (element {other})", where,
+                     f"connect port {name} ({', '.join(el.etype.terminals[2 * k: 2 * k + 2])})"
+                     f" to {port.domain} nodes")
