@@ -156,20 +156,23 @@ def motion_rows(net, prep):
 
 def _gyrator_parity(net) -> dict:
     """node -> True where the node is an odd number of gyrators away from the network's
-    mechanical nodes (across quantity a velocity), False elsewhere; {} where that is not one
-    consistent answer (a loop of gyrators of both parities) or no gyrator is present."""
+    mechanical nodes (across quantity a velocity), False (or absent) elsewhere; {} where that
+    is not one consistent answer (a loop of gyrators of both parities) or no gyrator is
+    present. A part of the network joined to no mechanical node keeps every node False: with
+    no motion to refer to, its across variables say what moves, as without gyrators."""
     from collections import deque
 
     from ..model.kinds import GYRATOR, KINDS
     from ..model.library import domains
+    from ..model.probes import GROUND
 
     if not any(el.kind == GYRATOR for el in net.elements.values()):
         return {}
     edges: dict = {n: [] for n in net.nodes}
 
     def join(a_nodes, b_nodes, flip):
-        for a in (n for n in a_nodes if n != "ground"):     # ground: every domain's reference
-            for b in (n for n in b_nodes if n != "ground" and n != a):
+        for a in (n for n in a_nodes if n != GROUND):       # ground: every domain's reference
+            for b in (n for n in b_nodes if n != GROUND and n != a):
                 edges[a].append((b, flip))
                 edges[b].append((a, flip))
 
@@ -183,7 +186,7 @@ def _gyrator_parity(net) -> dict:
     doms = domains()
     mech = [n for n in net.nodes if "velocity" in str(doms[net.node_domain[n]].across.get("quantity"))]
     parity: dict = {}
-    for start in mech + list(net.nodes):
+    for start in mech:            # a part with no mechanical node keeps its across (no flip)
         if start in parity:
             continue
         parity[start] = False
