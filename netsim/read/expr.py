@@ -26,7 +26,9 @@ Names and units
   - ``*`` and a word that pint knows as a unit, that is not a name in `names`
     and is not followed by ``(``: ``2 m * s`` is 2 m·s unless a parameter ``s``
     exists, in which case it is ``(2 m) * s``; ``1 m/s * t`` multiplies by a
-    parameter ``t``;
+    parameter ``t``. Written without spaces, ``*`` joins unit words whatever the
+    parameters are called: ``0.5 kg*m^2`` is an inertia even beside a mass ``m``
+    (a parameter named like a unit must not turn a unit into kg³);
   - a power ``^N`` / ``**N`` after a unit word, N an optionally signed number.
 
   Physical constants pint defines as units (``k``, ``c``, ``e``, ``R``...) are
@@ -281,7 +283,8 @@ class _Parser:
             elif tok.space and self.can_be_unit(0):  # juxtaposed: nothing else it could be
                 parts.append("*" + self.unit_word())
             elif (tok.is_op("*", "/") and self.can_be_unit(1) and _u.is_unit_name(self.peek(1).text)
-                  and (tok.is_op("/") or self.peek(1).text not in self.names)):
+                  and (tok.is_op("/") or self.peek(1).text not in self.names
+                       or not (tok.space or self.peek(1).space))):
                 if tok.is_op("*"):
                     self.sensitive.add(self.peek(1).text)
                 self.take()   # `800 N/m` is N/m even beside a parameter called m
