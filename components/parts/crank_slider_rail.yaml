@@ -8,6 +8,8 @@ parameters:
   rod: 84 mm
   speed: 74 rpm
   phase: 0 rad
+  delay: 0 s          # a rear axle: the same rail, wheelbase / speed later (extension A4)
 elements:
   Y: {type: displacement_source, nodes: [rail, ground],
-      waveform: {shape: crank_slider, crank: crank, rod: rod, speed: speed, phase: phase}}
+      waveform: {shape: crank_slider, crank: crank, rod: rod, speed: speed, phase: phase,
+                delay: delay}}
