@@ -23,6 +23,7 @@ from ..model.library import analogies, domains, element_types
 from ..model.probes import GROUND
 from .tables import (derived_row, element_name, factor_text, number_text, rows, scale_texts,
                      sides, unit_text)
+from .tables import value_of as _qtext
 from .yamltext import flow, node_text, overridden
 
 @dataclass
@@ -52,16 +53,6 @@ class Dual:
     faces: dict = field(default_factory=dict)       # dual node -> source elements around it
     unpaired: list = field(default_factory=list)
     ends: dict = field(default_factory=dict)        # source element -> natural ends of its dual
-
-
-def _qtext(el, raw, unit: str) -> str:
-    """The text of a value with its unit attached when the netlist gave a bare number."""
-    from ..read.values import Values
-
-    if el.in_part:  # part parameters are not in the generated netlist: write the number
-        return f"{el.value!r} {unit_text(unit)}"
-    q = Values(el.env).quantity(raw, el.pos, el.name)
-    return f"({raw}) * 1 {unit_text(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
 
 
 def _value(el, dual_type: str, rule: str, S: float, mech_is_source: bool) -> str:

@@ -14,11 +14,13 @@ from dataclasses import dataclass, field
 from types import SimpleNamespace
 
 from ..errors import InputError
-from ..model.kinds import KINDS, CONTROLLED_ACROSS, TRANSFORMER
+from ..model.kinds import KINDS, TRANSFORMER
 from ..model.library import couplers, domains, element_types
 from ..model.probes import GROUND
 from .coupler_dual import PortMap, relation
+from .multi_probes import branches as _branches, pair_all, waveform
 from .tables import domain_rows, element_name, number_text, units_text, value_text
+from .tables import value_of as _qtext
 
 ELECTRICAL = "electrical"
 
@@ -118,26 +120,12 @@ def build_multi(net, analogy: str, scale, only=None) -> MultiDual:
             _copy(d, el)
         else:
             _one_port(d, el, taken)
-    from .multi_probes import pair_all
-
     pair_all(d)
     return d
 
 
 def _touches_converted(d, el) -> bool:
     return any(d.converted(p.domain) for p in el.ports)
-
-
-def _branches(d, domain):
-    """(name, nodes, element, port index) of every branch of one domain's sub-network."""
-    out = []
-    for el in d.source.elements.values():
-        if KINDS[el.kind].coupler:
-            out += [(f"{el.name}.{'ab'[k]}", p.nodes, el, k) for k, p in enumerate(el.ports)
-                    if p.domain == domain]
-        elif el.ports and el.etype.domain == domain:
-            out.append((el.name, el.nodes[:2], el, None))
-    return out
 
 
 def _lay_out(d):
@@ -185,8 +173,6 @@ def _copy(d, el):
 
 def _one_port(d, el, taken):
     """A passive element or a source of a converted domain: its row's electrical type."""
-    from .dual import _qtext
-
     dom = el.etype.domain
     rows = domain_rows(d.analogy, dom)
     if el.etype.name not in rows:
@@ -208,8 +194,6 @@ def _one_port(d, el, taken):
     elif el.control is not None:
         _controlled(d, ae, el, nt.unit, 1.0 / S if row["signal"] == "through" else 1.0)
     else:
-        from .multi_probes import waveform
-
         ae.fields["waveform"] = waveform(el, row, d.analogy, S, nt.unit)
     d.elements.append(ae)
     d.branch[el.name] = (name, "")
@@ -227,8 +211,6 @@ def _controlled(d, ae, el, analog_unit: str, k_out: float):
 def _coupler(d, el, taken):
     """A transformer or gyrator: unchanged when neither port is converted, else the ideal
     two-port of its analog laws, or the pair of controlled sources they are."""
-    from .dual import _qtext
-
     a, b = el.ports
     if not (d.converted(a.domain) or d.converted(b.domain)):
         return _copy(d, el)

@@ -96,12 +96,10 @@ def _nodes(letter: str, targets) -> str:
 def _across_branch(d, domain, want):
     """The analog (element name and port suffix) whose through is the source's across
     `want`, turning a passive analog round if it must (its law does not care)."""
-    from .multi import _branches
-
     groups = ((A,), (T, D), None, "port")
-    branches = _branches(d, domain)
+    found = branches(d, domain)
     for group in groups:
-        for name, nodes, el, k in branches:
+        for name, nodes, el, k in found:
             if not _in_group(el, k, group) or tuple(nodes) not in (want, want[::-1]):
                 continue
             an, suffix = d.branch[name]
@@ -116,6 +114,18 @@ def _across_branch(d, domain, want):
                 d._locked.add(an)
                 return an
     return None
+
+
+def branches(d, domain):
+    """(name, nodes, element, port index) of every branch of one domain's sub-network."""
+    out = []
+    for el in d.source.elements.values():
+        if KINDS[el.kind].coupler:
+            out += [(f"{el.name}.{'ab'[k]}", p.nodes, el, k) for k, p in enumerate(el.ports)
+                    if p.domain == domain]
+        elif el.ports and el.etype.domain == domain:
+            out.append((el.name, el.nodes[:2], el, None))
+    return out
 
 
 def _in_group(el, k, group) -> bool:
@@ -158,7 +168,7 @@ def waveform(el, row: dict, analogy: str, S: float, analog_unit: str):
     a source driven by its waveform's derivative (an angle) keeps that derivative."""
     from ..read.expr import evaluate
     from ..read.values import Values
-    from .dual import _qtext
+    from .tables import value_of as _qtext
     from .yamltext import quantity_text
 
     et = el.etype

@@ -196,3 +196,13 @@ def value_text(rule: str, x: str, S: float, src_unit: str, dst_unit: str) -> str
     if rule == "reciprocal":
         return f"1 / (({x}) * ({s} {units_text([], [dst_unit, src_unit])}))"
     raise ValueError(f"unknown value rule {rule!r}")
+
+
+def value_of(el, raw, unit: str) -> str:
+    """The text of a value with its unit attached when the netlist gave a bare number."""
+    from ..read.values import Values
+
+    if el.in_part:  # part parameters are not in the generated netlist: write the number
+        return f"{el.value!r} {unit_text(unit)}"
+    q = Values(el.env).quantity(raw, el.pos, el.name)
+    return f"({raw}) * 1 {unit_text(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
