@@ -3,7 +3,11 @@
 Nodes are dots with their names; every element is an edge with its symbol by kind and its
 domain's drawing style (`netsim.report.draw_symbols`) and a label (name and value). Elements
 to ground hang below their node, each ending in its own ground symbol, as in a schematic.
-Elements in parallel are drawn as separate brackets. Node positions come from
+Elements in parallel are drawn as separate brackets. A coupler is a two-port box with its
+type name and constant, its port a wired to its a-side nodes and port b to its b-side
+ones, between its domains' sub-drawings (`draw_link`); a coupling (mutual inductance) a
+dashed link between the two coils it couples, with SPICE's dots (`draw_coupling`); a
+controlled source a diamond with its gain and control beside it. Node positions come from
 `netsim.report.draw_layout`, spaced for the labels; a label that would still cover a symbol,
 a wire, a node name or another label moves out of the way (`netsim.report.draw_labels`). A
 netlist that says `analog_of:` is drawn beside the network it is the analog of, sharing node
@@ -17,9 +21,9 @@ import os
 
 from ..model.probes import GROUND
 from .draw_labels import (INCH, LABEL_FS, NODE_FS, PAD, SIGN_FS, TITLE_FS, arrange, box_at,
-                          label_of, label_size, text_size, union)
-from .draw_layout import ground_drops, layout, parallel_groups
-from .draw_symbols import ground, is_mechanical, symbol
+                          coupler_texts, label_of, label_size, text_size, union)
+from .draw_layout import GROUND_HALF, STUB, ground_drops, layout, links, parallel_groups
+from .draw_symbols import coupler_size, domain_is_mechanical, ground, is_mechanical, symbol
 
 PAR_GAP = 1.2          # distance between parallel elements
 DROP_LEN = 2.2         # length of an element that hangs to ground
@@ -68,8 +72,134 @@ def place(ax, el, a, b, mech, label, side=1.0, color="k") -> dict:
         tw, th = text_size(t, SIGN_FS)
         boxes.append(box_at(x, y, tw, th, "center", "center"))
     w, h = label_size(label)
+    start = (cx - 0.5 * size * dx, cy - 0.5 * size * dy)      # the symbol's p end
     return {"text": label, "centre": (cx, cy), "normal": (side * nx_, side * ny_), "size": (w, h),
-            "obstacles": boxes, "name": el.name}
+            "obstacles": boxes, "name": el.name, "start": start, "axis": (dx, dy)}
+
+
+def _box_centre(ln, pos, drops) -> tuple:
+    """Where a coupler's box goes, and whether it is mirrored (its first node on the
+    right): in line midway along its floating port's edge; else between the upper nodes
+    of its two ports, in the middle of the room their drops (elements hanging to ground,
+    with their labels) leave; beside the one node it has, when it has one."""
+    pair = ln.edges()
+    if pair:
+        (na, nb), = pair
+        (xa, ya), (xb, yb) = pos[na], pos[nb]
+        flip = xa > xb
+        (left, xl), (right, xr) = sorted(((na, xa), (nb, xb)), key=lambda v: v[1])
+        lo = xl + (drops[left][3] if left in drops and ln.line is None else 0.0)
+        hi = xr + (drops[right][2] if right in drops and ln.line is None else 0.0)
+        x = (lo + hi) / 2 if lo < hi else (xl + xr) / 2
+        return (x, (ya + yb) / 2), flip
+    at = next((pos[t] for t in ln.tops if t != GROUND), None)
+    if at is None:
+        return (0.0, -DROP_LEN - 2.0), False
+    first = ln.tops[0] != GROUND
+    shift = coupler_size(ln.el)[0] / 2 + STUB + GROUND_HALF + 1.0
+    return (at[0] + shift if first else at[0] - shift, at[1]), not first
+
+
+def _terminals(ln, box, y, flip) -> list:
+    """(point, outward direction, node, port index) of each terminal of a coupler's box
+    (x0, y0, x1, y1) whose upper terminals are at height y: port a on one side and b on
+    the other; or the floating port in line (its two nodes on the two sides) and the
+    other port's two terminals on the box's bottom."""
+    x0, y0, x1, _ = box
+    y_lo = y0 + 0.3
+    if ln.line is None:
+        out = []
+        for k in range(2):
+            xe, d = (x1, 1.0) if (k == 1) != flip else (x0, -1.0)
+            out += [((xe, y), (d, 0.0), ln.tops[k], k), ((xe, y_lo), (d, 0.0), ln.bottoms[k], k)]
+        return out
+    f, o = ln.line, 1 - ln.line
+    (fp, fn), (op, on) = ln.ports[f], ln.ports[o]
+    sides = ((x1, 1.0), (x0, -1.0)) if flip else ((x0, -1.0), (x1, 1.0))
+    out = [((xe, y), (d, 0.0), node, f) for (xe, d), node in zip(sides, (fp, fn))]
+    q = (x1 - x0) / 4
+    return out + [((x0 + q, y0), (0.0, -1.0), op, o), ((x1 - q, y0), (0.0, -1.0), on, o)]
+
+
+def _wire(ax, term, ln, pos, fixed) -> None:
+    """One terminal's wire: a stub out of the box, then to its node when the layout put
+    that node beside the box, to a ground symbol (in its port's domain style), or else to
+    the node's name written at the stub's end (a net label)."""
+    (x, y), (dx, dy), node, k = term
+    sx, sy = x + dx * STUB, y + dy * STUB
+    if node == GROUND:
+        gy = sy - 0.45 if dy == 0 else sy
+        ax.plot([x, sx, sx], [y, sy, gy], color="k", lw=1.2)
+        ground(ax, sx, gy, domain_is_mechanical(ln.el.etype.ports[k].domain))
+    elif any(node in e for e in ln.edges()):
+        ax.plot([x, sx, pos[node][0]], [y, sy, pos[node][1]], color="k", lw=1.2)
+    else:
+        ax.plot([x, sx], [y, sy], color="k", lw=1.2)
+        ha = "center" if dx == 0 else ("left" if dx > 0 else "right")
+        va = "top" if dy < 0 else "center"
+        ax.text(sx, sy - 0.05 * (dy < 0), node, ha=ha, va=va, fontsize=NODE_FS * 0.85,
+                color="darkred", style="italic")
+        fixed.append(box_at(sx, sy, *text_size(str(node), NODE_FS * 0.85), ha, va))
+
+
+def draw_link(ax, ln, pos, drops, fixed) -> dict:
+    """Draw a coupler as a two-port box: its type name and constant inside, each port's
+    terminals marked with the port's name and wired to its nodes (`_wire`), a port's
+    ground a ground symbol in that port's domain style.
+
+    Returns its name label, not yet drawn (as `place` does), with the box as obstacle;
+    net labels it writes go into `fixed`.
+    """
+    from matplotlib.patches import Rectangle
+
+    el = ln.el
+    w, h = coupler_size(el)
+    (cx, y), flip = _box_centre(ln, pos, drops)
+    top = y + 0.3
+    box = (cx - w / 2, top - h, cx + w / 2, top)
+    ax.add_patch(Rectangle(box[:2], w, h, fill=False, lw=1.4, color="k", gid=f"coupler:{el.name}"))
+    t1, t2 = coupler_texts(el)
+    mid = (top + box[1]) / 2
+    inner = f"coupler_text:{el.name}"     # the texts that belong inside the box
+    ax.text(cx, mid + 0.02, t1, ha="center", va="bottom", fontsize=LABEL_FS, color="k", gid=inner)
+    ax.text(cx, mid - 0.02, t2, ha="center", va="top", fontsize=LABEL_FS, color="navy", gid=inner)
+    named = set()
+    for term in _terminals(ln, box, y, flip):
+        (x, yt), (dx, dy), _, k = term
+        if (k, dx, dy) not in named:       # the port's name once on each side it leaves by
+            named.add((k, dx, dy))
+            ax.text(x - dx * 0.12, yt - dy * 0.14, el.etype.ports[k].name, ha="center",
+                    va="center", fontsize=SIGN_FS * 0.8, gid=inner)
+        _wire(ax, term, ln, pos, fixed)
+    return {"text": label_of(el), "centre": (cx, top), "normal": (0.0, 1.0),
+            "size": label_size(label_of(el)), "obstacles": [box], "name": el.name}
+
+
+def draw_coupling(ax, el, items) -> dict | None:
+    """Draw a coupling (a mutual inductance) as a dashed link between its two elements'
+    symbols, with a dot at each one's first node (SPICE's dot convention).
+
+    Returns its label (name and k) at the link's middle, not yet drawn; None when one of
+    the elements is not drawn."""
+    at = {it["name"]: it for it in items if "start" in it}
+    if not all(n in at for n in el.coupled):
+        return None
+    ends = []
+    for n in el.coupled:
+        it = at[n]
+        (sx, sy), (dx, dy), (wx, wy) = it["start"], it["axis"], it["normal"]
+        ax.plot([sx + 0.12 * dx - 0.28 * wx], [sy + 0.12 * dy - 0.28 * wy], "o", color="k", ms=3.5)
+        ends.append(it["centre"])
+    (ax_, ay), (bx, by) = ends
+    L = math.hypot(bx - ax_, by - ay) or 1.0
+    ux, uy = (bx - ax_) / L, (by - ay) / L
+    cut = min(0.55, L / 3)
+    ax.plot([ax_ + cut * ux, bx - cut * ux], [ay + cut * uy, by - cut * uy], color="dimgray",
+            lw=1.0, ls=(0, (4, 3)), gid=f"coupling:{el.name}")
+    side = 1.0 if ux >= 0 else -1.0
+    return {"text": label_of(el), "centre": ((ax_ + bx) / 2, (ay + by) / 2),
+            "normal": (-uy * side, ux * side), "size": label_size(label_of(el)), "obstacles": [],
+            "name": el.name}
 
 
 def draw_network(ax, net, pos=None) -> dict:
@@ -92,6 +222,7 @@ def draw_network(ax, net, pos=None) -> dict:
     max_off = max([(len(v) - 1) / 2 * PAR_GAP for v in pairs.values()] + [0.0])
     bus = max_off + 0.9
     items = []
+    boxed = {frozenset(e) for ln in links(net) for e in ln.edges()}
     for key, group in pairs.items():
         for i, br in enumerate(group):
             el, a, b = br.el, pos[br.p], pos[br.n]
@@ -99,6 +230,9 @@ def draw_network(ax, net, pos=None) -> dict:
             L = math.dist(a, b) or 1.0
             d = ((b[0] - a[0]) / L, (b[1] - a[1]) / L)
             n = (-d[1], d[0])
+            if key in boxed:     # a coupler's box on the edge: its parallel elements above it
+                up = 1.0 if n[1] > 1e-9 or (abs(n[1]) <= 1e-9 and n[0] > 0) else -1.0
+                off = up * ((i + 1) * PAR_GAP + 0.6)
             if off == 0:   # the label above the element, or right of it when it is upright
                 side = 1.0 if n[1] > 1e-9 or (abs(n[1]) <= 1e-9 and n[0] > 0) else -1.0
                 items.append(place(ax, el, a, b, is_mechanical(el), label_of(el), side=side))
@@ -122,7 +256,14 @@ def draw_network(ax, net, pos=None) -> dict:
             side = 1.0 if br.n == GROUND else -1.0   # label to the right either way
             items.append(place(ax, el, a, b, is_mechanical(el), label_of(el), side=side))
             ground(ax, x + o, y - bus - DROP_LEN, is_mechanical(el))
-    fixed = [b for it in items for b in it["obstacles"]]
+    net_labels = []
+    for ln in links(net):
+        items.append(draw_link(ax, ln, pos, drops, net_labels))
+    for el in net.elements.values():
+        if el.coupled:
+            it = draw_coupling(ax, el, items)
+            items += [it] if it else []
+    fixed = [b for it in items for b in it["obstacles"]] + net_labels
     for n, (x, y) in pos.items():
         if n in net.node_domain:
             ax.plot([x], [y], "o", color="k", ms=6, zorder=5)

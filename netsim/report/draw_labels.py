@@ -89,12 +89,29 @@ def _crosses(seg, box) -> bool:
 
 
 def label_of(el) -> str:
-    """Name and value of an element, e.g. ``K1  400 N/m``."""
+    """Name and value of an element, e.g. ``K1  400 N/m``; a controlled source's gain and
+    control (``F  2000 N*s/m × v(body)``); a coupler's name alone (its box says the rest)."""
+    from ..model.kinds import KINDS
+
+    if getattr(el, "control", None) is not None:
+        from .check_text import gain_text
+
+        return f"{el.name}  {gain_text(el)} \u00d7 {el.control.ref.text}"
+    if KINDS[el.kind].coupler:
+        return el.name
+    if getattr(el, "coupled", ()):
+        return f"{el.name}  k = {el.value:.4g}"
     if el.etype.param:
         return f"{el.name}  {fmt(el.value, el.etype.unit)}"
     raw = el.raw.get("waveform") if hasattr(el.raw, "get") else None
     shape = raw.get("shape", "") if isinstance(raw, dict) else "constant"
     return f"{el.name}  {shape}"
+
+
+def coupler_texts(el) -> tuple:
+    """The two lines inside a coupler's box: its type name and its constant
+    (``dc_motor``, ``K = 0.05 V*s/rad``)."""
+    return el.etype.name, f"{el.etype.param} = {fmt(el.value, el.etype.unit)}"
 
 
 # ------------------------------------------------------------------ where labels go

@@ -3,7 +3,9 @@ spread until every label and every element that hangs from a node to ground has 
 
 networkx (imported when a layout is asked for) gives a general network its shape: a chain
 of nodes is drawn as a straight line (from the end nearest a source), a planar network with
-`planar_layout`, anything else with a seeded `spring_layout`. The room a label needs comes
+`planar_layout`, anything else with a seeded `spring_layout`. A coupler (`Link`) joins its
+ports' nodes in that graph, so that each domain's sub-network is laid out as before and
+the coupler's box sits between them, with room for it. The room a label needs comes
 from `netsim.report.draw_labels`, the width of a symbol from `netsim.report.draw_symbols`.
 """
 from __future__ import annotations
@@ -14,11 +16,14 @@ from typing import NamedTuple
 from ..model import kinds
 from ..model.probes import GROUND
 from .draw_labels import GAP, LABEL_OFF, NODE_FS, label_of, label_size, text_size
-from .draw_symbols import half_width, is_mechanical, sign_reach
+from .draw_symbols import coupler_size, half_width, is_mechanical, sign_reach
 
 SPACING = 4.0          # shortest distance between neighbouring nodes
 DROP_MIN = 1.6         # shortest distance between elements that hang from one node to ground
 DROP_DEPTH = 4.6       # from a node to below the ground symbols of its drops
+STUB = 0.5             # a coupler's wire out of its box before it turns to its node
+GROUND_HALF = 0.35     # half the width of a ground symbol
+BOX_TALL = 4.5         # a coupler's box with its name above and its grounds below
 
 
 class Branch(NamedTuple):
@@ -31,11 +36,64 @@ class Branch(NamedTuple):
 
 
 def branches(net):
-    """Every port of every element as a `Branch`, in netlist order."""
+    """Every port of every element but the couplers (`links`) as a `Branch`, in netlist
+    order (a coupling has no port: it is drawn between the elements it couples)."""
     for el in net.elements.values():
+        if kinds.KINDS[el.kind].coupler:
+            continue
         nodes = el.nodes
         for k in range(0, len(nodes), 2):
             yield Branch(el, nodes[k], nodes[k + 1])
+
+
+class Link(NamedTuple):
+    """A coupler, drawn as a box joining its ports' sub-drawings: per port (a, b) its two
+    nodes (`ports`). A port with no node but ground-free ends (a floating port, e.g. a
+    rigid arm between two points) is drawn in line on the edge between its nodes
+    (`line`: its index, or None); otherwise the box sits between the two ports' upper
+    nodes (`tops`: a port's p node, its n node when p is ground), their other ends
+    (`bottoms`) ground."""
+
+    el: object
+    ports: tuple
+    line: int | None
+
+    @property
+    def tops(self) -> tuple:
+        return tuple(n if p == GROUND else p for p, n in self.ports)
+
+    @property
+    def bottoms(self) -> tuple:
+        return tuple(p if p == GROUND else n for p, n in self.ports)
+
+    def edges(self) -> list:
+        """The node pairs the layout keeps side by side: the floating port's two nodes (the
+        box in line between them), else the two upper nodes (the box between them)."""
+        ta, tb = self.ports[self.line] if self.line is not None else self.tops
+        return [(ta, tb)] if GROUND not in (ta, tb) and ta != tb else []
+
+
+def links(net) -> list:
+    """Every coupler of `net` as a `Link`, in netlist order."""
+    out = []
+    for el in net.elements.values():
+        if kinds.KINDS[el.kind].coupler:
+            n = el.nodes
+            ports = ((n[0], n[1]), (n[2], n[3]))
+            line = next((k for k, (p, q) in enumerate(ports) if GROUND not in (p, q) and p != q),
+                        None)
+            out.append(Link(el, ports, line))
+    return out
+
+
+def link_needs(net) -> dict:
+    """{frozenset of the nodes a coupler's box sits between: the room it needs there}."""
+    out = {}
+    for ln in links(net):
+        for key in map(frozenset, ln.edges()):
+            w = coupler_size(ln.el)[0] + 2 * (STUB + GROUND_HALF + GAP)
+            out[key] = out.get(key, 0.0) + w
+    return out
 
 
 def parallel_groups(net) -> dict:
@@ -87,30 +145,32 @@ def _edge_need(group, a, b) -> float:
 
 
 def needs_of(nets):
-    """Pair groups and drops of each (net, node map) in `nets`, for the spacing functions."""
-    return [(parallel_groups(n), ground_drops(n), m) for n, m in nets]
+    """Pair groups, drops and coupler boxes (`link_needs`) of each (net, node map) in
+    `nets`, for the spacing functions."""
+    return [(parallel_groups(n), ground_drops(n), m, link_needs(n)) for n, m in nets]
 
 
 def _gap_need(needs, a, b) -> float:
     """Distance that node b must keep to the right of node a in a chain, in every network
     of `needs` (the network laid out, and its analogs through their node maps)."""
     need = SPACING
-    for pairs, drops, m in needs:
+    for pairs, drops, m, boxes in needs:
         ma, mb = (a, b) if m is None else (m.get(a), m.get(b))
         group = pairs.get(frozenset((ma, mb)))
         if group:
             need = max(need, _edge_need(group, ma, mb))
         right = drops[ma][3] if ma in drops else 0.0
         left = -drops[mb][2] if mb in drops else 0.0
-        if ma in drops or mb in drops:
-            need = max(need, right + GAP + left)
+        box = boxes.get(frozenset((ma, mb)), 0.0)
+        if ma in drops or mb in drops or box:
+            need = max(need, right + GAP + box + left)
     return need
 
 
 def _extent(needs, n) -> tuple:
     """Left and right reach of node n's drops (with labels), over every network of `needs`."""
     lo, hi = 0.0, 0.0
-    for _, drops, m in needs:
+    for _, drops, m, _ in needs:
         k = n if m is None else m.get(n)
         if k in drops:
             lo, hi = min(lo, drops[k][2]), max(hi, drops[k][3])
@@ -140,6 +200,8 @@ def layout(net, also=()) -> dict:
     for br in branches(net):
         if GROUND not in (br.p, br.n):
             g.add_edge(br.p, br.n)
+    for ln in links(net):
+        g.add_edges_from(ln.edges())
     needs = needs_of([(net, None)] + list(also))
     src_nodes = {n for el in net.elements.values() if el.kind in kinds.SOURCES for n in el.nodes}
     pos, x0 = {}, 0.0
@@ -185,11 +247,20 @@ def _spread(local: dict, sub, needs) -> dict:
     f = 1.0
     for a, b in sub.edges():
         L = max(math.dist(local[a], local[b]), 1e-9)
-        for pairs, _, m in needs:
+        for pairs, drops, m, boxes in needs:
             ma, mb = (a, b) if m is None else (m.get(a), m.get(b))
             group = pairs.get(frozenset((ma, mb)))
             if group:
                 f = max(f, _edge_need(group, ma, mb) / L)
+            box = boxes.get(frozenset((ma, mb)))
+            if box:       # an upright box wired sideways: room across x (above and below
+                #           it when the edge is near upright)
+                (xa, ya), (xb, yb) = local[a], local[b]
+                lt, rt = (ma, mb) if xa <= xb else (mb, ma)
+                wide = box + GAP + (drops[lt][3] if lt in drops else 0.0) \
+                    - (drops[rt][2] if rt in drops else 0.0)
+                dx, dy = abs(xb - xa), abs(yb - ya)
+                f = max(f, wide / dx if dx > 0.3 * L else BOX_TALL / dy)
     nodes = list(local)
     for i, u in enumerate(nodes):
         for v in nodes[i + 1:]:

@@ -7,7 +7,9 @@ domain (its file's ``drawing:`` key in components/); a domain file without one i
 mechanically when its across variable is a velocity. The two source kinds look alike in both
 styles: a circle with + and − (and an x when the source is driven by a derivative of its
 waveform, a displacement source) or with an arrow (p -> n). A kind without a symbol of its
-own is a plain rectangle on each of its ports.
+own is a plain rectangle on each of its ports. A controlled source is a diamond (the
+dependent-source symbol) with + and − or an arrow; a coupler is a box of its own
+(`coupler_size`, drawn by `netsim.report.draw`).
 
 A symbol is a list of polylines in (u, w): u along the edge in [-0.5, 0.5] (times the
 symbol's length), w across it in absolute units; plus circles (u, w, r) and texts (u, w, text).
@@ -26,9 +28,15 @@ STYLES = ("mechanical", "circuit")
 def is_mechanical(el) -> bool:
     """Is `el` drawn in the mechanical style? Its domain's ``drawing:`` says; else a domain
     whose across variable is a velocity is."""
+    return domain_is_mechanical(el.domain)
+
+
+def domain_is_mechanical(domain: str) -> bool:
+    """Is a domain drawn in the mechanical style (`is_mechanical`; a coupler's ground on
+    each port is drawn in that port's domain's style)?"""
     from ..model.library import domains
 
-    dom = domains()[el.domain]
+    dom = domains()[domain]
     style = getattr(dom, "drawing", None)   # the library's key, when the domain file has one
     if style in STYLES:
         return style == "mechanical"
@@ -90,6 +98,18 @@ def _through_source():
     return [[(-0.5, 0.0), (-0.25, 0.0)], [(0.25, 0.0), (0.5, 0.0)]] + arrow, [(0.0, 0.0, 0.25)], []
 
 
+def _diamond(across: bool):
+    """A diamond, the dependent-source symbol: with + and − for a controlled across
+    source, an arrow (p -> n) for a controlled through source."""
+    h, w = 0.2, 0.28                  # half its length along the edge (× SYMBOL), half across
+    lines = [[(-0.5, 0.0), (-h, 0.0)], [(h, 0.0), (0.5, 0.0)],
+             [(-h, 0.0), (0.0, w), (h, 0.0), (0.0, -w), (-h, 0.0)]]
+    if across:
+        return lines, [], [(-0.09, 0.0, "+"), (0.09, 0.0, "\u2212")]
+    arrow = [[(-0.1, 0.0), (0.1, 0.0)], [(0.04, 0.07), (0.1, 0.0), (0.04, -0.07)]]
+    return lines + arrow, [], []
+
+
 def _block():
     """A plain rectangle: a kind with no symbol of its own yet (one per port of the element)."""
     block = [(-0.35, -0.2), (0.35, -0.2), (0.35, 0.2), (-0.35, 0.2), (-0.35, -0.2)]
@@ -122,7 +142,24 @@ def symbol(el, mech: bool):
         return _across_source("x" if el.etype.derivative else "")
     if el.kind == kinds.THROUGH_SOURCE:
         return _through_source()
+    if kinds.KINDS[el.kind].controlled:
+        return _diamond(el.kind == kinds.CONTROLLED_ACROSS)
     return _block()
+
+
+COUPLER_PAD = 0.25     # room around the texts inside a coupler's box
+COUPLER_MIN = (1.6, 1.5)   # the smallest box: its terminals 0.9 apart
+
+
+def coupler_size(el) -> tuple:
+    """Width and height of a coupler's box, which holds its type name and its constant
+    (`netsim.report.draw_labels.coupler_texts`)."""
+    from .draw_labels import LABEL_FS, coupler_texts
+
+    sizes = [text_size(t, LABEL_FS) for t in coupler_texts(el)]
+    w = max(s[0] for s in sizes) + 2 * COUPLER_PAD
+    h = sum(s[1] for s in sizes) + 2 * COUPLER_PAD
+    return max(w, COUPLER_MIN[0]), max(h, COUPLER_MIN[1])
 
 
 def half_width(el, mech) -> float:

@@ -35,15 +35,22 @@ def test_check_lists_each_port(transformer_net):
     assert as_dict(rep)["elements"]["X"]["nodes"] == ["in", "ground", "out", "ground"]
 
 
-def test_draw_gives_each_port_a_symbol(transformer_net, tmp_path):
+def test_draw_gives_the_coupler_one_box(transformer_net, tmp_path):
+    """The transformer is not a branch of either side: it is one box (a `Link`) between
+    its ports' nodes, port a's terminals wired to `in` and ground, port b's to `out`."""
     from netsim.report.draw import draw_file
-    from netsim.report.draw_layout import branches, ground_drops
+    from netsim.report.draw_layout import branches, ground_drops, layout, links
 
     assert [(b.el.name, b.p, b.n) for b in branches(transformer_net)] == [
-        ("V", "in", "ground"), ("X", "in", "ground"), ("X", "out", "ground"), ("R", "out", "ground")]
+        ("V", "in", "ground"), ("R", "out", "ground")]
+    (ln,) = links(transformer_net)
+    assert ln.el.name == "X" and ln.tops == ("in", "out") and ln.bottoms == ("ground", "ground")
+    assert ln.line is None and ln.edges() == [("in", "out")]
     drops = ground_drops(transformer_net)
-    assert [b.el.name for b in drops["in"][0]] == ["V", "X"]
-    assert [b.el.name for b in drops["out"][0]] == ["X", "R"]
+    assert [b.el.name for b in drops["in"][0]] == ["V"]
+    assert [b.el.name for b in drops["out"][0]] == ["R"]
+    pos = layout(transformer_net)
+    assert pos["in"][1] == pos["out"][1] and pos["out"][0] > pos["in"][0]   # one line
     path, names = draw_file(transformer_net, str(tmp_path / "tr.svg"))
     svg = Path(path).read_text()
-    assert names == ["tr"] and svg.count('id="label:X"') == 2      # a labelled symbol per port
+    assert names == ["tr"] and svg.count('id="coupler:X"') == 1 and svg.count('id="label:X"') == 1
