@@ -8,8 +8,9 @@ and warnings of things that are legal but probably not meant (`netsim.report.che
 `netsim.report.check_text` writes the summary.
 
 Finally the topology is checked as the engine checks it before assembly; a singular
-network (floating nodes, across-source loops, through-source cut-sets) keeps the exit
-status the contract gives it (3). Only pint, numpy and networkx are imported.
+network (floating nodes, across-source loops, through-source cut-sets, or equations the
+exact reduction finds singular through couplers) keeps the exit status the contract gives
+it (3). Only pint, numpy and networkx are imported.
 """
 from __future__ import annotations
 
@@ -27,7 +28,7 @@ class Report:
     net: object
     states: dict = field(default_factory=dict)
     warnings: list = field(default_factory=list)
-    topology: object = None          # the TopologyError, if the network is singular
+    topology: object = None          # the TopologyError (SimulationError), if the network is singular
 
 
 def analog_keys(net) -> list:
@@ -93,4 +94,6 @@ def explain(net) -> Report:
         check(net)
     except TopologyError as exc:
         rep.topology = exc
+    if rep.topology is None and rep.states.get("error") is not None:
+        rep.topology = rep.states["error"]   # singular through couplers: the reduction saw it
     return rep

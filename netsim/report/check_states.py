@@ -125,8 +125,8 @@ def exact_states(net, graph: dict) -> dict:
     dict
         As `states`, with ``method`` ``"reduction"`` and ``scales``, the time scales
         1/|λ| of the reduced system's eigenvalues, ascending; when the reduction cannot run (a
-        singular network, which `netsim check` reports apart) ``method`` is ``"graph"`` and
-        ``failed`` says why.
+        singular network, which `netsim check` reports apart) ``method`` is ``"graph"``,
+        ``failed`` says why and ``error`` is the `SimulationError`.
     """
     if _LAST[0] is net:
         return _LAST[1]
@@ -145,7 +145,7 @@ def exact_states(net, graph: dict) -> dict:
     try:
         prep = prepare(net, [resolve_probe(net, t, pos) for t in texts])
     except SimulationError as exc:
-        return dict(graph, method="graph", failed=str(exc).splitlines()[0])
+        return dict(graph, method="graph", failed=str(exc).splitlines()[0], error=exc)
     A = prep.red.A
     order = A.shape[0]
     lam = np.abs(np.linalg.eigvals(A)) if order else np.zeros(0)

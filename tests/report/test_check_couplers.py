@@ -215,3 +215,20 @@ def test_without_couplers_the_graph_rules_stand():
     assert rep.states["method"] == "graph" and rep.states["order"] == 2
     assert "exact reduction" not in text(rep)
     assert set(as_dict(rep)["states"]) == {"order", "across", "through", "integrals"}
+
+
+def test_singular_through_a_coupler_is_exit_3(capsys, tmp_path):
+    """Two across sources tied by a transformer (1 V = 2 × 1 V cannot hold): the graph
+    sees no loop, the reduction finds the equations singular; `check` says so and exits
+    3, as `run` does."""
+    path = tmp_path / "sing.yaml"
+    path.write_text("netsim: 1\nname: sing\ndomain: electrical\nelements:\n"
+                    "  V: {type: voltage_source, nodes: [in, ground], waveform: 1}\n"
+                    "  X: {type: transformer, nodes: [in, ground, out, ground], n: 2}\n"
+                    "  V2: {type: voltage_source, nodes: [out, ground], waveform: 1}\n"
+                    "  R: {type: resistor, nodes: [out, ground], R: 10}\n")
+    assert main(["check", str(path)]) == 3
+    out, err = capsys.readouterr()
+    assert "the exact reduction failed: the network's equations are singular" in out
+    assert out.rstrip().endswith("0 warnings; the network is singular (see below)")
+    assert "error: the network's equations are singular" in err
