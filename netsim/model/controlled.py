@@ -112,11 +112,15 @@ def controlled(el, spec, what: str, prefix: str, port_map: dict):
 def resolve(net, elements):
     """Resolve each controlled source's probe and gain, and each coupling's elements, of
     `elements` (those the reader collected), now that the network is complete."""
+    couplings = []
     for el in elements:
         if isinstance(el.control, ProbeRef):
             _resolve_control(net, el)
         elif el.coupled:
             _couple(net, el)
+            couplings.append(el)
+    if couplings:
+        _check_energy(net, couplings)
 
 
 def _resolve_control(net, el):
@@ -230,3 +234,47 @@ def mutual(net, el) -> float:
     coefficient, an inductor's L)."""
     p1, p2 = (net.elements[n].p for n in el.coupled)
     return el.value * math.sqrt(p1 * p2)
+
+
+def _check_energy(net, couplings):
+    """Each pair coupled once, and each group of inductors joined by couplings storing
+    positive energy: its inductance matrix (L on the diagonal, M = k·√(Li·Lj) off it) not
+    indefinite. A pair alone is so for |k| <= 1; three or more may not be (k12 = k13 = k23 =
+    −0.9), and such a network has no physical meaning: an input error at the last coupling's k."""
+    pairs, group = {}, {}
+    for el in couplings:
+        key = frozenset(el.coupled)
+        if key in pairs:
+            raise InputError(f"element {el.name}: {' and '.join(el.coupled)} are coupled already,"
+                             f" by {pairs[key].name}", net.where_element(el, el.etype.couples),
+                             "give one coupling per pair of inductors")
+        pairs[key] = el
+        a, b = (group.setdefault(n, {n}) for n in el.coupled)
+        if a is not b:
+            a |= b
+            for n in b:
+                group[n] = a
+    seen = set()
+    for members in group.values():
+        if len(members) < 3 or id(members) in seen:
+            continue
+        seen.add(id(members))
+        _check_group(net, sorted(members), [el for el in couplings if el.coupled[0] in members])
+
+
+def _check_group(net, names, couplings):
+    """The inductance matrix of the inductors `names`, coupled by `couplings`, not indefinite."""
+    import numpy as np
+
+    ix = {n: i for i, n in enumerate(names)}
+    L = np.diag([net.elements[n].p for n in names])
+    for el in couplings:
+        i, j = (ix[n] for n in el.coupled)
+        L[i, j] = L[j, i] = mutual(net, el)
+    if np.linalg.eigvalsh(L).min() < -1e-12 * np.abs(L).max():
+        last = couplings[-1]
+        raise InputError(f"element {last.name} {last.etype.param}: the couplings"
+                         f" {', '.join(el.name for el in couplings)} make the inductance matrix of"
+                         f" {', '.join(names)} indefinite (it would store negative energy)",
+                         net.where_element(last, last.etype.param),
+                         "lower the coupling coefficients' magnitudes")

@@ -423,13 +423,13 @@ def _add(net: Network, el: Element):
 
 def _domain_clash(net: Network, el: Element, node: str, domain: str, port):
     """The error of a node of `domain` used by an element (port) of another: at the element;
-    for a port of a coupler, at that port's node in its `nodes:` list (in a part, at the
-    instance)."""
+    for a port of a coupler, at that port's node in its `nodes:` list; for an element of a
+    part, at the part instance (whose ports joined the domains)."""
     other = next((e.name for e in net.elements.values() if node in e.nodes), el.name)
     if len(el.etype.ports) == 1:
         raise InputError(f"element {el.name}: node '{node}' is {domain} (element {other}) but"
                          f" {el.name} is {port.domain}; domains meet only through a coupling"
-                         " element", el.pos)
+                         " element", net.where_element(el) if el.in_part else el.pos)
     k = next(k for k, pt in enumerate(el.ports) if pt == port)
     name = el.etype.ports[k].name
     at = el.nodes.index(node, 2 * k)

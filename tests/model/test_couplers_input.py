@@ -226,6 +226,24 @@ PARTS = {
           F: {type: force_source, nodes: [top, ground], control: f(KI), gain: g}
           FV: {type: force_source, nodes: [inner, ground], control: "v(inner, top)", gain: 2 N*s/m}
         """,
+    "pair.yaml": """\
+        part: pair
+        domain: electrical
+        ports: [p, s]
+        parameters: {kc: 0.9}
+        elements:
+          LP: {type: inductor, nodes: [p, ground], L: 1 mH}
+          LS: {type: inductor, nodes: [s, ground], L: 4 mH}
+          KK: {type: mutual_inductance, inductors: [LP, LS], k: kc}
+        """,
+    "badpair.yaml": """\
+        part: badpair
+        domain: electrical
+        ports: [p]
+        elements:
+          LP: {type: inductor, nodes: [p, ground], L: 1 mH}
+          KK: {type: mutual_inductance, inductors: [LP, LX], k: 0.5}
+        """,
     "badctl.yaml": """\
         part: badctl
         domain: translational
@@ -251,7 +269,7 @@ analyses:
 
 @pytest.fixture
 def part_library(tmp_path, monkeypatch):
-    """components/ copied with three more parts, NETSIM_COMPONENTS pointed at the copy."""
+    """components/ copied with the parts above added, NETSIM_COMPONENTS pointed at the copy."""
     folder = tmp_path / "components"
     shutil.copytree(library.components_dir(), folder)
     for name, text in PARTS.items():
@@ -306,6 +324,8 @@ def test_control_errors_in_a_part_at_the_instance(part_library, tmp_path):
          ["element B.F control v(nope): no node 'B.nope'"]),
         ("S: {type: part, part: skyhook, ports: {body: body}, c: 3 kg}",
          ["element S.F gain: expected a value in N*s/m, got kg"]),
+        ("T: {type: part, part: badpair, ports: {p: pn}}",
+         ["element T.KK: no element 'T.LX' to couple"]),
     ]:
         text = plant(extra)
         f = tmp_path / "inpart.yaml"
@@ -315,6 +335,17 @@ def test_control_errors_in_a_part_at_the_instance(part_library, tmp_path):
             status, _, err = run([command, f, "--out", tmp_path / "out"] if command == "run"
                                  else [command, f])
             assert_error(status, err, f, line, 3, words)
+
+
+def test_coupling_in_a_part(part_library):
+    """A mutual inductance inside a part couples the part's own inductors."""
+    net = netsim.loads(plant("""\
+        V1: {type: voltage_source, nodes: [vin, ground], waveform: 1 V}
+        T: {type: part, part: pair, ports: {p: vin, s: sec}, kc: 0.5}
+        RS: {type: resistor, nodes: [sec, ground], R: 1 ohm}
+        """))
+    kk = net.elements["T.KK"]
+    assert kk.coupled == ("T.LP", "T.LS") and kk.value == 0.5
 
 
 # --- the reader resolves only what needs it ---------------------------------------------------
@@ -342,3 +373,71 @@ def test_resolve_gets_only_the_controlled_and_coupling_elements(monkeypatch):
     net = netsim.loads(head + many + "\n" + tail + extra)
     assert [[el.name for el in els] for els in calls] == [["K", "E"]]
     assert net.elements["E"].control.text == "v(n3)" and net.elements["E"].value == 2.0
+
+
+# --- couplings that make no physical sense ---------------------------------------------------
+
+THREE = """\
+netsim: 1
+name: three
+elements:
+  V1: {type: voltage_source, nodes: [in, ground], waveform: 1 V}
+  L1: {type: inductor, nodes: [in, ground], L: 1 mH}
+  L2: {type: inductor, nodes: [b, ground], L: 4 mH}
+  L3: {type: inductor, nodes: [c, ground], L: 9 mH}
+  R2: {type: resistor, nodes: [b, ground], R: 1 ohm}
+  R3: {type: resistor, nodes: [c, ground], R: 1 ohm}
+  K12: {type: mutual_inductance, inductors: [L1, L2], k: K12}
+  K13: {type: mutual_inductance, inductors: [L1, L3], k: K13}
+  K23: {type: mutual_inductance, inductors: [L2, L3], k: K23}
+analyses:
+  transient: {stop: 1 ms, step: 0.1 ms}
+"""
+
+
+def test_three_coupled_inductors(tmp_path):
+    """Pairwise |k| <= 1 is not enough for three inductors: k12 = k13 = k23 = −0.9 makes the
+    inductance matrix indefinite (reference: its eigenvalues by numpy, the least one of
+    [[1, −.9·2, −.9·3], [−.9·2, 4, −.9·6], [−.9·3, −.9·6, 9]] mH negative), an input error at
+    the last coupling's k; 0.5 each (positive definite) loads; k = 1 each (rank one, an ideal
+    three-winding transformer) loads."""
+    L = 1e-3 * np.array([[1, -1.8, -2.7], [-1.8, 4, -5.4], [-2.7, -5.4, 9]])
+    assert np.linalg.eigvalsh(L).min() < 0
+    bad = THREE.replace("k: K12", "k: -0.9").replace("k: K13", "k: -0.9").replace("k: K23", "k: -0.9")
+    f = tmp_path / "three.yaml"
+    f.write_text(bad)
+    status, _, err = run(["check", f])
+    line = next(i for i, t in enumerate(bad.splitlines(), 1) if t.startswith("  K23:"))
+    col = bad.splitlines()[line - 1].index("-0.9") + 1
+    assert_error(status, err, f, line, col, ["K12, K13, K23", "L1, L2, L3", "indefinite"])
+    for k in ("0.5", "1"):
+        good = THREE
+        for name in ("K12", "K13", "K23"):
+            good = good.replace(f"k: {name}", f"k: {k}")
+        f.write_text(good)
+        status, _, err = run(["check", f])
+        assert status == 0, err
+
+
+def test_a_pair_coupled_twice(tmp_path):
+    text = THREE.replace("k: K12", "k: 0.5").replace(
+        "  K13: {type: mutual_inductance, inductors: [L1, L3], k: K13}",
+        "  K13: {type: mutual_inductance, inductors: [L2, L1], k: 0.3}").replace(
+        "k: K23", "k: 0.2")
+    f = tmp_path / "twice.yaml"
+    f.write_text(text)
+    status, _, err = run(["check", f])
+    lines = text.splitlines()
+    line = next(i for i, t in enumerate(lines, 1) if t.startswith("  K13:"))
+    assert_error(status, err, f, line, lines[line - 1].index("[L2") + 1,
+                 ["L2 and L1 are coupled already, by K12"])
+
+
+def test_domain_clash_through_a_part_port_at_the_instance(part_library, tmp_path):
+    """A part's electrical port connected to a translational node: at the instance."""
+    text = plant("T: {type: part, part: pair, ports: {p: body, s: sec}}")
+    f = tmp_path / "clash.yaml"
+    f.write_text(text)
+    line = text.splitlines().index("  T: {type: part, part: pair, ports: {p: body, s: sec}}") + 1
+    status, _, err = run(["check", f])
+    assert_error(status, err, f, line, 3, ["node 'body' is translational", "T.LP is electrical"])
