@@ -65,9 +65,9 @@ def _instead(et) -> str:
 
 
 def _example(et) -> str:
-    """A control probe to show in a message about a source of type `et`."""
-    return "i(Vsense)" if et.name in ("ccvs", "cccs") else "v(cp, cn)" if et.control \
-        else "v(node)"
+    """A control probe to show in a message about a source of type `et` (SPICE's order for
+    the electrical library's E, G, H, F)."""
+    return "v(cp, cn) or i(Vsense)" if et.control else "v(node)"
 
 
 def controlled(el, spec, what: str, prefix: str, port_map: dict):

@@ -102,7 +102,7 @@ CASES = {
     "a vcvs gain with a unit": ("E: {type: vcvs, nodes: [e, ground], control: v(in), gain: 2 A}",
                                 "gain: >2 A", ["got A", "a plain number"]),
     "a cccs without control": ("E: {type: cccs, nodes: [e, ground]}", ">{type: cccs",
-                               ["a cccs needs 'control' and 'gain'", "i(Vsense)"]),
+                               ["a cccs needs 'control' and 'gain'", "control: v(cp, cn) or i(Vsense)"]),
     "k above 1": (MI + "inductors: [L1, L2], k: 1.1}", "k: >1.1", ["0 < |k| <= 1", "got 1.1"]),
     "k of 0": (MI + "inductors: [L1, L2], k: 0}", "k: >0", ["got 0", "couples nothing"]),
     "an inductor that does not exist": (MI + "inductors: [L1, L9], k: 0.5}", "L1, >L9",
