@@ -5,7 +5,7 @@ analogy (mobility or impedance, from the kind table) that explains more pairs.
 from __future__ import annotations
 
 from ..model.kinds import KINDS, A
-from .pairing import is_analog_of, plan, scale_units
+from .pairing import flat_domains, is_analog_of, plan, scale_units
 
 
 ANALOGIES = tuple(name for name, _ in KINDS[A].analog)   # mobility, impedance: the kind table's
@@ -52,11 +52,12 @@ def unit_warnings(net_a, net_b, pairs) -> list:
                            " 'scale:' if it is an analog)")
         return out
     analog, source = (net_b, net_a) if b_is_analog else (net_a, net_b)
+    flat_for = flat_domains(source, analog)
     rows = []   # (source probe, analog probe, scale key, analogies that explain the pair)
     for pa, pb, _ in pairs:
         sp, ap = (pa, pb) if b_is_analog else (pb, pa)
         key = "through" if sp.ref.letter == "f" or sp.ref.element else "across"
-        us = scale_units(analog, sp.domain)[key]
+        us = scale_units(analog, sp.domain, flat_for)[key]
         if us is not None:
             if dim(ap.unit) * us.dimensionality != dim(sp.unit):
                 out.append(f"probe {sp.text} [{sp.unit}] of {source.name} is paired with"

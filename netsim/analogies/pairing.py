@@ -151,13 +151,16 @@ def scale_factors(analog, domain: str | None = None) -> tuple:
     return table.get(None) or table.get(domain) or (1.0, 1.0)
 
 
-def scale_units(analog, domain: str | None = None) -> dict:
+def scale_units(analog, domain: str | None = None, flat_for=None) -> dict:
     """The unit each `scale` entry for `domain` was written with, or None for a bare number
-    or no entry."""
+    or no entry (the flat form's for every domain, or for those in `flat_for` when given)."""
     from ..read.values import Values
 
     entries = _scale_entries(analog)
-    raw = entries.get(None, entries.get(domain)) or {}
+    if None in entries:
+        raw = entries[None] if flat_for is None or domain in flat_for else {}
+    else:
+        raw = entries.get(domain) or {}
     vals = Values(analog.parameters)
     out = {}
     for k in ("across", "through"):
@@ -167,6 +170,21 @@ def scale_units(analog, domain: str | None = None) -> dict:
             if not q.dimensionless:
                 out[k] = q.units
     return out
+
+
+def flat_domains(source, analog):
+    """The source domains the flat `scale: {across, through}` applies to: every one for a
+    one-domain source (the base contract), else those the analog has no node of (the one
+    converted domain: a loudspeaker's translational part, not its electrical part)."""
+    doms = set(source.node_domain.values())
+    return None if len(doms) <= 1 else doms - set(analog.node_domain.values())
+
+
+def _factors(table, domain, flat_for) -> tuple:
+    """(across, through) factors for a source probe of `domain`."""
+    if None in table:
+        return table[None] if flat_for is None or domain in flat_for else (1.0, 1.0)
+    return table.get(domain) or (1.0, 1.0)
 
 
 def plan(net_a, net_b) -> tuple:
@@ -191,6 +209,7 @@ def plan(net_a, net_b) -> tuple:
         analog, source = (net_b, net_a) if b_is_analog else (net_a, net_b)
         mp = Mapping(analog, source)
         table = scale_table(analog)
+        flat_for = flat_domains(source, analog)
         cands = [(p.text, mp.to_analog(p.text)) for p in source.probes]
         seen = {_key(c[0]) for c in cands}
         for p in analog.probes:  # the analog's own probes that pair with the source too
@@ -209,7 +228,7 @@ def plan(net_a, net_b) -> tuple:
                 unpaired.append(s_text)
                 continue
             through = sp.ref.letter == "f" or sp.ref.element       # x(E), a(E) are through-like
-            s_across, s_through = table.get(None) or table.get(sp.domain) or (1.0, 1.0)
+            s_across, s_through = _factors(table, sp.domain, flat_for)
             f = s_through if through else s_across                 # analog × f = source
             if b_is_analog:
                 pairs.append((sp, ap, f))

@@ -336,3 +336,20 @@ def test_per_domain_scale_in_compare_reads_each_domain(tmp_path):
     with pytest.raises(InputError) as err:
         _compare(src, netsim.load(str(wrong)))
     assert "nodomain" in err.value.message
+
+
+def test_flat_scale_stays_valid_for_one_converted_domain(tmp_path):
+    """The base contract's flat `scale: {across, through}` in an analog of a loudspeaker
+    (translational converted at 100, electrical kept) applies to the converted domain's
+    probes only: the analog still compares, with no unit warning."""
+    src, _, _, text = _dual("loudspeaker", "mobility", {"translational": 100.0}, tmp_path)
+    head, _, tail = text.partition("scale:")
+    lines = tail.splitlines()
+    entry = lines[1].strip()
+    assert entry.startswith("translational: {across:")
+    flat = head + "scale: " + entry.split(": ", 1)[1] + "\n" + "\n".join(lines[2:]) + "\n"
+    out = tmp_path / "flat.yaml"
+    out.write_text(flat)
+    cmp = _compare(src, netsim.load(str(out)))
+    assert cmp.ok and not cmp.unit_warnings, cmp.table()
+    assert {p.a for p in cmp.pairs} == {p.text for p in src.probes}
