@@ -102,9 +102,16 @@ def test_dc_motor_gear_speed_step_response():
     check(res, "v(M.a)", K * w)                   # the back-EMF
     check(res, "tau(M.b)", -K * i)                # port b's through: into the motor from the rotor
     check(res, "tau(G.b)", -n * res["tau(G.a)"])  # the gear multiplies the torque by n
-    # the transfer function's poles are s1, s2, and the tf's DC gain w∞/n per volt
     assert abs(w[-1] - w_inf) < 1e-2 * w_inf     # the run reaches its steady state
     assert_lossless(res, COUPLERS["dc_motor_gear"])
+    # the transfer function Vs -> w(load): poles s1, s2 (about −1/tau_m, −1/tau_e), DC gain w∞/(n·Vs)
+    status, out, err = run(["tf", EXAMPLES / "dc_motor_gear.yaml", "--json"])
+    assert status == 0, err
+    tf = json.loads(out)
+    poles = sorted(complex(*p).real for p in tf["poles"])
+    assert poles == pytest.approx([s2, s1], rel=1e-9) and all(p[1] == 0 for p in tf["poles"])
+    assert tf["num"][-1] / tf["den"][-1] == pytest.approx(w_inf / (n * Vs), rel=1e-9)
+    assert abs(s1 * tau_m + 1) < 0.05 and abs(s2 * tau_e + 1) < 0.05
 
 
 def test_dc_motor_gear_against_expm_of_the_state_matrix():
