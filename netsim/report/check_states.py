@@ -101,6 +101,25 @@ def has_couplers(net) -> bool:
     return False
 
 
+TOL = 1e-9     # a store's part on the states below this (rows and columns scaled) is rounding
+
+
+def _on_states(pm, order):
+    """Each store's row of the probe map on the reduced state y, scaled for a fair rank
+    test: a row by its largest coefficient on y or on the inputs (a store a source fixes
+    keeps only rounding on y), then a column by its largest entry (the states' units)."""
+    import numpy as np
+
+    Py = np.array(pm.Py, float).reshape(-1, order)
+    if not Py.size:
+        return Py
+    Pu = sum((np.abs(P) for _, P in pm.Pk), np.zeros((Py.shape[0], 1))).max(axis=1)
+    rs = np.maximum(np.abs(Py).max(axis=1), Pu)
+    Py = Py / np.where(rs > 0, rs, 1.0)[:, None]
+    cs = np.abs(Py).max(axis=0)
+    return Py / np.where(cs > TOL, cs, 1.0)
+
+
 _LAST = [None, None]     # (network, its exact states): check and its stiffness note share one
 
 
@@ -153,13 +172,9 @@ def exact_states(net, graph: dict) -> dict:
     basis = np.zeros((0, order))
     out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
                method="reduction", failed=None, scales=scales)
-    Py = prep.probe_map.Py
-    scale = np.abs(Py).max(axis=0) if Py.size else np.ones(order)
-    Py = Py / np.where(scale > 0, scale, 1.0)       # columns alike: the rank test is fair
-    for (side, lab, name), row in zip(stores, Py):
-        norm = np.linalg.norm(row)
-        rest = row - basis.T @ (basis @ row) if norm else row
-        new = norm > 0 and np.linalg.norm(rest) > 1e-9 * norm and len(basis) < order
+    for (side, lab, name), row in zip(stores, _on_states(prep.probe_map, order)):
+        rest = row - basis.T @ (basis @ row)
+        new = np.linalg.norm(rest) > TOL and len(basis) < order
         if new:
             basis = np.vstack([basis, rest / np.linalg.norm(rest)])
         out[side if new else f"fixed_{side}"].append((lab, name))

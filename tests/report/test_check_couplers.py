@@ -232,3 +232,23 @@ def test_singular_through_a_coupler_is_exit_3(capsys, tmp_path):
     assert "the exact reduction failed: the network's equations are singular" in out
     assert out.rstrip().endswith("0 warnings; the network is singular (see below)")
     assert "error: the network's equations are singular" in err
+
+
+def test_current_driven_coil_is_not_a_state():
+    """A loudspeaker driven by a current source: i(Le) is the source's (a cut-set through
+    a coupler), the states are the cone's v and the suspension's f: order 2 by hand."""
+    st = states(load("""
+        netsim: 1
+        name: spk
+        elements:
+          I1: {type: current_source, nodes: [ground, plus], waveform: 1 A}
+          Re: {type: resistor, nodes: [plus, coil], R: 6 ohm}
+          Le: {type: inductor, nodes: [coil, emf], L: 0.5 mH}
+          VC: {type: voice_coil, nodes: [emf, ground, cone, ground], Bl: 7 T*m}
+          Mm: {type: mass, nodes: [cone], m: 20 g}
+          Ks: {type: spring, nodes: [cone, ground], k: 2000 N/m}
+          Cd: {type: damper, nodes: [cone, ground], b: 1.5 N*s/m}
+        """))
+    assert st["order"] == 2
+    assert st["across"] == [("v(cone)", "Mm")] and st["through"] == [("f(Ks)", "Ks")]
+    assert st["fixed_through"] == [("i(Le)", "Le")]
