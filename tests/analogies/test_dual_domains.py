@@ -47,7 +47,7 @@ def _kinds(net):
     return {name: el.kind for name, el in net.elements.items()}
 
 
-CASES = ["dcm_spring", "loudspeaker", "cylinder", "thermal_rc", "skyhook"]
+CASES = ["dcm_spring", "dcm_gear_sine", "loudspeaker", "cylinder", "thermal_rc", "skyhook"]
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -73,16 +73,17 @@ def test_motor_with_gear_mobility_compares(tmp_path):
     assert cmp.ok and not cmp.unpaired, cmp.table()
 
 
-@pytest.mark.xfail(strict=True, reason="engine: two inductors joined by an ideal transformer"
-                   " (the impedance dual of two inertias joined by a gear) simulate wrong; see"
-                   " test_engine_inductors_through_transformer")
+@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into states tied by a coupler"
+                   " makes the initial state jump (here two inductors joined by the gear's"
+                   " transformer); the same network driven by a sine compares (dcm_gear_sine)")
 def test_motor_with_gear_impedance_compares(tmp_path):
     src, dual, _, _ = _dual("dcm_gear", "impedance", 1.0, tmp_path)
     cmp = _compare(src, dual)
     assert cmp.ok, cmp.table()
 
 
-@pytest.mark.xfail(strict=True, reason="engine: a T-kind state made redundant by a transformer")
+@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into two inductors joined by a"
+                   " transformer: i(L1)(0) = -0.0246 A instead of 0")
 def test_engine_inductors_through_transformer(tmp_path):
     """Reference: closed form. 1 V step into L1 = 1 H, an ideal transformer n = 2, then
     L2 = 4 H and R = 1 ohm: seen from the primary L = 1 + n²·4 = 17 H, R = n²·1 = 4 ohm, so
@@ -191,34 +192,59 @@ analyses:
 
 
 def test_mobility_analog_of_the_motor_and_gear_by_hand(tmp_path):
-    """The same by hand for the A2 example (motor, gear n = 5, two inertias, a damper) at
-    rotational S = 100: the gear keeps n (both its ports at S), C = J/S, R = S/b."""
-    text = _HAND_HEAD.format(src=_path("dcm_gear")) + """  N_G: {type: transformer, nodes: [rotor, ground, load, ground], n: 5}
+    """The same by hand for the A2 example (motor, gear n = 5, two inertias, a damper; the
+    sine-driven copy) at rotational S = 100: the gear keeps n (both its ports at S),
+    C = J/S, R = S/b; element by element, and the hand-written analog compares."""
+    text = _HAND_HEAD.format(src=_path("dcm_gear_sine")).replace(
+        "{shape: step, value: 12 V}", "{shape: sine, amplitude: 12 V, frequency: 5 Hz}") + """\
+  N_G: {type: transformer, nodes: [rotor, ground, load, ground], n: 5}
   C_J2: {type: capacitor, nodes: [load, ground], C: 4e-5 F}
   R_B: {type: resistor, nodes: [load, ground], R: 1e5 ohm}
-probes: [v(rotor)]
+map: {"v(rotor)": "w(rotor)", "v(load)": "w(load)", "i(L1)": "i(L1)", "i(I_M_b)": "tau(M.b)",
+      "i(V_M_a)": "f(M.a)", "v(m2)": "v(M.a)", "i(N_G.a)": "tau(G.a)", "i(N_G.b)": "tau(G.b)"}
+scale: {rotational: {across: 1 rad/s/V, through: 100 N*m/A}}
+probes: [v(rotor), v(load), i(L1), i(I_M_b), i(V_M_a), v(m2), i(N_G.a), i(N_G.b)]
+analyses:
+  transient: {stop: 0.5 s, step: 1 ms}
 """
-    _hand_check(text, "dcm_gear", {"rotational": 100.0}, tmp_path)
+    ref, _ = _hand_check(text, "dcm_gear_sine", {"rotational": 100.0}, tmp_path)
+    cmp = _compare(netsim.load(_path("dcm_gear_sine")), ref)
+    assert cmp.ok and not cmp.unpaired and len(cmp.pairs) == 8, cmp.table()
 
 
-@pytest.mark.xfail(strict=True, reason="engine: two inertias joined by a gear simulate wrong"
-                   " (w RMS 201.19 rad/s against 197.07)")
-def test_engine_motor_and_gear_against_reflected_inertia():
-    """Reference: the gear reflected to the rotor, J = J1 + J2/n², b = b/n² (power balance),
-    and the motor's two equations L·di/dt = V − R·i − K·w, J·dw/dt = K·i − b·w integrated by
-    scipy (Radau, rtol 1e-12); netsim's w(rotor) within 1e-6 of its RMS."""
+def _reflected_motor(drive, name):
+    """netsim's w(rotor) of `name` and the reference: the gear reflected to the rotor,
+    J = J1 + J2/n², b = b/n² (power balance), and the motor's two equations
+    L·di/dt = V − R·i − K·w, J·dw/dt = K·i − b·w integrated by scipy (Radau, rtol 1e-12)."""
     import numpy as np
     from scipy.integrate import solve_ivp
 
     R, L, K, n = 1.0, 0.5e-3, 0.05, 5.0
     J, b = 1e-4 + 4e-3 / n**2, 1e-3 / n**2
     t = np.arange(0, 0.5 + 1e-12, 1e-3)
-    sol = solve_ivp(lambda _t, y: [(12 - R * y[0] - K * y[1]) / L, (K * y[0] - b * y[1]) / J],
+    sol = solve_ivp(lambda s, y: [(drive(s) - R * y[0] - K * y[1]) / L, (K * y[0] - b * y[1]) / J],
                     (0, 0.5), [0.0, 0.0], t_eval=t, rtol=1e-12, atol=1e-12, method="Radau")
-    net = netsim.load(_path("dcm_gear"))
+    net = netsim.load(_path(name))
     net.analyses["transient"].rtol = 1e-10
-    w = np.asarray(netsim.simulate(net)["w(rotor)"])
-    ref = sol.y[1]
+    return np.asarray(netsim.simulate(net)["w(rotor)"]), sol.y[1]
+
+
+def test_motor_and_gear_sine_against_reflected_inertia():
+    """The sine-driven source the analogs above are compared with is itself right: its
+    w(rotor) within 1e-8 of the reference's RMS."""
+    import numpy as np
+
+    w, ref = _reflected_motor(lambda t: 12 * np.sin(2 * np.pi * 5 * t), "dcm_gear_sine")
+    assert np.max(np.abs(w - ref)) <= 1e-8 * np.sqrt(np.mean(ref**2))
+
+
+@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into two inertias joined by a"
+                   " gear: w(rotor)(0) = 32.16 rad/s, i(L1)(0) = 1.98 A instead of 0")
+def test_engine_motor_and_gear_step_against_reflected_inertia():
+    """The step-driven A2 example against the same reference: within 1e-6 of its RMS."""
+    import numpy as np
+
+    w, ref = _reflected_motor(lambda t: 12.0, "dcm_gear")
     assert np.max(np.abs(w - ref)) <= 1e-6 * np.sqrt(np.mean(ref**2))
 
 
