@@ -7,12 +7,14 @@ The public API, used by the command line and meant for scripts and notebooks::
     res = netsim.simulate(net)          # the netlist's transient analysis
     res["v(body)"], res.unit("v(body)"), res.t
     res.to_csv("results/rail.csv"); netsim.plot(res, "results/rail.png")
+    sys = netsim.to_statespace(net, outputs=["v(body)"])   # scipy.signal.StateSpace
 """
 from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["load", "loads", "simulate", "plot", "InputError", "SimulationError", "__version__"]
+__all__ = ["load", "loads", "simulate", "plot", "to_statespace", "to_control", "InputError",
+           "SimulationError", "__version__"]
 
 from .errors import InputError, SimulationError  # noqa: E402  (light: no numpy)
 
@@ -57,3 +59,42 @@ def plot(res, path):
     from .report.plotting import plot_transient
 
     return plot_transient(res, path)
+
+
+def to_statespace(net, input=None, outputs=None, *, input_as="drive", derivative=0, minimal=False):
+    """The network as a ``scipy.signal.StateSpace`` from its exact reduction.
+
+    Parameters
+    ----------
+    net : Network
+        From `load` or `loads`.
+    input : str or list of str, optional
+        The source(s) driving it (default: the only source); each input is the source's
+        drive, as for `netsim tf` (a displacement_source's velocity).
+    outputs : str or list of str, optional
+        Probe texts (default: the netlist's probes).
+    input_as : {"drive", "waveform"}
+        "waveform": the source's own waveform quantity (a displacement) is the input.
+    derivative : int
+        Take that time derivative of the input instead (for outputs that follow the input's
+        rate, which have no state-space form otherwise).
+    minimal : bool
+        Keep only the controllable and observable states.
+
+    See `netsim.analysis.statespace.state_space` for the model with names, units and the
+    transient's start state.
+    """
+    from .analysis.statespace import to_statespace as _to
+
+    return _to(net, input, outputs, input_as=input_as, derivative=derivative, minimal=minimal)
+
+
+def to_control(net, input=None, outputs=None, *, form="ss", input_as="drive", derivative=0,
+               minimal=False):
+    """The network as a python-control ``StateSpace`` (``form="ss"``) or ``TransferFunction``
+    (``form="tf"``), inputs named by their sources and outputs by their probes; parameters as
+    `to_statespace`. Needs python-control (``pip install 'netsim[control]'``)."""
+    from .analysis.statespace import to_control as _to
+
+    return _to(net, input, outputs, form=form, input_as=input_as, derivative=derivative,
+               minimal=minimal)

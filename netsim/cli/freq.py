@@ -35,6 +35,10 @@ def register(sub) -> None:
                    help="also give G(s) in the netlist's parameter names (sympy)")
     t.add_argument("--json", action="store_true",
                    help="print the transfer_function JSON object {num, den, poles, zeros}")
+    t.add_argument("--ss", action="store_true",
+                   help="also give the state-space matrices A, B, C, D of G(s) (its minimal"
+                   " realisation: the eigenvalues of A are the poles); with --json as \"A\","
+                   " \"B\", \"C\", \"D\" (lists of rows)")
     t.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                    help="write a Bode plot (default DIR/NAME_tf.png, as netsim run names it)")
     add_set(t)
@@ -59,6 +63,7 @@ def cmd_tf(args) -> int:
     how = args.input_as or input_as(spec, "transfer_function", an.pos if an else CLI)
     tf = transfer_function(net, inp, out, input_as=how, pos=pos)
     sym = _symbolic(net, tf, how) if args.symbolic else None
+    ss = _statespace(net, tf, how, pos) if getattr(args, "ss", False) else None
     png = None
     if args.plot is not None:
         png = args.plot or os.path.join(args.out, f"{net.name}_tf.png")
@@ -67,12 +72,36 @@ def cmd_tf(args) -> int:
         d = tf.to_dict()
         if sym is not None:
             d["symbolic"] = {"num": str(sym[0].num), "den": str(sym[0].den), "check": sym[1]}
+        if ss is not None:
+            d.update(ss.to_dict())
         print(json.dumps(d, indent=2))
     else:
         print(tf_report(net, tf, sym))
+        if ss is not None:
+            print(_ss_text(ss))
         if png:
             print(f"wrote {png}")
     return 0
+
+
+def _statespace(net, tf, input_as, pos):
+    """The minimal state-space model of the same input and output as `tf`."""
+    from ..analysis.statespace import state_space
+
+    return state_space(net, tf.input, [tf.output], input_as=input_as, minimal=True, pos=pos)
+
+
+def _ss_text(ss) -> str:
+    """The matrices as text: ``A =`` then its rows, likewise B, C, D (10 significant digits)."""
+    import numpy as np
+
+    lines = [f"state space (minimal realisation, {ss.order} state(s)), input {ss.input_labels[0]}"
+             f" [{ss.input_units[0]}], output {ss.outputs[0]} [{ss.output_units[0]}]:"]
+    for name in "ABCD":
+        M = getattr(ss, name) + 0.0          # no -0
+        text = np.array2string(M, precision=10, max_line_width=100) if M.size else "[]"
+        lines.append(f"  {name} = " + text.replace("\n", "\n      "))
+    return "\n".join(lines)
 
 
 def _symbolic(net, tf, input_as):

@@ -1,0 +1,404 @@
+"""A network as a linear state-space system ``ẋ = A·x + B·v``, ``y = C·x + D·v``, from the exact
+reduction: for scipy (`StateSpaceModel.to_scipy`) and python-control (`to_control`).
+
+The reduction (`netsim.engine.reduce`) gives ``ẏ = A·y + Σ_k B_k·u⁽ᵏ⁾`` and the probes
+``P_y·y + Σ_k P_k·u⁽ᵏ⁾`` (`netsim.engine.signals.ProbeMap`), where u is each source's *drive*,
+as for `netsim tf` (`netsim.analysis.drive`: a displacement_source counts as the velocity it
+imposes). A state-space model takes no input derivatives, so they are removed exactly:
+
+- in the state equation, by the change of state ``x = y − Σ_{k≥1} M_k·v⁽ᵏ⁻¹⁾`` with
+  ``M_K = B_K``, ``M_k = B_k + A·M_{k+1}``: then ``ẋ = A·x + (B_0 + A·M_1)·v``;
+- in the outputs they then read ``D_k + C·M_{k+1}`` per order k ≥ 1. Where that is not 0 the
+  output follows the input's rate (the force a velocity source spends on a mass, m·dv/dt): the
+  transfer function is improper and has no state-space form. That is refused, naming the
+  output and the order; ``derivative=N`` takes the drive's N-th derivative as the input
+  instead (the drive and its lower derivatives then become states, an integrator chain),
+  which is proper again.
+
+``input_as="waveform"`` makes the input the source's own waveform quantity (the displacement
+Y of a displacement_source), as `netsim tf --input-as waveform` does. The state `x0` is the
+transient's consistent start in the model's coordinates, so ``forced_response(sys, t,
+model.input_signal(t), x0)`` reproduces `netsim run` (inputs that jump carry impulses there,
+which sampled inputs do not).
+
+``minimal=True`` keeps only the controllable and observable part (`minimal_realization`: an
+orthogonal staircase, Kalman's decomposition, on the balanced system): the poles left are
+those of the transfer functions.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError, MissingDependency, Pos
+from .drive import drive_label, output_probe, pick_source
+
+PROPER_TOL = 1e-10     # an output derivative term below this × its terms is rounding of 0
+MINIMAL_TOL = 1e-9     # staircase rank decision, relative to the balanced system's norm
+
+
+@dataclass
+class StateSpaceModel:
+    """ẋ = A·x + B·v, y = C·x + D·v of a network, with the names of v and y.
+
+    Attributes
+    ----------
+    A, B, C, D : ndarray
+        n×n, n×m, p×n, p×m (SI units).
+    inputs : list of str
+        The source of each input (its element name).
+    input_labels, input_units : list of str
+        What each input is (``v(rail)``, ``Y``, ``d/dt v(in)``) and its ASCII unit.
+    outputs, output_units : list of str
+        The probe texts and their units.
+    x0 : ndarray or None
+        The transient's consistent start (t = 0) in these coordinates; None where a minimal
+        realisation dropped a part of it that the outputs see.
+    orders : list of int
+        Per input, how many times the drive is differentiated to give it (−1 for a
+        displacement source's waveform).
+    removed : int
+        States removed by the minimal realisation.
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    inputs: list
+    input_labels: list
+    input_units: list
+    outputs: list
+    output_units: list
+    x0: np.ndarray | None = None
+    orders: list = field(default_factory=list)
+    removed: int = 0
+    name: str = ""
+    waves: list = field(default_factory=list, repr=False)
+
+    @property
+    def order(self) -> int:
+        """Number of states."""
+        return self.A.shape[0]
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of A."""
+        return np.linalg.eigvals(self.A) if self.order else np.zeros(0, complex)
+
+    def input_signal(self, t) -> np.ndarray:
+        """The inputs v(t) at times t (m × len(t)), exact (the waveforms' own derivatives)."""
+        t = np.atleast_1d(np.asarray(t, float))
+        return np.array([np.broadcast_to(_wave(w, t, q), t.shape) for w, q in
+                         zip(self.waves, self.orders)], float).reshape(len(self.waves), t.size)
+
+    def to_scipy(self):
+        """A ``scipy.signal.StateSpace``."""
+        from scipy import signal
+
+        return signal.StateSpace(self.A, self.B, self.C, self.D)
+
+    def to_control(self, form: str = "ss"):
+        """A python-control ``StateSpace`` (form "ss") or ``TransferFunction`` ("tf"), its
+        inputs and outputs named; MissingDependency (exit 2) without python-control."""
+        if form not in ("ss", "tf"):
+            raise InputError(f"form must be 'ss' or 'tf', not {form!r}")
+        control = _control()
+        names = {"inputs": list(self.inputs), "outputs": list(self.outputs)}
+        ss = control.ss(self.A, self.B, self.C, self.D, name=self.name or None, **names)
+        return ss if form == "ss" else control.ss2tf(ss, name=self.name or None, **names)
+
+    def to_dict(self) -> dict:
+        """{"A", "B", "C", "D"} as lists of rows (JSON-ready)."""
+        rows = lambda M: [[float(v) + 0.0 for v in r] for r in M]  # noqa: E731
+        return {"A": rows(self.A), "B": rows(self.B), "C": rows(self.C), "D": rows(self.D)}
+
+
+def _wave(w, t, q):
+    """The q-th derivative of a drive w at t; q < 0 (a waveform input) reads the waveform a
+    derived drive is made of (`Derived`: gain × base⁽ᵈ⁾), base⁽ᵈ⁺ᵠ⁾."""
+    if q >= 0:
+        return w(t, q, False)
+    return w.gain * np.asarray(w.base(t, q + w.derivative, False), float)
+
+
+def _control():
+    try:
+        import control
+    except ImportError:
+        raise MissingDependency("python-control systems (netsim.to_control) need control, which"
+                                " is not installed or cannot be imported", None,
+                                "pip install 'netsim[control]'") from None
+    return control
+
+
+def state_space(net, input=None, outputs=None, *, input_as: str = "drive", derivative: int = 0,
+                minimal: bool = False, pos: Pos | None = None) -> StateSpaceModel:
+    """The exact state-space model of a network from its sources to its probes.
+
+    Parameters
+    ----------
+    net : Network
+        From `netsim.load`.
+    input : str or list of str, optional
+        Source name(s); default: the network's only source (as `netsim tf`).
+    outputs : str or list of str, optional
+        Probe text(s) such as ``"v(body)"``; default: the netlist's probes.
+    input_as : {"drive", "waveform"}
+        What each input is, as in `netsim.analysis.transfer.transfer_function`.
+    derivative : int
+        Take that time derivative of it as the input instead (for an output that follows
+        the input's rate: see the module docstring).
+    minimal : bool
+        Keep only the controllable and observable states.
+    pos : Pos, optional
+        Where `input`/`outputs` were written, for error messages.
+
+    Raises
+    ------
+    InputError
+        An unknown source or probe, or an output that follows the input's derivative.
+    """
+    if input_as not in ("drive", "waveform"):
+        raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
+    if isinstance(derivative, bool) or not isinstance(derivative, int) or derivative < 0:
+        raise InputError(f"derivative must be a whole number >= 0, not {derivative!r}", pos)
+    names = [input] if input is None or isinstance(input, str) else list(input)
+    picked = [pick_source(net, nm, pos) for nm in names]
+    if len({j for _, j in picked}) < len(picked):
+        raise InputError(f"a source is named twice in the inputs ({', '.join(names)})", pos)
+    outs = [None] if outputs is None else [outputs] if isinstance(outputs, str) else list(outputs)
+    probes = list(net.probes) if outputs is None and net.probes else \
+        [output_probe(net, o, pos, picked[0][0]) for o in outs]
+    from ..engine.signals import Inputs, prepare
+
+    tr = net.analyses.get("transient")
+    prep = prepare(net, probes, tr.initial if tr is not None and hasattr(tr, "initial") else ())
+    cols = [j for _, j in picked]
+    orders = [derivative - (src.etype.derivative if input_as == "waveform" else 0)
+              for src, _ in picked]
+    waves = [prep.system.inputs[j] for j in cols]
+    A, Bs, C, Ds, nz = _augment(prep.red.A, prep.red.Bk, prep.probe_map, cols, orders)
+    B, D, Ms, rest = proper_form(A, Bs, C, Ds)
+    labels, units = zip(*(_label(net, src, input_as, derivative) for src, _ in picked))
+    if rest:
+        raise _improper(rest, probes, [f"{lab} (source {src.name})" for lab, (src, _) in
+                                       zip(labels, picked)], derivative, pos)
+    x0 = _start(prep, Ms, nz, waves, orders)
+    model = StateSpaceModel(A, B, C, D, [src.name for src, _ in picked], list(labels), list(units),
+                            [p.text for p in probes], [p.unit for p in probes], x0, orders,
+                            name=net.name, waves=waves)
+    return _minimal(model) if minimal else model
+
+
+def _label(net, src, input_as, derivative):
+    """(label, ASCII unit) of one input: the drive or waveform, differentiated `derivative` times."""
+    label, unit = drive_label(net, src)
+    if input_as == "waveform" and src.etype.derivative:
+        label, unit = src.name, src.etype.unit
+    if derivative:
+        label = f"d{derivative if derivative > 1 else ''}/dt{derivative if derivative > 1 else ''} {label}"
+        unit = f"({unit})/s" + (f"^{derivative}" if derivative > 1 else "")
+    return label, unit
+
+
+def _augment(A, Bk, pm, cols, orders):
+    """The ODE and probes in terms of the inputs v_j = u_j⁽ⁿʲ⁾ (n_j = orders[j]).
+
+    u_j⁽ᵏ⁾ = v_j⁽ᵏ⁻ⁿʲ⁾: a term of order k − n_j ≥ 0 is a derivative of v (B_m, D_m), one of
+    order < 0 an integral of v, a state of the integrator chain z_{j,i} = v_j⁽⁻ⁱ⁾ (ż_{j,1} =
+    v_j, ż_{j,i} = z_{j,i−1}), appended after y. Returns (A, [B_m], C, [D_m], chain) with
+    chain = [(j, i)] for the appended states.
+    """
+    r, m = A.shape[0], len(cols)
+    chain = [(j, i) for j, n in enumerate(orders) for i in range(1, n + 1)]
+    N = r + len(chain)
+    Pk = dict(pm.Pk)
+    p = pm.Py.shape[0]
+    K = max([len(Bk) - 1, max(Pk, default=0)] + [len(Bk) - 1 - n for n in orders]
+            + [max(Pk, default=0) - n for n in orders])
+    Bs = [np.zeros((N, m)) for _ in range(max(K, 0) + 1)]
+    Ds = [np.zeros((p, m)) for _ in range(max(K, 0) + 1)]
+    Aa = np.zeros((N, N))
+    Aa[:r, :r] = A
+    C = np.zeros((p, N))
+    C[:, :r] = pm.Py
+    for jj, (col, n) in enumerate(zip(cols, orders)):
+        for k, Bmat in enumerate(Bk):
+            if k - n >= 0:
+                Bs[k - n][:r, jj] += Bmat[:r, col]
+        for k, P in Pk.items():
+            if k - n >= 0:
+                Ds[k - n][:, jj] += P[:, col]
+    for s, (jj, i) in enumerate(chain):
+        col, n, row = cols[jj], orders[jj], r + s
+        k = n - i                               # u⁽ᵏ⁾ = z_{j,i}
+        if k < len(Bk):
+            Aa[:r, row] += Bk[k][:r, col]
+        if k in Pk:
+            C[:, row] += Pk[k][:, col]
+        if i == 1:
+            Bs[0][row, jj] = 1.0                 # ż_{j,1} = v_j
+        else:
+            Aa[row, row - 1] = 1.0               # ż_{j,i} = z_{j,i−1}
+    return Aa, Bs, C, Ds, chain
+
+
+def proper_form(A, Bs, C, Ds):
+    """Remove input derivatives from ẏ = A·y + Σ B_k v⁽ᵏ⁾, out = C·y + Σ D_k v⁽ᵏ⁾.
+
+    With x = y − Σ_{k≥1} M_k v⁽ᵏ⁻¹⁾, M_K = B_K, M_k = B_k + A·M_{k+1}: ẋ = A·x + B·v with
+    B = B_0 + A·M_1, and out = C·x + D·v + Σ_{k≥1} (D_k + C·M_{k+1})·v⁽ᵏ⁾, D = D_0 + C·M_1.
+
+    Returns
+    -------
+    (B, D, Ms, rest)
+        Ms = [M_1, ..., M_K] (x = y − Σ M_k v⁽ᵏ⁻¹⁾); `rest` = {k: matrix} of the output terms
+        on v⁽ᵏ⁾, k ≥ 1, that are not rounding of 0 (empty for a proper system).
+    """
+    K = max(len(Bs), len(Ds)) - 1
+    n, m = Bs[0].shape
+    Bs = Bs + [np.zeros((n, m))] * (K + 1 - len(Bs))
+    Ds = Ds + [np.zeros_like(Ds[0])] * (K + 1 - len(Ds))
+    Ms = [np.zeros((n, m)) for _ in range(K + 2)]         # Ms[k] = M_k, Ms[K+1] = 0
+    Mabs = [np.zeros((n, m)) for _ in range(K + 2)]       # the sizes of their terms
+    for k in range(K, 0, -1):
+        Ms[k] = Bs[k] + A @ Ms[k + 1]
+        Mabs[k] = np.abs(Bs[k]) + np.abs(A) @ Mabs[k + 1]
+    rest = {}
+    for k in range(1, K + 1):
+        Dk = Ds[k] + C @ Ms[k + 1]
+        size = np.abs(Ds[k]) + np.abs(C) @ Mabs[k + 1]
+        big = np.abs(Dk) > PROPER_TOL * np.maximum(size, 1e-300)
+        if big.any():
+            rest[k] = np.where(big, Dk, 0.0)
+    return Bs[0] + A @ Ms[1], Ds[0] + C @ Ms[1], Ms[1:K + 1], rest
+
+
+def _improper(rest, probes, labels, derivative, pos):
+    """The InputError for outputs that follow an input's derivative."""
+    k = max(rest)
+    rows = sorted({int(i) for M in rest.values() for i in np.flatnonzero(np.any(M != 0, axis=1))})
+    cols = sorted({int(j) for M in rest.values() for j in np.flatnonzero(np.any(M != 0, axis=0))})
+    which = ", ".join(probes[i].text for i in rows)
+    inputs = ", ".join(labels[j] for j in cols)
+    return InputError(
+        f"{which} follow{'s' if len(rows) == 1 else ''} the {'' if k == 1 else f'{k}th '}time derivative of the input {inputs}:"
+        " its transfer function is improper and has no state-space form", pos,
+        f"take the input's derivative as the input (netsim.to_statespace(..., derivative="
+        f"{derivative + k})) or choose another output")
+
+
+def _start(prep, Ms, chain, waves, orders):
+    """The transient's consistent start y0 in the model's coordinates: x = y0 − Σ M_k v⁽ᵏ⁻¹⁾(0),
+    then the integrator chain z_{j,i} = u_j⁽ⁿʲ⁻ⁱ⁾(0)."""
+    from ..engine.reduce import consistent_start
+    from ..engine.signals import Inputs
+
+    red, system = prep.red, prep.system
+    need = max(len(red.Wk), len(red.Hk))
+    inputs = Inputs(system.inputs)
+    y0 = consistent_start(red, system.x0, [inputs.at(0.0, k) for k in range(need)], system.e0)
+    r = red.A.shape[0]
+    x = np.concatenate([y0, np.zeros(len(chain))]) if r else np.zeros(len(chain))
+    for s, (j, i) in enumerate(chain):
+        x[r + s] = float(_wave(waves[j], 0.0, orders[j] - i))
+    for k, M in enumerate(Ms, start=1):
+        v = np.array([float(_wave(w, 0.0, q + k - 1)) for w, q in zip(waves, orders)])
+        x = x - M @ v
+    return x
+
+
+# ------------------------------------------------------------------ minimal realisation
+
+def _staircase(A, B, tol_b, tol_a):
+    """Orthogonal Q (n × nc) spanning the controllable subspace of (A, B), by the staircase
+    algorithm: an SVD of the block that drives the rest of the states, step by step.
+
+    At each step the coordinates not yet reached are rotated so the drive lies in the first
+    `r` of them (r its numerical rank: singular values above `tol_b` for B itself, `tol_a`
+    for the blocks of A after it); the next drive is the
+    block of A from those into the rest. Stops when nothing more is reached.
+    """
+    n = A.shape[0]
+    Q, At = np.eye(n), A.copy()
+    drive, k = B.copy(), 0
+    while k < n:
+        U, s, _vt = np.linalg.svd(drive, full_matrices=True)
+        r = int(np.sum(s > (tol_b if k == 0 else tol_a)))
+        if r == 0:
+            break
+        Z = np.eye(n)
+        Z[k:, k:] = U
+        At, Q = Z.T @ At @ Z, Q @ Z
+        drive = At[k + r:, k:k + r]
+        k += r
+    return Q[:, :k]
+
+
+def minimal_realization(A, B, C, tol: float = MINIMAL_TOL):
+    """(T, Ti): x_min = Ti·x, x = T·x_min keep only the controllable, observable part.
+
+    A diagonal similarity balances A first (scipy's matrix_balance, powers of two), B's
+    columns and C's rows are brought to norm 1, so the rank decisions (relative `tol` of the
+    balanced system's norm) do not depend on the units. Returns T (n × r) and its left
+    inverse Ti (r × n): A_min = Ti·A·T, B_min = Ti·B, C_min = C·T.
+    """
+    from scipy.linalg import matrix_balance
+
+    n = A.shape[0]
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros((0, 0))
+    _Ab, (sc, _perm) = matrix_balance(A, permute=False, separate=True)
+    Ab = A * (1 / sc)[:, None] * sc[None, :]
+    Bb, Cb = B / sc[:, None], C * sc[None, :]
+    Bb = Bb / np.maximum(np.linalg.norm(Bb, axis=0), 1e-300)
+    Cb = Cb / np.maximum(np.linalg.norm(Cb, axis=1), 1e-300)[:, None]
+    tol_a = tol * max(np.linalg.norm(Ab, 2), 1e-300)
+    Qc = _staircase(Ab, Bb, tol * max(np.linalg.norm(Bb, 2), 1e-300), tol_a)
+    Ac, Cc = Qc.T @ Ab @ Qc, Cb @ Qc
+    Qo = _staircase(Ac.T, Cc.T, tol * max(np.linalg.norm(Cb, 2), 1e-300), tol_a)
+    Q = Qc @ Qo
+    return sc[:, None] * Q, Q.T / sc[None, :]
+
+
+def _minimal(model: StateSpaceModel) -> StateSpaceModel:
+    """The model restricted to its controllable, observable part; x0 carried over when the
+    dropped part of it is invisible to the outputs."""
+    T, Ti = minimal_realization(model.A, model.B, model.C)
+    if T.shape[1] == model.order:          # already minimal: keep its coordinates
+        return model
+    A, B, C = Ti @ model.A @ T, Ti @ model.B, model.C @ T
+    x0 = None
+    if model.x0 is not None:
+        x0 = Ti @ model.x0
+        gone = model.x0 - T @ x0            # the dropped part of the start
+        if np.any(gone) and _seen(model.A, model.C, gone):
+            x0 = None
+    return StateSpaceModel(A, B, C, model.D, model.inputs, model.input_labels, model.input_units,
+                           model.outputs, model.output_units, x0, model.orders,
+                           model.order - A.shape[0], model.name, model.waves)
+
+
+def _seen(A, C, x):
+    """Do the outputs see the free response from x (observability matrix applied to x)?"""
+    v, size = x.copy(), np.abs(C).sum() * np.abs(x).max()
+    for _ in range(A.shape[0]):
+        if np.abs(C @ v).max(initial=0.0) > 1e-9 * max(size, 1e-300):
+            return True
+        v = A @ v
+        size = max(size, np.abs(C).sum() * np.abs(v).max())
+    return False
+
+
+def to_statespace(net, input=None, outputs=None, **kw):
+    """`state_space(...)` as a ``scipy.signal.StateSpace``."""
+    return state_space(net, input, outputs, **kw).to_scipy()
+
+
+def to_control(net, input=None, outputs=None, *, form: str = "ss", **kw):
+    """`state_space(...)` as a python-control ``StateSpace`` or ``TransferFunction`` (form="tf"),
+    inputs named by their sources and outputs by their probes."""
+    _control()
+    return state_space(net, input, outputs, **kw).to_control(form)
