@@ -47,7 +47,7 @@ def _kinds(net):
     return {name: el.kind for name, el in net.elements.items()}
 
 
-CASES = ["dcm_spring", "dcm_gear_sine", "loudspeaker", "cylinder", "thermal_rc", "skyhook"]
+CASES = ["dcm_spring", "dcm_gear", "dcm_gear_sine", "loudspeaker", "cylinder", "thermal_rc", "skyhook"]
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -73,18 +73,14 @@ def test_motor_with_gear_mobility_compares(tmp_path):
     assert cmp.ok and not cmp.unpaired, cmp.table()
 
 
-@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into states tied by a coupler"
-                   " makes the initial state jump (here two inductors joined by the gear's"
-                   " transformer); the same network driven by a sine compares (dcm_gear_sine)")
 def test_motor_with_gear_impedance_compares(tmp_path):
+    """Its impedance analog (a gyrator, the gear a transformer joining two inductors)."""
     src, dual, _, _ = _dual("dcm_gear", "impedance", 1.0, tmp_path)
     cmp = _compare(src, dual)
     assert cmp.ok, cmp.table()
 
 
-@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into two inductors joined by a"
-                   " transformer: i(L1)(0) = -0.0246 A instead of 0")
-def test_engine_inductors_through_transformer(tmp_path):
+def test_inductors_through_transformer(tmp_path):
     """Reference: closed form. 1 V step into L1 = 1 H, an ideal transformer n = 2, then
     L2 = 4 H and R = 1 ohm: seen from the primary L = 1 + n²·4 = 17 H, R = n²·1 = 4 ohm, so
     i(L1) = (1/4)·(1 − exp(−4t/17))."""
@@ -238,9 +234,7 @@ def test_motor_and_gear_sine_against_reflected_inertia():
     assert np.max(np.abs(w - ref)) <= 1e-8 * np.sqrt(np.mean(ref**2))
 
 
-@pytest.mark.xfail(strict=True, reason="engine: a step at t = 0 into two inertias joined by a"
-                   " gear: w(rotor)(0) = 32.16 rad/s, i(L1)(0) = 1.98 A instead of 0")
-def test_engine_motor_and_gear_step_against_reflected_inertia():
+def test_motor_and_gear_step_against_reflected_inertia():
     """The step-driven A2 example against the same reference: within 1e-6 of its RMS."""
     import numpy as np
 

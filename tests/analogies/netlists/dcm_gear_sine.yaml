@@ -1,5 +1,4 @@
-# The DC motor + gear + inertias of contract A2, driven by a sine that starts at 0 (a step at
-# t = 0 into the inertias tied by the gear meets an engine defect: see test_dual_domains).
+# The DC motor + gear + inertias of contract A2, driven by a sine that starts at 0.
 netsim: 1
 name: dcm_gear_sine
 parameters: {R: 1 ohm, L: 0.5 mH, K: 0.05 V*s/rad, J1: 1e-4 kg*m^2, J2: 4e-3 kg*m^2, n: 5, b: 1e-3 N*m*s/rad}
