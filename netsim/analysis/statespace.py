@@ -198,8 +198,8 @@ def _label(net, src, input_as, derivative):
     if input_as == "waveform" and src.etype.derivative:
         label, unit = src.name, src.etype.unit
     if derivative:
-        label = f"d{derivative if derivative > 1 else ''}/dt{derivative if derivative > 1 else ''} {label}"
-        unit = f"({unit})/s" + (f"^{derivative}" if derivative > 1 else "")
+        sup = "" if derivative == 1 else str(derivative)
+        label, unit = f"d{sup}/dt{sup} {label}", f"({unit})/s" + (f"^{sup}" if sup else "")
     return label, unit
 
 
@@ -216,10 +216,9 @@ def _augment(A, Bk, pm, cols, orders):
     N = r + len(chain)
     Pk = dict(pm.Pk)
     p = pm.Py.shape[0]
-    K = max([len(Bk) - 1, max(Pk, default=0)] + [len(Bk) - 1 - n for n in orders]
-            + [max(Pk, default=0) - n for n in orders])
-    Bs = [np.zeros((N, m)) for _ in range(max(K, 0) + 1)]
-    Ds = [np.zeros((p, m)) for _ in range(max(K, 0) + 1)]
+    K = max(0, max(len(Bk) - 1, max(Pk, default=0)) - min(orders))   # highest v⁽ᵐ⁾
+    Bs = [np.zeros((N, m)) for _ in range(K + 1)]
+    Ds = [np.zeros((p, m)) for _ in range(K + 1)]
     Aa = np.zeros((N, N))
     Aa[:r, :r] = A
     C = np.zeros((p, N))
