@@ -101,7 +101,7 @@ def _through_source():
 def _diamond(across: bool):
     """A diamond, the dependent-source symbol: with + and − for a controlled across
     source, an arrow (p -> n) for a controlled through source."""
-    h, w = 0.2, 0.28                  # half its length along the edge (× SYMBOL), half across
+    h, w = 0.25, 0.31                 # half its length along the edge (× SYMBOL), half across
     lines = [[(-0.5, 0.0), (-h, 0.0)], [(h, 0.0), (0.5, 0.0)],
              [(-h, 0.0), (0.0, w), (h, 0.0), (0.0, -w), (-h, 0.0)]]
     if across:
