@@ -1,6 +1,6 @@
-"""The report floor works port by port: a network with a two-port element (the library's
-ideal transformer) is explained by `netsim check` and drawn by `netsim draw`: its ports
-listed, one symbol per port."""
+"""The report floor knows two-port elements: a network with the library's ideal
+transformer is explained by `netsim check` (its ports listed with their domains, the order
+from the exact reduction) and drawn by `netsim draw` (one box joining both sides)."""
 from __future__ import annotations
 
 from pathlib import Path
