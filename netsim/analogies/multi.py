@@ -107,10 +107,6 @@ def scales_for(net, scale, only) -> dict:
 def build_multi(net, analogy: str, scale, only=None) -> MultiDual:
     """The analog of `net`: each converted domain electrical at its scale (see the module)."""
     d = MultiDual(net, analogy, scales_for(net, scale, only))
-    for el in net.elements.values():
-        if el.in_part:
-            raise InputError(f"element {el.name}: the dual of a network with parts of several"
-                             " domains is not supported yet", el.pos, "write the part's elements out")
     _lay_out(d)
     taken = {n for n, el in net.elements.items() if not _touches_converted(d, el)}
     for el in net.elements.values():
@@ -158,6 +154,10 @@ def _lay_out(d):
 def _copy(d, el):
     """An element of an unconverted domain, as the netlist wrote it (its control mapped
     when it reads a converted domain)."""
+    if el.in_part:
+        raise InputError(f"element {el.name}: an element of a part in a domain that is not"
+                         " converted cannot be copied into the analog yet", el.pos,
+                         "convert its domain too (--domains), or write the part's elements out")
     fields = {k: v for k, v in el.raw.items() if k not in ("type", "nodes")}
     ae = AnalogElement(el.name, el.etype.name, tuple(el.raw.get("nodes") or ()), fields,
                        origin=f"{el.name} (as it is)")

@@ -373,3 +373,44 @@ def test_flat_scale_stays_valid_for_one_converted_domain(tmp_path):
     cmp = _compare(src, netsim.load(str(out)))
     assert cmp.ok and not cmp.unit_warnings, cmp.table()
     assert {p.a for p in cmp.pairs} == {p.text for p in src.probes}
+
+
+def _examples():
+    """The shipped examples that the multi-domain dual writes (several domains, couplers,
+    controlled sources or a domain other than translational and electrical)."""
+    import glob
+
+    from netsim.analogies.multi import needs_multi
+
+    root = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                        "netlists", "examples")
+    out = []
+    for path in sorted(glob.glob(os.path.join(root, "*.yaml"))):
+        net = netsim.load(path)
+        if needs_multi(net, 1.0, None) and "transient" in net.analyses:
+            out.append(path)
+    return out
+
+
+@pytest.mark.parametrize("path", _examples(), ids=os.path.basename)
+@pytest.mark.parametrize("analogy,scale", [("mobility", 1.0), ("impedance", 1.0),
+                                           ("mobility", 100.0), ("impedance", 100.0)])
+def test_duals_of_the_shipped_examples(path, analogy, scale, tmp_path):
+    """Every example of netlists/examples/ that is not one translational or electrical
+    network (the DC motor, the loudspeaker, the cylinder, the rail vehicle with its
+    rigid_bar parts, the hydraulic and thermal ones) compares with its analog to 1e-9
+    (rtol 1e-9: the controlled sources of dc_motor_gear at S = 100 refuse 1e-10). Left
+    unpaired only: under impedance, an across between two nodes no single element joins."""
+    src = netsim.load(path)
+    d = build(src, analogy, scale)
+    out = tmp_path / "analog.yaml"
+    out.write_text(write(d, str(out)))
+    dual = netsim.load(str(out))
+    for net in (src, dual):
+        net.analyses["transient"].rtol = 1e-9
+    cmp = compare(src, dual, tol=TOL)
+    assert cmp.ok and not cmp.unit_warnings, cmp.table()
+    assert sorted(cmp.unpaired) == sorted(d.unpaired)
+    for text in d.unpaired:
+        pr = next(p for p in src.probes if p.text == text)
+        assert analogy == "impedance" and pr.ref.is_node and len(pr.ref.targets) == 2
