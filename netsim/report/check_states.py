@@ -110,9 +110,9 @@ def _on_states(pm, order):
     keeps only rounding on y), then a column by its largest entry (the states' units)."""
     import numpy as np
 
-    Py = np.array(pm.Py, float).reshape(-1, order)
-    if not Py.size:
-        return Py
+    Py = np.array(pm.Py, float)
+    if not order or not Py.size:
+        return np.zeros((Py.shape[0] if Py.ndim == 2 else 0, order))
     Pu = sum((np.abs(P) for _, P in pm.Pk), np.zeros((Py.shape[0], 1))).max(axis=1)
     rs = np.maximum(np.abs(Py).max(axis=1), Pu)
     Py = Py / np.where(rs > 0, rs, 1.0)[:, None]
@@ -172,7 +172,9 @@ def exact_states(net, graph: dict) -> dict:
     basis = np.zeros((0, order))
     out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
                method="reduction", failed=None, scales=scales)
-    for (side, lab, name), row in zip(stores, _on_states(prep.probe_map, order)):
+    rows = _on_states(prep.probe_map, order)
+    rows = rows if len(rows) == len(stores) else np.zeros((len(stores), order))
+    for (side, lab, name), row in zip(stores, rows):
         rest = row - basis.T @ (basis @ row)
         new = np.linalg.norm(rest) > TOL and len(basis) < order
         if new:

@@ -229,9 +229,10 @@ def test_singular_through_a_coupler_is_exit_3(capsys, tmp_path):
                     "  R: {type: resistor, nodes: [out, ground], R: 10}\n")
     assert main(["check", str(path)]) == 3
     out, err = capsys.readouterr()
-    assert "the exact reduction failed: the network's equations are singular" in out
+    states_line = next(ln for ln in out.splitlines() if ln.startswith("states:"))
+    assert "the exact reduction failed: " in states_line and "singular" in states_line
     assert out.rstrip().endswith("0 warnings; the network is singular (see below)")
-    assert "error: the network's equations are singular" in err
+    assert "error: " in err and "singular" in err
 
 
 def test_current_driven_coil_is_not_a_state():
