@@ -1,4 +1,4 @@
-"""The two benchmark families, each written three ways from the same numbers:
+"""The benchmark families, each written three ways from the same numbers:
 
 - a netsim netlist (YAML, one flow mapping per element, plain SI numbers),
 - an ngspice deck (`.tran TSTEP TSTOP`, default tolerances, `wrdata` of the same probes),
@@ -15,6 +15,8 @@ m(k-1) (m0 = base) to m_k, mass M_k = 1 kg at m_k. 1 s, output every 100 us. In 
 its electrical mobility analog (scale 1): C = m = 1 F, L = 1/k = 1e-8 H, R = 1/b = 2e-4 ohm,
 1 V per m/s.
 
+Motor chain (couplers): benchmarks/motors.py.
+
 Probes (identical on both sides): across variable of the first section's node, of the
 middle section's node (N//2, at least 1) and of the far end (N).
 """
@@ -26,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+import motors
+
 # ---- the numbers (SI) ----
 LADDER = dict(R=1.0, L=1e-6, C=100e-9, RL=3.16, stop=10e-3, step=1e-6,
               # SPICE PULSE(low high delay rise fall width period): corners at 100, 102.5,
@@ -35,7 +39,7 @@ LADDER = dict(R=1.0, L=1e-6, C=100e-9, RL=3.16, stop=10e-3, step=1e-6,
                          width=2e-3, period=4e-3))
 CHAIN = dict(k=1e8, b=5e3, m=1.0, stop=1.0, step=100e-6, amp=1.0, freq=5.0)
 
-FAMILIES = ("ladder", "chain")
+FAMILIES = ("ladder", "chain", "motors")
 
 
 def probe_sections(n: int) -> list[int]:
@@ -76,6 +80,10 @@ def circuit(family: str, n: int) -> Circuit:
         nodes = [f"m{k}" for k in secs]
         return Circuit(family, n, CHAIN["stop"], CHAIN["step"], [f"v({x})" for x in nodes],
                        [f"v({x})" for x in nodes])
+    if family == "motors":       # motors.py: DC motors on gears, a chain of inertias
+        nodes = [f"w{k}" for k in secs]
+        return Circuit(family, n, motors.MOTORS["stop"], motors.MOTORS["step"],
+                       [f"w({x})" for x in nodes], [f"v({x})" for x in nodes])
     raise ValueError(f"unknown family {family!r} (known: {', '.join(FAMILIES)})")
 
 
@@ -97,6 +105,8 @@ def netsim_netlist(c: Circuit, rtol: float, method: str | None = None) -> str:
             lines.append(f"  C{k}: {{type: capacitor, nodes: [n{k}, 0], C: {C}}}")
             prev = f"n{k}"
         lines.append(f"  RL: {{type: resistor, nodes: [n{n}, 0], R: {_num(LADDER['RL'])}}}")
+    elif c.family == "motors":
+        lines += motors.netlist_lines(n)
     else:
         k_, b_, m_ = _num(CHAIN["k"]), _num(CHAIN["b"]), _num(CHAIN["m"])
         lines += [f"title: mass-spring-damper chain, {n} sections", "domain: translational",
@@ -133,6 +143,8 @@ def spice_deck(c: Circuit, out_file: str, save_probes: bool = True) -> str:
             lines += [f"R{k} {prev} a{k} {R}", f"L{k} a{k} n{k} {L}", f"C{k} n{k} 0 {C}"]
             prev = f"n{k}"
         lines.append(f"RL n{n} 0 {_num(LADDER['RL'])}")
+    elif c.family == "motors":
+        lines += motors.deck_lines(n)
     else:   # electrical mobility analog, scale 1: C = m, L = 1/k, R = 1/b
         lines.append(f"V1 base 0 SIN(0 {_num(CHAIN['amp'])} {_num(CHAIN['freq'])})")
         prev = "base"
@@ -162,6 +174,8 @@ def state_space(c: Circuit):
     """(A, b, u, du, probe_index, breakpoints): y' = A y + b u(t) for the reference, with
     y = [currents/forces of the N series T-kind elements, across variables of the N nodes]."""
     n = c.n
+    if c.family == "motors":
+        return motors.state_space(n, probe_sections(n))
     rows, cols, vals = [], [], []
 
     def add(i, j, v):

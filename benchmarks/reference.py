@@ -89,6 +89,7 @@ def solve(c: circuits.Circuit, rtol=RTOL, atol=ATOL, extra_times=None) -> np.nda
 
 def _key(c, rtol, atol):
     txt = json.dumps([VERSION, c.family, c.n, c.stop, c.step, circuits.LADDER, circuits.CHAIN,
+                      circuits.motors.MOTORS,
                       rtol, atol], sort_keys=True, default=str)
     return hashlib.sha1(txt.encode()).hexdigest()[:12]
 

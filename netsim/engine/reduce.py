@@ -193,7 +193,7 @@ def _onto_constraints(A, Bk, T, Wk, H, Hk, dc):
     Hk = _pad(Hk, K, (H.shape[0], nu))
     R = [Hk[k] - H @ (Wk[k] / dc[:, None]) for k in range(K)]
     U, sv, Vt = la.svd(C)
-    rho = _rank(sv, sv.max(initial=0.0)) if sv.size else 0
+    rho = _rank(sv, _constraint_scale(H, Ts)) if sv.size else 0
     if rho == 0:
         return A, Bk, T, Wk
     V1, V2 = Vt[:rho].T, Vt[rho:].T
@@ -207,11 +207,41 @@ def _onto_constraints(A, Bk, T, Wk, H, Hk, dc):
     return A2, B2, T2, W2
 
 
+def _constraint_scale(H, Ts) -> float:
+    """What a singular value of the constraints on the states, H·Ts, is measured against:
+    the sizes of H and Ts themselves. (Measured against its own largest singular value, a
+    C that the ODE coordinates satisfy identically, all rounding, ~1e-16, read as three
+    constraints: a DC motor on a gear started at −100 rad/s.)"""
+    return float(np.abs(H).max(initial=0.0) * np.abs(Ts).max(initial=0.0)) or 1e-300
+
+
 def _singular_message(rows, names) -> str:
-    """Explain a structurally singular set of equations by the unknowns they involve."""
+    """Explain a singular set of equations by what they belong to.
+
+    `rows` are combinations of the equations that cancel (each a row over the equations);
+    equation i is the law of the unknown `names[i]`: 'f(X)' (or 'f(X#1)') an element's own
+    row (a source's, a T kind's, a coupler's), 'v(node)' the balance of through variables at
+    a node. The elements and nodes in the combinations' support are named."""
+    head = "the network's equations are singular (no unique solution)"
     if names is None:
-        return "the network's equations are singular"
-    return "the network's equations are singular (no unique solution)"
+        return head
+    elements, nodes = [], []
+    for row in np.atleast_2d(np.asarray(rows, float)):
+        a = np.abs(row)
+        for i in np.flatnonzero(a > 1e-8 * a.max(initial=0.0)).tolist():
+            nm = names[i]
+            inner = nm[nm.find("(") + 1:-1].split("#")[0]
+            out = nodes if nm.startswith("v(") else elements
+            if nm.startswith(("v(", "f(")) and inner not in out:
+                out.append(inner)
+    parts = []
+    if elements:
+        parts.append(f"the laws of {', '.join(elements)}")
+    if nodes:
+        parts.append(f"the balance at node(s) {', '.join(repr(n) for n in nodes)}")
+    if not parts:
+        return head
+    return f"{head}: {' and '.join(parts)} are not independent"
 
 
 def consistent_start(red: Reduced, x_user: np.ndarray, u_derivs, e_user=None) -> np.ndarray:
@@ -236,8 +266,11 @@ def consistent_start(red: Reduced, x_user: np.ndarray, u_derivs, e_user=None) ->
     if red.H.shape[0]:
         hrhs = sum((Hk @ u_derivs[k] for k, Hk in enumerate(red.Hk)), np.zeros(red.H.shape[0]))
         C = red.H @ Ts
-        y = la.lstsq(C, hrhs - red.H @ (w0 / dc))[0]
-        N = la.null_space(C, rcond=1e-10)
+        U, sv, Vt = la.svd(C)
+        rho = _rank(sv, _constraint_scale(red.H, Ts)) if sv.size else 0
+        rhs = U[:, :rho].T @ (hrhs - red.H @ (w0 / dc))
+        y = Vt[:rho].T @ (rhs / sv[:rho])          # the constraints that bind the states
+        N = Vt[rho:].T
     e_rhs = E0 @ target if e_user is None or red.dr is None else \
         red.dr * e_user - E0 @ (w0 / dc)
     for M, rhs in ((E0 @ Ts, e_rhs), (Ts, target)):
