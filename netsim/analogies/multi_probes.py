@@ -34,12 +34,38 @@ def pair_all(d) -> None:
             d.probe_map[pr.text] = text
             used.add(text)
     tr = d.source.analyses.get("transient")
+    x0 = {}
     for pr, val, pos in (tr.initial if tr is not None else []):
+        if d.analogy == "impedance" and d.converted(pr.domain) and pr.ref.is_node \
+                and pr.ref.letter == "x" and len(pr.ref.targets) == 1:
+            x0[pr.ref.targets[0]] = val
+            continue
         text = analog_probe(d, pr)
         if text is None:
             raise InputError(f"initial {pr.text}: netsim cannot set its {d.analogy} analog", pos)
         pm = d.port_map(pr.domain)
         d.initial[text] = val * (pm.cf if _through_like(pr) else pm.cx)
+    if x0:
+        _preload(d, x0)
+
+
+def _preload(d, x0) -> None:
+    """Initial displacements (angles, ...) under impedance: each T-kind element they stretch
+    starts with its through (x0(p) − x0(n)) / p, the across of its dual; each x probe of a
+    displaced node starts at its x0 (an offset of the dual's integral)."""
+    for name, el in d.source.elements.items():
+        if el.kind == T and d.converted(el.etype.domain) and set(el.nodes) & set(x0):
+            a, b = d.ends[name]
+            key = _nodes("v", (a, b))
+            f0 = (x0.get(el.nodes[0], 0.0) - x0.get(el.nodes[1], 0.0)) / el.p
+            d.initial[key] = d.initial.get(key, 0.0) + f0 * d.port_map(el.etype.domain).cf
+    for pr in d.source.probes:
+        t = pr.ref.targets
+        text = d.probe_map.get(pr.text)
+        if pr.ref.is_node and pr.ref.letter == "x" and text and d.converted(pr.domain):
+            off = x0.get(t[0], 0.0) - (x0.get(t[1], 0.0) if len(t) == 2 else 0.0)
+            if off:
+                d.initial[text] = off
 
 
 def _distinct(text, used):

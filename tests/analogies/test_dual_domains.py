@@ -414,3 +414,26 @@ def test_duals_of_the_shipped_examples(path, analogy, scale, tmp_path):
     for text in d.unpaired:
         pr = next(p for p in src.probes if p.text == text)
         assert analogy == "impedance" and pr.ref.is_node and len(pr.ref.targets) == 2
+
+
+@pytest.mark.parametrize("initial", ["{x(cone): 1 mm, v(cone): 0.1 m/s}",
+                                     "{v(cone): 0.1 m/s, f(K1): 1 N, i(Lc): 0.2 A}"])
+@pytest.mark.parametrize("analogy", ["mobility", "impedance"])
+def test_initial_state_maps_into_the_analog(initial, analogy, tmp_path):
+    """A loudspeaker released from an initial state: a velocity, a spring force, a coil
+    current, or a displacement (under impedance it preloads the spring's dual capacitor and
+    offsets the x probe). The analog at translational S = 10 starts in the same state and
+    compares on every probe."""
+    with open(_path("loudspeaker")) as fh:
+        text = fh.read()
+    old = "  transient: {stop: 50 ms, step: 0.1 ms}"
+    assert old in text
+    src_path = tmp_path / "ls.yaml"
+    src_path.write_text(text.replace(old, old[:-1] + f", initial: {initial}}}"))
+    src = netsim.load(str(src_path))
+    d = build(src, analogy, 10.0)
+    assert d.initial
+    out = tmp_path / "ls_analog.yaml"
+    out.write_text(write(d, str(out)))
+    cmp = _compare(src, netsim.load(str(out)))
+    assert cmp.ok and not cmp.unpaired, cmp.table()
