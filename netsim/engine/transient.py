@@ -89,8 +89,9 @@ def _sparse_allowed(net, system, method, t_stop) -> bool:
     if method == "auto":
         return index_one(net) and not Inputs(system.inputs).has_impulses(t_stop)
     if not index_one(net):
-        raise InputError(f"method {method} needs an index-1 network: an across source meets"
-                         " an A-kind element, or a through source a T-kind one", net.where(),
+        raise InputError(f"method {method} needs an index-1 network: here an across source"
+                         " meets an A-kind element, a through source a T-kind one, or couplers"
+                         " tie stores together (two inertias on a gear)", net.where(),
                          "use method auto")
     if Inputs(system.inputs).has_impulses(t_stop):
         raise InputError(f"method {method} cannot apply the impulse of a source whose"

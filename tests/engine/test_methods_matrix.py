@@ -43,7 +43,14 @@ def test_every_method_runs_every_example(path, method):
     try:
         res = _run(path, method)
     except InputError as exc:   # a refusal with its reason is allowed, never a crash
-        assert method in ("radau5", "trapezoid") and "impulse" in str(exc), exc
+        assert method in ("radau5", "trapezoid"), exc
+        if "index-1" in str(exc):   # only where the exact reduction finds index > 1 too
+            from netsim.engine.signals import prepare
+
+            net = netsim.load(str(path))
+            assert prepare(net, None, net.analyses["transient"].initial).red.H.shape[0], exc
+        else:
+            assert "impulse" in str(exc), exc
         return
     tol = 1e-3 if method == "trapezoid" else 1e-4
     for p in ref.probes:
