@@ -19,7 +19,7 @@ from ..model.library import couplers, domains, element_types
 from ..model.probes import GROUND
 from .coupler_dual import PortMap, relation
 from .multi_probes import branches as _branches, pair_all, waveform
-from .tables import domain_rows, element_name, number_text, units_text, value_text
+from .tables import domain_rows, element_name, number_text, sides, units_text, value_text
 from .tables import value_of as _qtext
 
 ELECTRICAL = "electrical"
@@ -77,7 +77,7 @@ def needs_multi(net, scale, only) -> bool:
     doms = set(net.node_domain.values())
     special = any(el.etype.ports and len(el.etype.ports) != 1 or el.control is not None
                   or KINDS[el.kind].couples for el in net.elements.values())
-    return (special or len(doms) != 1 or not doms <= {"translational", ELECTRICAL}
+    return (special or len(doms) != 1 or not doms <= set(sides("mobility"))
             or isinstance(scale, dict) or only is not None)
 
 
