@@ -21,9 +21,10 @@ transient's consistent start in the model's coordinates, so ``forced_response(sy
 model.input_signal(t), x0)`` reproduces `netsim run` (inputs that jump carry impulses there,
 which sampled inputs do not).
 
-``minimal=True`` keeps only the controllable and observable part (`minimal_realization`: an
-orthogonal staircase, Kalman's decomposition, on the balanced system): the poles left are
-those of the transfer functions.
+``minimal=True`` keeps only the controllable and observable part
+(`netsim.analysis.realization`: an orthogonal staircase, Kalman's decomposition, on the
+balanced system): the poles left are those of the transfer functions; `without_modes` drops
+chosen modes (the near pole-zero pairs `netsim tf` cancels).
 """
 from __future__ import annotations
 
@@ -33,9 +34,10 @@ import numpy as np
 
 from ..errors import InputError, MissingDependency, Pos
 from .drive import drive_label, output_probe, pick_source
+from .realization import drop_modes, dynamic_size, fastest, minimal_realization
 
-PROPER_TOL = 1e-10     # an output derivative term below this × its terms is rounding of 0
-MINIMAL_TOL = 1e-9     # staircase rank decision, relative to the balanced system's norm
+PROPER_TOL = 1e-10     # an output derivative term below this × its terms (and × the proper
+                       # part, at the fastest pole) is rounding of 0
 
 
 @dataclass
@@ -265,14 +267,20 @@ def proper_form(A, Bs, C, Ds):
     for k in range(K, 0, -1):
         Ms[k] = Bs[k] + A @ Ms[k + 1]
         Mabs[k] = np.abs(Bs[k]) + np.abs(A) @ Mabs[k + 1]
+    B, D = Bs[0] + A @ Ms[1], Ds[0] + C @ Ms[1]
+    # the time scale: the fastest pole; a derivative term is judged at it against the proper
+    # part's size there (rounding of an exact 0 in B_k is ~1e-16 of B_0/wᵏ)
+    w = fastest(A)
+    g0 = np.abs(D) + dynamic_size(A, B, C, w)
     rest = {}
     for k in range(1, K + 1):
         Dk = Ds[k] + C @ Ms[k + 1]
         size = np.abs(Ds[k]) + np.abs(C) @ Mabs[k + 1]
-        big = np.abs(Dk) > PROPER_TOL * np.maximum(size, 1e-300)
+        ref = np.maximum(size, g0 / w ** k) if w > 0 else size
+        big = np.abs(Dk) > PROPER_TOL * np.maximum(ref, 1e-300)
         if big.any():
             rest[k] = np.where(big, Dk, 0.0)
-    return Bs[0] + A @ Ms[1], Ds[0] + C @ Ms[1], Ms[1:K + 1], rest
+    return B, D, Ms[1:K + 1], rest
 
 
 def _improper(rest, probes, labels, derivative, pos):
@@ -283,7 +291,8 @@ def _improper(rest, probes, labels, derivative, pos):
     which = ", ".join(probes[i].text for i in rows)
     inputs = ", ".join(labels[j] for j in cols)
     return InputError(
-        f"{which} follow{'s' if len(rows) == 1 else ''} the {'' if k == 1 else f'{k}th '}time derivative of the input {inputs}:"
+        f"{which} follow{'s' if len(rows) == 1 else ''} the {'' if k == 1 else f'{k}th '}time"
+        f" derivative of the input {inputs}:"
         " its transfer function is improper and has no state-space form", pos,
         f"take the input's derivative as the input (netsim.to_statespace(..., derivative="
         f"{derivative + k})) or choose another output")
@@ -309,65 +318,11 @@ def _start(prep, Ms, chain, waves, orders):
     return x
 
 
-# ------------------------------------------------------------------ minimal realisation
+# ------------------------------------------------------------------ fewer states
 
-def _staircase(A, B, tol_b, tol_a):
-    """Orthogonal Q (n × nc) spanning the controllable subspace of (A, B), by the staircase
-    algorithm: an SVD of the block that drives the rest of the states, step by step.
-
-    At each step the coordinates not yet reached are rotated so the drive lies in the first
-    `r` of them (r its numerical rank: singular values above `tol_b` for B itself, `tol_a`
-    for the blocks of A after it); the next drive is the
-    block of A from those into the rest. Stops when nothing more is reached.
-    """
-    n = A.shape[0]
-    Q, At = np.eye(n), A.copy()
-    drive, k = B.copy(), 0
-    while k < n:
-        U, s, _vt = np.linalg.svd(drive, full_matrices=True)
-        r = int(np.sum(s > (tol_b if k == 0 else tol_a)))
-        if r == 0:
-            break
-        Z = np.eye(n)
-        Z[k:, k:] = U
-        At, Q = Z.T @ At @ Z, Q @ Z
-        drive = At[k + r:, k:k + r]
-        k += r
-    return Q[:, :k]
-
-
-def minimal_realization(A, B, C, tol: float = MINIMAL_TOL):
-    """(T, Ti): x_min = Ti·x, x = T·x_min keep only the controllable, observable part.
-
-    A diagonal similarity balances A first (scipy's matrix_balance, powers of two), B's
-    columns and C's rows are brought to norm 1, so the rank decisions (relative `tol` of the
-    balanced system's norm) do not depend on the units. Returns T (n × r) and its left
-    inverse Ti (r × n): A_min = Ti·A·T, B_min = Ti·B, C_min = C·T.
-    """
-    from scipy.linalg import matrix_balance
-
-    n = A.shape[0]
-    if n == 0:
-        return np.zeros((0, 0)), np.zeros((0, 0))
-    _Ab, (sc, _perm) = matrix_balance(A, permute=False, separate=True)
-    Ab = A * (1 / sc)[:, None] * sc[None, :]
-    Bb, Cb = B / sc[:, None], C * sc[None, :]
-    Bb = Bb / np.maximum(np.linalg.norm(Bb, axis=0), 1e-300)
-    Cb = Cb / np.maximum(np.linalg.norm(Cb, axis=1), 1e-300)[:, None]
-    tol_a = tol * max(np.linalg.norm(Ab, 2), 1e-300)
-    Qc = _staircase(Ab, Bb, tol * max(np.linalg.norm(Bb, 2), 1e-300), tol_a)
-    Ac, Cc = Qc.T @ Ab @ Qc, Cb @ Qc
-    Qo = _staircase(Ac.T, Cc.T, tol * max(np.linalg.norm(Cb, 2), 1e-300), tol_a)
-    Q = Qc @ Qo
-    return sc[:, None] * Q, Q.T / sc[None, :]
-
-
-def _minimal(model: StateSpaceModel) -> StateSpaceModel:
-    """The model restricted to its controllable, observable part; x0 carried over when the
-    dropped part of it is invisible to the outputs."""
-    T, Ti = minimal_realization(model.A, model.B, model.C)
-    if T.shape[1] == model.order:          # already minimal: keep its coordinates
-        return model
+def _restrict(model: StateSpaceModel, T, Ti) -> StateSpaceModel:
+    """The model in the coordinates x_new = Ti·x (x = T·x_new); x0 carried over when the part
+    of it left out is invisible to the outputs, else None."""
     A, B, C = Ti @ model.A @ T, Ti @ model.B, model.C @ T
     x0 = None
     if model.x0 is not None:
@@ -377,7 +332,21 @@ def _minimal(model: StateSpaceModel) -> StateSpaceModel:
             x0 = None
     return StateSpaceModel(A, B, C, model.D, model.inputs, model.input_labels, model.input_units,
                            model.outputs, model.output_units, x0, model.orders,
-                           model.order - A.shape[0], model.name, model.waves)
+                           model.removed + model.order - A.shape[0], model.name, model.waves)
+
+
+def _minimal(model: StateSpaceModel) -> StateSpaceModel:
+    """The model restricted to its controllable, observable part (`minimal_realization`)."""
+    T, Ti = minimal_realization(model.A, model.B, model.C, model.D)
+    return model if T.shape[1] == model.order else _restrict(model, T, Ti)
+
+
+def without_modes(model: StateSpaceModel, poles, rtol: float = 1e-6) -> StateSpaceModel:
+    """The model without its modes at `poles` (`realization.drop_modes`): e.g. the pole-zero
+    pairs a transfer function cancelled (``TransferFunction.cancelled``), so its matrices
+    have exactly the poles `netsim tf` prints."""
+    T, Ti = drop_modes(model.A, poles, rtol)
+    return model if T.shape[1] == model.order else _restrict(model, T, Ti)
 
 
 def _seen(A, C, x):

@@ -85,10 +85,12 @@ def cmd_tf(args) -> int:
 
 
 def _statespace(net, tf, input_as, pos):
-    """The minimal state-space model of the same input and output as `tf`."""
-    from ..analysis.statespace import state_space
+    """The minimal state-space model of the same input and output as `tf`, without the modes
+    `tf` cancelled (so the eigenvalues of A are the poles it prints)."""
+    from ..analysis.statespace import state_space, without_modes
 
-    return state_space(net, tf.input, [tf.output], input_as=input_as, minimal=True, pos=pos)
+    ss = state_space(net, tf.input, [tf.output], input_as=input_as, minimal=True, pos=pos)
+    return without_modes(ss, tf.cancelled) if tf.cancelled else ss
 
 
 def _ss_text(ss) -> str:

@@ -23,7 +23,8 @@ import pytest
 from scipy import signal
 
 import netsim
-from netsim.analysis.statespace import minimal_realization, proper_form, state_space
+from netsim.analysis.realization import drop_modes, minimal_realization
+from netsim.analysis.statespace import proper_form, state_space, without_modes
 from netsim.errors import InputError, MissingDependency
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -304,6 +305,62 @@ def test_proper_form_by_hand():
     B, D, Ms, rest = proper_form(A, [z, z, one], C, [z, -one])
     assert rest == {} and B.tolist() == [[1.0]] and D.tolist() == [[-1.0]]
     assert [M.tolist() for M in Ms] == [[[-1.0]], [[1.0]]]
+
+
+LOUDSPEAKER = str(ROOT / "netlists" / "examples" / "loudspeaker.yaml")
+
+
+def test_loudspeaker_impedance_by_hand():
+    """The loudspeaker driven by a current: Z(s) = Re + s·Le + Bl²/Zm(s), Zm = s·Mms + Rms +
+    1/(s·Cms) (the moving-coil equations, by hand). v(plus) = Z·i grows like s·Le: refused;
+    with di/dt as the input it is Z(s)/s (1e-12). v(cone) = Bl/Zm·i has a state space of order
+    2 (1e-12). i(Le) = i(amp): the reduction leaves rounding in C (1e-16), which the minimal
+    realisation tells from a real term (its dynamic part against D = 1): order 0, D = 1."""
+    Re, Le, Bl, Mms, Cms, Rms = 5.6, 0.4e-3, 6.5, 12e-3, 1e-3, 1.2
+    net = netsim.load(LOUDSPEAKER)
+    s = np.array([50.0, 300.0, 3000.0]) * np.exp(1j * np.array([0.4, 1.1, 1.5]))
+    Zm = s * Mms + Rms + 1 / (s * Cms)
+    with pytest.raises(InputError, match=r"v\(plus\) follows the time derivative of the input"
+                                         r" i\(amp\) \(source amp\)"):
+        state_space(net, outputs="v(plus)")
+    z = state_space(net, outputs="v(plus)", derivative=1)
+    assert z.input_labels == ["d/dt i(amp)"] and z.input_units == ["(A)/s"]
+    np.testing.assert_allclose(freq(z, s), (Re + s * Le + Bl ** 2 / Zm) / s, rtol=TOL, atol=0)
+    cone = state_space(net, outputs="v(cone)", minimal=True)
+    assert cone.order == 2
+    np.testing.assert_allclose(freq(cone, s), Bl / Zm, rtol=TOL, atol=0)
+    coil = state_space(net, outputs="i(Le)", minimal=True)
+    assert coil.order == 0 and coil.removed == 2
+    assert coil.D[0, 0] == pytest.approx(1.0, rel=TOL)
+
+
+def test_drop_modes_by_hand():
+    """Modes −1, −2, −3, −4 in a random basis, C blind to mode 3: dropping −3 keeps G exactly
+    (1e-12) and the eigenvalues −1, −2, −4; a conjugate pair goes together, named by one pole."""
+    rng = np.random.default_rng(3)
+    P = rng.normal(size=(4, 4))
+    Pi = np.linalg.inv(P)
+    A = P @ np.diag([-1.0, -2.0, -3.0, -4.0]) @ Pi
+    B, C = P @ np.ones((4, 1)), np.array([[1.0, 2.0, 0.0, -1.0]]) @ Pi
+    T, Ti = drop_modes(A, [-3.0 * (1 + 1e-9)])
+    Ak, Bk, Ck = Ti @ A @ T, Ti @ B, C @ T
+    np.testing.assert_allclose(np.sort(np.linalg.eigvals(Ak).real), [-4, -2, -1], rtol=1e-12)
+    for si in (0.5j, 1 + 2j, 10.0):
+        g = C @ np.linalg.solve(si * np.eye(4) - A, B)
+        gk = Ck @ np.linalg.solve(si * np.eye(3) - Ak, Bk)
+        assert abs(gk - g)[0, 0] <= 1e-12 * abs(g)[0, 0]
+    A2 = np.array([[-1.0, 2.0, 0.0], [-2.0, -1.0, 0.0], [0.0, 0.0, -5.0]])
+    T, Ti = drop_modes(A2, [-1 + 2j])
+    assert T.shape == (3, 1) and (Ti @ A2 @ T)[0, 0] == pytest.approx(-5.0)
+    assert drop_modes(A2, [-7.0])[0].shape == (3, 3)        # no such mode: nothing dropped
+
+
+def test_without_modes_keeps_the_start_it_can():
+    """without_modes of the rail's v(body) model at a pole it has: one state fewer, removed
+    counted; at rest the start carries over."""
+    m = state_space(netsim.load(RAIL), outputs="v(body)")
+    k = without_modes(m, [m.poles[np.argmax(np.abs(m.poles))]])
+    assert k.order == 3 and k.removed == 1 and np.all(k.x0 == 0)
 
 
 # ------------------------------------------------------------------ input errors

@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from netsim.cli.main import main
 
@@ -24,19 +25,20 @@ def tf_json(capsys, *argv):
     return json.loads(capsys.readouterr().out)
 
 
-def check_matrices(d):
-    """A, B, C, D of the JSON reproduce its poles and its G(s) = num/den (1e-12)."""
-    A, B, C, D = (np.array(d[k], float) for k in "ABCD")
+def check_matrices(d, gtol=1e-12):
+    """A, B, C, D of the JSON reproduce its poles (1e-12) and its G(s) = num/den (`gtol`)."""
     n = len(d["den"]) - 1
+    A, B, C, D = (np.array(d[k], float).reshape(shape) for k, shape in
+                  zip("ABCD", ((n, n), (n, 1), (1, n), (1, 1))))
     assert A.shape == (n, n) and B.shape == (n, 1) and C.shape == (1, n) and D.shape == (1, 1)
     poles = np.array([complex(*p) for p in d["poles"]])
     lam = np.linalg.eigvals(A)
     np.testing.assert_allclose(np.sort_complex(lam), np.sort_complex(poles), rtol=1e-12, atol=0)
-    scale = np.abs(poles).max()
+    scale = np.abs(poles).max(initial=1.0)
     for s in scale * np.array([0.01, 0.2, 1.0, 3.0]) * np.exp(1j * np.array([0.4, 1.0, 1.3, 1.5])):
         g = (C @ np.linalg.solve(s * np.eye(n) - A, B) + D)[0, 0]
         ref = np.polyval(d["num"], s) / np.polyval(d["den"], s)
-        assert abs(g - ref) <= 1e-12 * abs(ref), s
+        assert abs(g - ref) <= gtol * abs(ref), s
     return A, B, C, D
 
 
@@ -86,3 +88,17 @@ def test_improper_is_an_input_error(capsys):
     d = tf_json(capsys, RAIL, "--output", "a(rail)")
     np.testing.assert_allclose(d["num"], [1.0, 0.0], rtol=1e-12, atol=0)
     assert d["den"] == [1.0]
+
+
+def test_cancelled_modes_are_dropped(capsys):
+    """Where `tf` cancels pole-zero pairs the matrices lose those modes too: the loudspeaker's
+    i(Le)/i(amp) = 1 (both cone poles cancel: A is empty, D = 1); the thermal ladder from the
+    ambient temperature to the fins (the die's fast mode, a near pair: 3 poles of 4)."""
+    d = tf_json(capsys, str(ROOT / "netlists" / "examples" / "loudspeaker.yaml"), "--output",
+                "i(Le)", "--ss")
+    assert d["poles"] == [] and d["A"] == [] and d["B"] == [] and d["C"] == [[]]
+    assert d["D"][0][0] == pytest.approx(1.0, rel=1e-12)
+    d = tf_json(capsys, str(ROOT / "netlists" / "examples" / "thermal_ladder.yaml"), "--input",
+                "amb", "--output", "T(fins)", "--ss")
+    A, *_ = check_matrices(d, gtol=1e-6)    # the pair cancels within CANCEL_TOL = 1e-6 (relative):
+    assert A.shape == (3, 3)                # both G(s) drop a residue that small
