@@ -181,11 +181,15 @@ def _control_terms(net, el, node_ix, var, col, seen=()):
     if ref.letter == "v":
         return [(X, node_ix[n], s) for n, s in zip(ref.targets, (1.0, -1.0)) if n != GROUND]
     other = net.elements[ref.targets[0]]
-    if other.name in seen or other is el:
+    recurs = any(t.space == C for t in KINDS[other.kind].through[ref.port or 0])
+    if recurs and (other.name in seen or other is el):   # (a source's own unknown is no loop)
         loop = list(seen) + [el.name]
-        raise SimulationError(f"the controlled sources {', '.join(dict.fromkeys(loop))} control"
-                              " each other's through variables in a loop: the network has no"
-                              " unique solution")
+        raise SimulationError(f"the controlled sources {', '.join(dict.fromkeys(loop))} are"
+                              " controlled by each other's through variables in a loop, which"
+                              " netsim cannot write as equations (a through source controlled"
+                              " by a through source's through)",
+                              hint="control one of them by an across probe, or sense the"
+                                   " current in an element in series")
     return _through_terms(other, node_ix, var, col, ref.port or 0, net, tuple(seen) + (el.name,))
 
 

@@ -29,8 +29,12 @@ def _elements_lines(net) -> list:
     wn = max(len(e.name) for e in els)
     wt = max(len(e.etype.name) for e in els)
     plain = [len(_connection(e)) for e in els if not KINDS[e.kind].coupler]
+    titles = {}                   # kinds of one title (the two controlled sources) listed as one
     for kind, what in KINDS.items():
-        group = [e for e in els if e.kind == kind]
+        titles.setdefault(what.title, []).append(kind)
+    for kinds_ in titles.values():
+        what = KINDS[kinds_[0]]
+        group = [e for e in els if e.kind in kinds_]
         if not group:
             continue
         # couplers' port lists are long: aligned among themselves, not widening the rest
