@@ -144,7 +144,8 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
     net : Network
         From `netsim.load`.
     input : str or list of str, optional
-        Source name(s); default: the network's only source (as `netsim tf`).
+        Source name(s); default: the network's only source (as `netsim tf`); ``[]``: no
+        input (the free response from `x0`, e.g. for ``initial_response``).
     outputs : str or list of str, optional
         Probe text(s) such as ``"v(body)"``; default: the netlist's probes.
     input_as : {"drive", "waveform"}
@@ -172,7 +173,7 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
         raise InputError(f"a source is named twice in the inputs ({', '.join(names)})", pos)
     outs = [None] if outputs is None else [outputs] if isinstance(outputs, str) else list(outputs)
     probes = list(net.probes) if outputs is None and net.probes else \
-        [output_probe(net, o, pos, picked[0][0]) for o in outs]
+        [output_probe(net, o, pos, picked[0][0] if picked else None) for o in outs]
     from ..engine.signals import Inputs, prepare
 
     tr = net.analyses.get("transient")
@@ -183,7 +184,8 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
     waves = [prep.system.inputs[j] for j in cols]
     A, Bs, C, Ds, nz = _augment(prep.red.A, prep.red.Bk, prep.probe_map, cols, orders)
     B, D, Ms, rest = proper_form(A, Bs, C, Ds)
-    labels, units = zip(*(_label(net, src, input_as, derivative) for src, _ in picked))
+    labels = [_label(net, src, input_as, derivative) for src, _ in picked]
+    labels, units = [lab for lab, _ in labels], [u for _, u in labels]
     if rest:
         raise _improper(rest, probes, [f"{lab} (source {src.name})" for lab, (src, _) in
                                        zip(labels, picked)], derivative, pos)
@@ -218,7 +220,7 @@ def _augment(A, Bk, pm, cols, orders):
     N = r + len(chain)
     Pk = dict(pm.Pk)
     p = pm.Py.shape[0]
-    K = max(0, max(len(Bk) - 1, max(Pk, default=0)) - min(orders))   # highest v⁽ᵐ⁾
+    K = max(0, max(len(Bk) - 1, max(Pk, default=0)) - min(orders, default=0))   # highest v⁽ᵐ⁾
     Bs = [np.zeros((N, m)) for _ in range(K + 1)]
     Ds = [np.zeros((p, m)) for _ in range(K + 1)]
     Aa = np.zeros((N, N))

@@ -363,6 +363,23 @@ def test_without_modes_keeps_the_start_it_can():
     assert k.order == 3 and k.removed == 1 and np.all(k.x0 == 0)
 
 
+def test_no_input_free_response_by_hand():
+    """input=[]: the free response from the transient's start. The SDOF example (m = 1 kg,
+    k = 400 N/m, b = 2 N·s/m, kicked to v0 = 0.1 m/s): x(t) = v0/ωd·e^(−ζωn·t)·sin(ωd·t), by
+    hand, from C·e^(At)·x0 to 1e-12 of peak."""
+    from scipy.linalg import expm
+
+    m = state_space(netsim.load(str(ROOT / "netlists" / "examples" / "sdof_free.yaml")), [],
+                    ["x(mass)"])
+    assert m.B.shape == (m.order, 0) and m.inputs == [] and m.D.shape == (1, 0)
+    wn, zeta, v0 = 20.0, 2.0 / (2 * 20.0), 0.1
+    wd = wn * math.sqrt(1 - zeta ** 2)
+    t = np.linspace(0, 3, 301)
+    x = np.array([(m.C @ expm(m.A * ti) @ m.x0)[0] for ti in t])
+    ref = v0 / wd * np.exp(-zeta * wn * t) * np.sin(wd * t)
+    assert np.abs(x - ref).max() <= 1e-12 * np.abs(ref).max()
+
+
 # ------------------------------------------------------------------ input errors
 
 def test_bad_inputs():
