@@ -1,6 +1,7 @@
 # Rotational mechanics as a linear graph: angular velocity across, torque through
 # (Modelica.Mechanics.Rotational; contract extension A1). The engine reads this file as data.
 domain: rotational
+drawing: mechanical       # netsim draw: inertias as masses, springs and dampers as in mechanics
 across:   {quantity: angular velocity,     symbol: w,     unit: rad/s}
 through:  {quantity: torque,               symbol: tau,   unit: N*m}
 integral: {quantity: angle,                symbol: phi,   unit: rad}       # phi(node) = phi0 + integral of w

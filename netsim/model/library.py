@@ -65,6 +65,7 @@ class Domain:
     through_integral: dict = field(default_factory=dict)
     through_rate: dict = field(default_factory=dict)
     file: str = ""                 # the domain file it was read from
+    drawing: str = ""              # how `netsim draw` draws it: "mechanical", "circuit" (or by its across)
 
     def probe_unit(self, letter: str, element: bool = False) -> str:
         """ASCII unit of a probe letter (v, x, a, f/i) in this domain; `element` for x(E), a(E)."""
@@ -126,7 +127,7 @@ def _load_domain(path: Path, doc) -> Domain:
     types = _types(doc["elements"], name)
     return Domain(name, dict(doc["across"]), dict(doc["through"]), dict(doc["integral"]),
                   dict(doc["rate"]), types, dict(doc["through_integral"]), dict(doc["through_rate"]),
-                  str(path))
+                  str(path), str(doc.get("drawing", "")))
 
 
 def _ports(tname: str, spec, domain: str) -> tuple:
