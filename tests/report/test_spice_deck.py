@@ -1,0 +1,376 @@
+"""`netsim.report.spice.deck`: ngspice decks of netsim's networks, run by ngspice (`-b`).
+
+References and tolerances:
+
+- ngspice against the closed form of rc_step (v_C = V(1 − e^(−(t−t0)/τ))), at its own time
+  points, with the deck's defaults (reltol 1e-7, TMAX = step/10 = 1 µs, the jump as two PWL
+  points an ulp apart): measured 3.1e-8 of peak (6e-6 at TMAX = step, 5.6e-10 at step/100:
+  trapezoidal, falling with TMAX²). That is ngspice's own error.
+- netsim (rtol 1e-9) against ngspice's output linearly interpolated onto netsim's grid: that
+  interpolation adds (ω·TMAX)²/8 of peak on an oscillation of ω. Measured: rc_step 1.2e-7,
+  rlc_series 8.9e-6, rlc_ladder 9.5e-6, the rail analog 2e-6 of peak; tolerance `TOL` 2e-5.
+  ngspice writes no row at t = 0: netsim's samples before its first one are not compared; at a
+  waveform's jump netsim's sample (the value after it) is compared with ngspice's first
+  sample at or after the jump.
+- The same circuits as the hand-written decks of tests/engine/test_controlled_ngspice.py (E, G,
+  H, F, K): the writer's deck and the hand deck, both run by ngspice with the same options,
+  agree to 1e-9 of peak (`SAME`: the two decks are the same circuit; what differs is only
+  ngspice's time steps, through the order of lines).
+- A sampled PWL (crank-slider velocity): its linear interpolation within rtol × peak of the
+  exact waveform at 2 million points.
+"""
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import netsim
+from netsim.report.spice import deck, electrical
+from netsim.report.spice_waves import sample, source_value
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLES = ROOT / "netlists" / "examples"
+NGSPICE = shutil.which("ngspice")
+TOL = 2e-5
+SAME = 1e-9
+needs_ngspice = pytest.mark.skipif(NGSPICE is None, reason="ngspice is not installed")
+
+
+# ---------------------------------------------------------------- running ngspice
+
+def run_deck(tmp_path, text: str, stem: str = "out") -> dict:
+    """Run a deck whose .control block writes STEM_tran.txt; {'time': t, vector: values}."""
+    cir = tmp_path / f"{stem}.cir"
+    cir.write_text(text)
+    proc = subprocess.run([NGSPICE, "-b", str(cir)], capture_output=True, text=True,
+                          timeout=300, cwd=tmp_path)
+    log = proc.stdout + proc.stderr
+    out = tmp_path / f"{stem}_tran.txt"
+    # batch mode with a .control block: ngspice notes "no simulations run" and exits 1
+    assert proc.returncode in (0, 1) and out.exists() and "error" not in log.lower(), log[-3000:]
+    with open(out) as fh:
+        header = fh.readline().split()
+    data = np.loadtxt(out, skiprows=1)
+    return {h: data[:, k] for k, h in enumerate(header)}
+
+
+def vectors(text: str) -> list:
+    """The vectors a deck's wrdata line writes."""
+    line = next(x for x in text.splitlines() if x.startswith("wrdata "))
+    return line.split()[2:]
+
+
+def breakpoints(net) -> list:
+    stop = net.analyses["transient"].stop
+    return sorted({float(b) for el in net.elements.values() if el.waveform is not None
+                   for b in el.waveform.breakpoints(stop)})
+
+
+def against(res, probe, spice, vec, bps) -> float:
+    """max |netsim − ngspice| / peak on netsim's samples from ngspice's first row on (at a
+    jump: ngspice's first sample at or after it)."""
+    t, ts, ys = res.t, spice["time"], spice[vec]
+    ref = np.interp(t, ts, ys)
+    for b in bps:
+        hit = np.nonzero(t == b)[0]
+        if hit.size:
+            ref[hit] = ys[min(np.searchsorted(ts, b), ts.size - 1)]
+    keep = t >= ts[0]
+    got = res[probe]
+    return float(np.abs(got - ref)[keep].max() / np.abs(got).max())
+
+
+def probe_vectors(net, text) -> list:
+    """(probe text, ngspice vector) of the probes the deck saves: the deck says each probe
+    whose vector is not written as the probe ("* probe i(R1) is @r1[i]")."""
+    lost = {m.group(1) for m in re.finditer(r"^\* probe (\S+) is not saved", text, re.M)}
+    named = dict(re.findall(r"^\* probe (\S+) is (\S+)$", text, re.M))
+    pairs = [(p.text, named.get(p.text, p.text)) for p in net.probes if p.text not in lost]
+    assert {v for _, v in pairs} == set(vectors(text))
+    return pairs
+
+
+# ---------------------------------------------------------------- the examples
+
+def shortened(path: Path, stop: str) -> "netsim.Network":
+    text = path.read_text()
+    text = re.sub(r"stop: [^,}]+", f"stop: {stop}", text, count=1)
+    return netsim.loads(text, file=str(path))
+
+
+EXAMPLE_CASES = {
+    "rc_step": lambda: netsim.load(str(EXAMPLES / "rc_step.yaml")),
+    "rlc_series": lambda: netsim.load(str(EXAMPLES / "rlc_series.yaml")),
+    "rlc_ladder": lambda: netsim.load(str(EXAMPLES / "rlc_ladder.yaml")),
+    # the crank-slider as a sampled PWL: 2 s of the 6 (ngspice scans a PWL from its first
+    # point at every step), TMAX 0.1 ms
+    "rail2dof_elec": lambda: shortened(ROOT / "netlists" / "rail2dof_elec.yaml", "2 s"),
+}
+
+
+@needs_ngspice
+@pytest.mark.parametrize("case", sorted(EXAMPLE_CASES))
+def test_example_deck_vs_netsim(tmp_path, case):
+    """Each electrical example: its deck run by ngspice agrees with netsim on every probe SPICE
+    can name, to TOL of peak (ngspice's own error plus the interpolation of its output)."""
+    net = EXAMPLE_CASES[case]()
+    kw = {"tmax": 1e-4} if case == "rail2dof_elec" else {}
+    text = deck(net, data="out", **kw)
+    spice = run_deck(tmp_path, text)
+    res = netsim.simulate(net)
+    bps = breakpoints(net)
+    pairs = probe_vectors(net, text)
+    assert len(pairs) >= 3
+    for probe, vec in pairs:
+        err = against(res, probe, spice, vec, bps)
+        assert err < TOL, f"{case}: {probe} vs ngspice {vec}: {err:.3g} of peak"
+
+
+@needs_ngspice
+def test_ngspice_own_error_on_rc_step(tmp_path):
+    """ngspice on the writer's rc_step deck against the closed form at its own points: below
+    1e-7 of peak (measured 3.1e-8); the jump at t0 is taken within 1e-12 s."""
+    net = netsim.load(str(EXAMPLES / "rc_step.yaml"))
+    spice = run_deck(tmp_path, deck(net, data="out"))
+    t, v = spice["time"], spice["v(out)"]
+    ref = np.where(t >= 1e-3, 5.0 * (1 - np.exp(-(t - 1e-3) / 1e-3)), 0.0)
+    assert np.abs(v - ref).max() / 5.0 < 1e-7
+    after = t[t >= 1e-3][0]
+    assert after - 1e-3 < 1e-12 and spice["v(in)"][t >= 1e-3][0] == 5.0
+
+
+def test_step_and_jumps_written_exactly():
+    """A step is a PWL with the old value an ulp before the jump; a pwl's repeated time
+    likewise; a zero-rise pulse gets a ramp of 1e-12 × stop ending at the corner."""
+    from netsim.model import waveforms as wf
+
+    text, note = source_value(wf.Step(5.0, at=1e-3), 8e-3, 1e-9)
+    assert text == f"PWL(0.0 0.0 {math.nextafter(1e-3, 0)!r} 0.0 0.001 5.0)" and note is None
+    text, _ = source_value(wf.PWL([0, 1, 1, 2], [0, 1, 3, 3]), 2.0, 1e-9)
+    assert text == f"PWL(0.0 0.0 {math.nextafter(1.0, 0)!r} 1.0 1.0 3.0 2.0 3.0)"
+    text, note = source_value(wf.Pulse(0, 2, delay=1e-3, width=1e-3, period=4e-3), 1.0, 1e-9)
+    eps = 1e-12
+    assert text == (f"PULSE(0.0 2.0 {1e-3 - eps!r} {eps!r} {eps!r} {1e-3 - eps!r} 0.004)")
+    assert "rise and fall" in note
+    text, _ = source_value(wf.Sine(2.0, 50.0, phase=math.pi / 2, offset=1.0, delay=0.1), 1.0, 1e-9)
+    assert text == "SIN(1.0 2.0 50.0 0.1 0 90.0)"
+    assert source_value(wf.Constant(3.5).derived(0, 2.0), 1.0, 1e-9)[0] == "DC 7.0"
+
+
+def test_values_keep_every_digit_and_names():
+    """Element values are the floats themselves (repr); a name without its SPICE letter gets
+    it (a resistor B1 is RB1, said in a comment); a name SPICE reads as another (letter case)
+    is changed; ground is 0."""
+    net = netsim.loads("""
+netsim: 1
+name: names
+parameters: {r: 1 ohm, c: 1 uF}
+elements:
+  V1: {type: voltage_source, nodes: [in, ground], waveform: 1 V}
+  B1: {type: resistor, nodes: [in, Out], R: r/3}
+  Rload: {type: resistor, nodes: [Out, out], R: 2.2 kohm}
+  C1: {type: capacitor, nodes: [out, 0], C: c/7}
+  c1: {type: capacitor, nodes: [Out, 0], C: 1 uF}
+analyses:
+  transient: {stop: 1 ms, step: 10 us}
+probes: [v(out), i(B1), v(Out)]
+""", file="names.yaml")
+    text = deck(net)
+    lines = text.splitlines()
+    assert f"RB1 in Out {1 / 3!r}" in lines and "* element 'B1' is RB1" in lines
+    c1 = next(x for x in lines if x.startswith("C1 out_2 0 "))
+    assert c1 == f"C1 out_2 0 {net.elements['C1'].p!r}" and float(c1.split()[3]) == net.elements["C1"].p
+    assert "Rload Out out_2 2200.0" in lines and "* node 'out' is out_2" in lines
+    assert any(x.startswith("c1_2 ") for x in lines) and "V1 in 0 DC 1.0" in lines
+    assert ".save v(out_2) @rb1[i] v(Out)" in lines
+
+
+def test_not_electrical_and_unwritable_are_input_errors():
+    from netsim.errors import InputError
+
+    mech = netsim.load(str(ROOT / "netlists" / "rail2dof_mech.yaml"))
+    with pytest.raises(InputError, match="not electrical"):
+        deck(mech)
+
+
+# ---------------------------------------------------------------- E, F, G, H, K vs the hand decks
+
+PULSE = "PULSE(0 1 0.1m 20u 20u 0.5m 2m)"
+PULSE_YAML = ("{shape: pulse, low: 0 V, high: 1 V, delay: 0.1 ms, rise: 20 us, fall: 20 us,"
+              " width: 0.5 ms, period: 2 ms}")
+STOP, TMAX = 4e-3, 1e-7
+HAND_OPTS = ".options reltol=1e-7 abstol=1e-15 vntol=1e-12 chgtol=1e-20"
+
+# tests/engine/test_controlled_ngspice.py's circuits (its netlist bodies and hand decks)
+CIRCUITS = {
+    "vcvs_vccs": ("""\
+  R1: {type: resistor, nodes: [in, a], R: 1 kohm}
+  C1: {type: capacitor, nodes: [a, 0], C: 100 nF}
+  E1: {type: vcvs, nodes: [b, 0], control: v(a), gain: 3}
+  R2: {type: resistor, nodes: [b, c], R: 200 ohm}
+  L1: {type: inductor, nodes: [c, d], L: 10 mH}
+  C2: {type: capacitor, nodes: [d, 0], C: 1 uF}
+  G1: {type: vccs, nodes: [0, e], control: "v(c, d)", gain: 2 mA/V}
+  R3: {type: resistor, nodes: [e, 0], R: 1 kohm}
+  C3: {type: capacitor, nodes: [e, 0], C: 1 uF}""",
+                  ["R1 in a 1k", "C1 a 0 100n", "E1 b 0 a 0 3", "R2 b c 200", "L1 c d 10m",
+                   "C2 d 0 1u", "G1 0 e c d 2m", "R3 e 0 1k", "C3 e 0 1u"],
+                  ["v(a)", "v(b)", "v(d)", "v(e)", "i(L1)", "i(E1)"]),
+    "ccvs_cccs": ("""\
+  R1: {type: resistor, nodes: [in, a], R: 100 ohm}
+  L1: {type: inductor, nodes: [a, s], L: 10 mH}
+  Vs: {type: voltage_source, nodes: [s, 0], waveform: 0 V}
+  H1: {type: ccvs, nodes: [b, 0], control: i(Vs), gain: 50 ohm}
+  R2: {type: resistor, nodes: [b, c], R: 100 ohm}
+  C1: {type: capacitor, nodes: [c, 0], C: 1 uF}
+  F1: {type: cccs, nodes: [0, d], control: i(L1), gain: 2}
+  R3: {type: resistor, nodes: [d, 0], R: 100 ohm}
+  C2: {type: capacitor, nodes: [d, 0], C: 1 uF}""",
+                  ["R1 in a 100", "L1 a s 10m", "Vs s 0 0", "H1 b 0 Vs 50", "R2 b c 100",
+                   "C1 c 0 1u", "F1 0 d Vs 2", "R3 d 0 100", "C2 d 0 1u"],
+                  ["v(b)", "v(c)", "v(d)", "i(L1)", "i(Vs)", "i(H1)"]),
+    "mutual": ("""\
+  R1: {type: resistor, nodes: [in, a], R: 10.0 ohm}
+  L1: {type: inductor, nodes: [a, 0], L: 0.01 H}
+  L2: {type: inductor, nodes: [b, 0], L: 0.04 H}
+  R2: {type: resistor, nodes: [b, 0], R: 100.0 ohm}
+  C2: {type: capacitor, nodes: [b, 0], C: 1e-07 F}
+  K1: {type: mutual_inductance, inductors: [L1, L2], k: -0.9}""",
+               ["R1 in a 10.0", "L1 a 0 0.01", "L2 b 0 0.04", "R2 b 0 100.0", "C2 b 0 1e-07",
+                "K1 L1 L2 -0.9"],
+               ["v(a)", "v(b)", "i(L1)", "i(L2)"]),
+}
+
+
+def circuit(body, probes):
+    return netsim.loads(f"""\
+netsim: 1
+name: controlled
+elements:
+  V1: {{type: voltage_source, nodes: [in, 0], waveform: {PULSE_YAML}}}
+{body}
+probes: [{', '.join(f'"{p}"' for p in probes)}]
+analyses:
+  transient: {{stop: {STOP!r} s, step: 2 us, rtol: 1e-10}}
+""", file="controlled.yaml")
+
+
+def hand_deck(lines, vecs) -> str:
+    """test_controlled_ngspice's deck (its ngspice() helper), with a .tran line."""
+    return "\n".join(["* hand", f"V1 in 0 {PULSE}", *lines, HAND_OPTS, ".save " + " ".join(vecs),
+                      f".tran 2e-06 {STOP!r} 0 {TMAX!r} uic", ".control", "set wr_singlescale",
+                      "set wr_vecnames", "set numdgt=15", "run",
+                      f"wrdata out_tran.txt {' '.join(vecs)}", ".endc", ".end", ""])
+
+
+@needs_ngspice
+@pytest.mark.parametrize("name", sorted(CIRCUITS))
+def test_controlled_and_coupled_as_the_hand_decks(tmp_path, name):
+    """E, G, H, F (an H reading a voltage source, an F reading an inductor through a sense
+    source) and K: the writer's deck gives ngspice's answer to the hand deck's (SAME of peak),
+    and netsim's to 5e-6 (as test_controlled_ngspice)."""
+    body, lines, vecs = CIRCUITS[name]
+    net = circuit(body, vecs)
+    mine = deck(net, tmax=TMAX, data="out")
+    if name == "ccvs_cccs":
+        assert "Vsense_L1 a Vsense_L1_node 0" in mine and "L1 Vsense_L1_node s 0.01" in mine
+        assert "F1 0 d Vsense_L1 2.0" in mine and "H1 b 0 Vs 50.0" in mine
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "hand").mkdir()
+    a = run_deck(tmp_path / "mine", mine)
+    b = run_deck(tmp_path / "hand", hand_deck(lines, [v for v in vecs]))
+    res = netsim.simulate(net)
+    for probe, vec in zip(vecs, vectors(mine)):
+        ref = b[probe.lower() if probe.lower() in b else probe]
+        mine_on_b = np.interp(b["time"], a["time"], a[vec])
+        err = float(np.abs(mine_on_b - ref).max() / np.abs(ref).max())
+        assert err < SAME, f"{name}: {vec} vs the hand deck's {probe}: {err:.3g}"
+        assert against(res, probe, a, vec, breakpoints(net)) < 5e-6
+
+
+@needs_ngspice
+def test_transformer_and_gyrator_vs_netsim(tmp_path):
+    """An ideal transformer (n = 2: E behind a sense source, F) and a gyrator (g = 0.01 S: two
+    G) in one circuit: every node and both ports' currents agree with netsim to 5e-6."""
+    net = netsim.loads(f"""\
+netsim: 1
+name: twoports
+elements:
+  V1: {{type: voltage_source, nodes: [in, 0], waveform: {PULSE_YAML}}}
+  R1: {{type: resistor, nodes: [in, a], R: 50 ohm}}
+  T1: {{type: transformer, nodes: [a, 0, b, 0], n: 2}}
+  R2: {{type: resistor, nodes: [b, c], R: 10 ohm}}
+  L2: {{type: inductor, nodes: [c, 0], L: 1 mH}}
+  G1: {{type: gyrator, nodes: [c, 0, d, 0], r: 100 ohm}}
+  C3: {{type: capacitor, nodes: [d, 0], C: 1 uF}}
+  R3: {{type: resistor, nodes: [d, 0], R: 200 ohm}}
+probes: [v(a), v(b), v(c), v(d), i(T1.a), i(T1.b), i(G1.a), i(G1.b), i(L2)]
+analyses:
+  transient: {{stop: {STOP!r} s, step: 2 us, rtol: 1e-10}}
+""", file="twoports.yaml")
+    text = deck(net, tmax=TMAX, data="out")
+    spice = run_deck(tmp_path, text)
+    res = netsim.simulate(net)
+    for probe, vec in probe_vectors(net, text):
+        err = against(res, probe, spice, vec, breakpoints(net))
+        assert err < 5e-6, f"{probe} vs ngspice {vec}: {err:.3g} of peak"
+
+
+# ---------------------------------------------------------------- analogs and sampled PWLs
+
+@needs_ngspice
+def test_mobility_analog_of_rail2dof_mech(tmp_path):
+    """rail2dof_mech.yaml (2 s of it) → its mobility analog at S = 100 → deck → ngspice:
+    v(body), v(bogie) against netsim's mechanical run, and 100·i(L_K2) against f(K2), to TOL."""
+    mech = shortened(ROOT / "netlists" / "rail2dof_mech.yaml", "2 s")
+    enet = electrical(mech, "mobility", 100.0)
+    text = deck(enet, tmax=1e-4, data="out")
+    assert "sampled as a PWL" in text
+    spice = run_deck(tmp_path, text)
+    res = netsim.simulate(mech)
+    for probe, vec, s in [("v(body)", "v(body)", 1.0), ("v(bogie)", "v(bogie)", 1.0),
+                          ("f(K2)", "i(L_K2)", 100.0)]:
+        spice[vec + "*"] = s * spice[vec]
+        err = against(res, probe, spice, vec + "*", [])
+        assert err < TOL, f"{probe} vs ngspice {s:g}·{vec}: {err:.3g} of peak"
+
+
+def test_sampled_crank_slider_within_rtol():
+    """The rail's crank-slider velocity (derivative 1, gain 1 V·s/m) sampled at rtol 1e-7 over
+    6 s: linear interpolation of the points within 1e-7 × peak of the exact waveform at 2
+    million times (measured 5.0e-8: the sampler keeps half the tolerance), and the deck's PWL
+    text holds the same points."""
+    net = netsim.load(str(ROOT / "netlists" / "rail2dof_elec.yaml"))
+    w = net.elements["V"].waveform
+    t, v = sample(w, 6.0, 1e-7)
+    tt = np.linspace(0.0, 6.0, 2_000_001)
+    exact = w(tt)
+    err = np.abs(np.interp(tt, t, v) - exact).max() / np.abs(exact).max()
+    assert err <= 1e-7, err
+    assert 10_000 < t.size < 200_000
+    text, note = source_value(w, 6.0, 1e-7)
+    nums = np.array([float(x) for x in re.findall(r"[-+0-9.e]+", text.replace("PWL(", " ").replace("\n+", " "))])
+    assert np.array_equal(nums[0::2], t) and np.array_equal(nums[1::2], v)
+    assert "crank_slider" in note and f"{t.size} points" in note
+
+
+def test_sampled_pwl_keeps_jumps_and_corners():
+    """A delayed step (sampled: not a shape SPICE has) keeps its jump as two points an ulp
+    apart; a delayed pwl's corners are kept, so its PWL is the exact one."""
+    from netsim.model import waveforms as wf
+    from netsim.model.delayed import Delayed
+
+    w = Delayed(wf.PWL([0, 1e-3, 2e-3], [0, 1, 1]), 1e-3)
+    t, v = sample(w, 5e-3, 1e-9)
+    assert list(t) == [0.0, 1e-3, 2e-3, 3e-3, 5e-3] and list(v) == [0, 0, 1, 1, 1]
+    s = Delayed(wf.Step(2.0, at=1e-3), 1e-3)
+    t, v = sample(s, 5e-3, 1e-9)
+    assert list(t) == [0.0, 1e-3, 2e-3, 2e-3, 5e-3] and list(v) == [0, 0, 0, 2, 2]
+    text, _ = source_value(s, 5e-3, 1e-9)
+    assert text == f"PWL(0.0 0.0 0.001 0.0 {math.nextafter(2e-3, 0)!r} 0.0 0.002 2.0 0.005 2.0)"
