@@ -58,10 +58,10 @@ class StateSpaceModel:
         The transient's consistent start (t = 0) in these coordinates; None where a minimal
         realisation dropped a part of it that the outputs see.
     orders : list of int
-        Per input, how many times the drive is differentiated to give it (−1 for a
-        displacement source's waveform).
+        Per input, how many times the drive is differentiated to give it (``derivative``,
+        less 1 for a displacement source's waveform: −1).
     removed : int
-        States removed by the minimal realisation.
+        States removed by the minimal realisation (and `without_modes`).
     """
 
     A: np.ndarray
@@ -174,7 +174,7 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
     outs = [None] if outputs is None else [outputs] if isinstance(outputs, str) else list(outputs)
     probes = list(net.probes) if outputs is None and net.probes else \
         [output_probe(net, o, pos, picked[0][0] if picked else None) for o in outs]
-    from ..engine.signals import Inputs, prepare
+    from ..engine.signals import prepare
 
     tr = net.analyses.get("transient")
     prep = prepare(net, probes, tr.initial if tr is not None and hasattr(tr, "initial") else ())
