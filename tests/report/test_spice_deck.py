@@ -374,3 +374,96 @@ def test_sampled_pwl_keeps_jumps_and_corners():
     assert list(t) == [0.0, 1e-3, 2e-3, 2e-3, 5e-3] and list(v) == [0, 0, 0, 2, 2]
     text, _ = source_value(s, 5e-3, 1e-9)
     assert text == f"PWL(0.0 0.0 0.001 0.0 {math.nextafter(2e-3, 0)!r} 0.0 0.002 2.0 0.005 2.0)"
+
+
+# ---------------------------------------------------------------- the hand decks of the other tests
+
+def engine_hand_deck(lines, tstop, tmax, vecs) -> str:
+    """tests/engine/test_ngspice.py's ngspice() deck: its options, `tran TMAX TSTOP 0 TMAX uic`
+    in the .control block, wrdata of the vectors."""
+    return "\n".join(["* hand", *lines, HAND_OPTS, ".control", "set wr_singlescale",
+                      "set wr_vecnames", "set numdgt=15", f"tran {tmax!r} {tstop!r} 0 {tmax!r} uic",
+                      f"wrdata out_tran.txt {' '.join(vecs)}", ".endc", ".end", ""])
+
+
+# test_ngspice.py's decks of the three examples (its lines, its TMAX)
+ENGINE_DECKS = {
+    "rc_step": (["V1 in 0 PWL(0 0 0.000999999 0 0.001 5.0)", "R1 in out 1000.0", "C1 out 0 1e-06"],
+                8e-3, 1e-6, ["v(in)", "v(out)", "i(V1)"]),
+    "rlc_series": (["V1 in 0 PWL(0 0 0.000999999 0 0.001 1.0)", "R1 in a 20.0", "L1 a out 0.01",
+                    "C1 out 0 1e-06"], 11e-3, 5e-7, ["v(out)", "v(a)", "i(L1)", "i(V1)"]),
+    "rlc_ladder": (["V1 in 0 PULSE(0 1 0.1m 20u 20u 0.5m 2m)", "R1 in a1 5.0", "L1 a1 n1 0.002",
+                    "C1 n1 0 1e-06", "R2 n1 a2 5.0", "L2 a2 n2 0.002", "C2 n2 0 1e-06",
+                    "R3 n2 a3 5.0", "L3 a3 out 0.002", "C3 out 0 1e-06", "RL out 0 50.0"],
+                   6e-3, 1e-7, ["v(in)", "v(n1)", "v(out)", "i(L1)", "i(L3)", "i(V1)"]),
+}
+
+
+@needs_ngspice
+@pytest.mark.parametrize("case", sorted(ENGINE_DECKS))
+def test_examples_as_the_engine_hand_decks(tmp_path, case):
+    """The writer's deck of each example, with test_ngspice.py's TMAX as output step and TMAX
+    (so that ngspice takes the same steps), gives ngspice's answer to that test's hand deck to
+    SAME of peak. The hand decks ramp a step over the 1 ns before it, the writer over an ulp:
+    to first order the hand deck's response leads by 0.5 ns, so the writer's is read 0.5 ns
+    later (measured without that shift: 2.8e-6 of peak on rlc_series). On rlc_series the two
+    jumps still make ngspice take different steps after t0, and its trapezoidal error,
+    (ω0·TMAX)²/12 = 2e-6 of peak, differs between them: measured 8.2e-7, tolerance 2e-6."""
+    import dataclasses
+
+    lines, tstop, tmax, vecs = ENGINE_DECKS[case]
+    net = netsim.load(str(EXAMPLES / f"{case}.yaml"))
+    net.analyses["transient"] = dataclasses.replace(net.analyses["transient"], step=tmax)
+    net.probes = [p for p in net.probes if p.ref.letter in "vf"] + [
+        netsim_probe(net, "i(V1)")]
+    mine = deck(net, tmax=tmax, data="out")
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "hand").mkdir()
+    a = run_deck(tmp_path / "mine", mine)
+    b = run_deck(tmp_path / "hand", engine_hand_deck(lines, tstop, tmax, vecs))
+    named = dict(probe_vectors(net, mine))
+    lead = 0.0 if case == "rlc_ladder" else 0.5e-9
+    for vec in vecs:
+        va = a[named.get(vec, vec)]
+        keep = (b["time"] < 1e-3 - 2e-9) | (b["time"] > 1e-3 + 2e-9)   # not inside the ramps
+        ref = b[vec][keep]
+        got = np.interp(b["time"][keep] + lead, a["time"], va)
+        err = float(np.abs(got - ref).max() / np.abs(ref).max())
+        assert err < {"rlc_series": 2e-6}.get(case, SAME), f"{case}: {vec}: {err:.3g} of peak"
+
+
+def netsim_probe(net, text):
+    from netsim.model.analyses import resolve_probe
+
+    return resolve_probe(net, text, net.where())
+
+
+@needs_ngspice
+@pytest.mark.parametrize("family", ["ladder", "chain"])
+def test_benchmark_decks_as_the_writer(tmp_path, family):
+    """benchmarks/circuits.py's spice_deck (default tolerances, `.tran STEP STOP`, no uic) and
+    the writer's deck of its netsim netlist with the same choices (`tmax=0, options=False,
+    uic=False`; the chain through its mobility analog at scale 1): ngspice's answers equal to
+    SAME of peak, on 4 sections."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    try:
+        import circuits
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    c = circuits.circuit(family, 4)
+    # the sine's amplitude with its unit: the dual of a plain-number velocity waveform fails today
+    text = circuits.netsim_netlist(c, 1e-6).replace("amplitude: 1.0,", "amplitude: 1.0 m/s,")
+    net = electrical(netsim.loads(text, file=f"{c.name}.yaml"))
+    mine = deck(net, tmax=0, options=False, uic=False, data="out")
+    assert f".tran {c.step!r} {c.stop!r}\n" in mine and ".options" not in mine
+    (tmp_path / "mine").mkdir()
+    (tmp_path / "hand").mkdir()
+    a = run_deck(tmp_path / "mine", mine)
+    hand = tmp_path / "hand" / "out_tran.txt"
+    b = run_deck(tmp_path / "hand", circuits.spice_deck(c, str(hand)))
+    for vec in c.spice_vectors:
+        err = float(np.abs(np.interp(b["time"], a["time"], a[vec]) - b[vec]).max()
+                    / np.abs(b[vec]).max())
+        assert err < SAME, f"{c.name}: {vec}: {err:.3g} of peak"
