@@ -149,6 +149,12 @@ def deck(net, *, tmax: float | None = None, pwl_rtol: float | None = None,
                                                       PWL_RTOL_FLOOR)
     elements(d, stop, rtol)
     saved, lost = probes(d)
+    if getattr(d, "ac_probes", None) is not None:
+        d.ac_saved, ac_lost = probes(d, d.ac_probes)
+        lost += [x for x in ac_lost if x not in lost]
+        saved_all = saved + [x for x in d.ac_saved if x not in saved]
+    else:
+        saved_all = saved
     tail = analyses(d, tr, tmax, saved, data if data != "" else net.name, uic, save)
     opts = dict(OPTIONS, reltol=max(tr.rtol if tr is not None else 1e-6, RELTOL_FLOOR))
     opts.update(options or {})
@@ -160,7 +166,7 @@ def deck(net, *, tmax: float | None = None, pwl_rtol: float | None = None,
     head += ["* ground is node 0"] if any(
         GROUND in e.nodes for e in net.elements.values()) else []
     head += [f"* {note}" for note in d.notes]
-    head += [f"* probe {p} is {vec}" for p, vec in saved if vec != p]
+    head += [f"* probe {p} is {vec}" for p, vec in saved_all if vec != p]
     head += [f"* probe {p} is not saved: {why}" for p, why in lost]
     out = head + d.lines
     if opts:

@@ -8,6 +8,7 @@ from .spice_waves import num, source_value
 
 LETTER = {K.A: "C", K.T: "L", K.D: "R", K.ACROSS_SOURCE: "V", K.THROUGH_SOURCE: "I",
           K.MUTUAL: "K"}      # the SPICE letter of each one-element kind
+BRANCH = (K.T, K.ACROSS_SOURCE, K.CONTROLLED_ACROSS)   # kinds whose current ngspice names i(X)
 PORT = "ab"            # a coupler's port names, as netsim writes them in probes (X.a, X.b)
 
 
@@ -19,9 +20,12 @@ def _drive(el):
     return Derived(el.waveform, derivative=d) if d else el.waveform
 
 
-def _senses(net) -> set:
-    """(element, port) pairs whose current a controlled source reads and SPICE cannot: every
-    current control but of an independent voltage source (H and F read only those)."""
+def _senses(d) -> set:
+    """(element, port) pairs that get a 0 V sense source: every current a controlled source
+    reads but an independent voltage source's (H and F read only those), and every current
+    an ac output asks of an element without a branch current (ngspice's ac keeps no device
+    currents such as @r1[i])."""
+    net = d.net
     out = set()
     for el in net.elements.values():
         ctrl = el.control
@@ -30,6 +34,11 @@ def _senses(net) -> set:
         x = net.elements[ctrl.ref.targets[0]]
         if x.kind != K.ACROSS_SOURCE:
             out.add((x.name, ctrl.ref.port or 0))
+    for pr in getattr(d, "ac_probes", None) or ():
+        if pr.ref.letter == "f":
+            x = net.elements[pr.ref.targets[0]]
+            if x.kind not in BRANCH or len(x.etype.ports) > 1:
+                out.add((x.name, pr.ref.port or 0))
     return out
 
 
@@ -42,7 +51,7 @@ def _initial(net) -> dict:
 def elements(d, stop: float, rtol: float) -> None:
     """Every element's line(s), in netlist order; sense sources where a control needs them."""
     net = d.net
-    sensed = _senses(net)
+    sensed = _senses(d)
     for el in net.elements.values():   # names first: a control may name a later element
         k = el.kind
         if k in (K.TRANSFORMER, K.GYRATOR):
@@ -158,11 +167,12 @@ def _ic(net, el, init):
     return None
 
 
-def probes(d) -> tuple:
-    """The probes as ngspice vectors: [(probe text, vector)], and [(probe text, why not)]."""
+def probes(d, which=None) -> tuple:
+    """The probes (default the netlist's) as ngspice vectors: [(probe text, vector)], and
+    [(probe text, why not)]."""
     net = d.net
     saved, lost = [], []
-    for pr in net.probes:
+    for pr in net.probes if which is None else which:
         ref = pr.ref
         if ref.letter == "v":
             a = d.n(ref.targets[0])
@@ -189,7 +199,7 @@ def _current(d, el, port: int) -> str:
         name = d.elem[el.name + ".b"] if port else d.elem[el.name]
         return f"@{name.lower()}[i]"
     name = d.elem[el.name]
-    if k in (K.T, K.ACROSS_SOURCE, K.CONTROLLED_ACROSS):
+    if k in BRANCH:
         return f"i({name})"
     if k == K.THROUGH_SOURCE:
         return f"@{name.lower()}[current]"
@@ -210,8 +220,9 @@ def analyses(d, tr, tmax, saved, stem, uic=True, save=True) -> list:
             raise InputError(f"spice: initial {text}: SPICE sets node voltages and inductor"
                              " currents only", pos)
     vecs = [v for _, v in saved]
-    if vecs and save:
-        out.append(".save " + " ".join(dict.fromkeys(vecs)))
+    ac_vecs = [v for _, v in getattr(d, "ac_saved", [])]
+    if (vecs or ac_vecs) and save:
+        out.append(".save " + " ".join(dict.fromkeys(vecs + ac_vecs)))
     runs = []
     if tr is not None:
         step = tr.step
@@ -230,12 +241,14 @@ def analyses(d, tr, tmax, saved, stem, uic=True, save=True) -> list:
     if ac:
         out += ac
         runs.append("ac")
-    if stem is None or not vecs:
+    written = {"tran": vecs, "ac": ac_vecs}
+    if stem is None or not any(written[an] for an in runs):
         return out
     out += [".control", "set wr_singlescale", "set wr_vecnames", "set numdgt=15", "run"]
-    for k, an in enumerate(runs, start=1):
-        out.append(f"setplot {an}1")
-        out.append(f"wrdata {stem}_{an}.txt {' '.join(dict.fromkeys(vecs))}")
+    for an in runs:
+        if written[an]:
+            out.append(f"setplot {an}1")
+            out.append(f"wrdata {stem}_{an}.txt {' '.join(dict.fromkeys(written[an]))}")
     out += [".endc"]
     return out
 
@@ -250,13 +263,14 @@ def ac_setup(d) -> None:
         return
     from ..analysis.drive import pick_source
     from ..analysis.responses import ac_grid
-    from ..model.freq_spec import source_name, where
+    from ..model.freq_spec import ac_outputs, source_name, where
 
     spec, pos = an.spec, an.pos
     name = source_name(spec, "input", "ac") if spec.get("input") is not None else None
     src, _ = pick_source(net, name, where(spec, "input", pos) if "input" in spec else pos)
     f, per = ac_grid(net, spec, pos, src)
     d.ac_input = src.name
+    d.ac_probes = ac_outputs(net, spec, pos)
     if per is None:   # N total, log-spaced: the decade count that puts them on ngspice's grid
         decades = math.log10(f[-1] / f[0]) if f.size > 1 else 1.0
         per = max(1, round((f.size - 1) / decades)) if decades > 0 else 1

@@ -467,3 +467,48 @@ def test_benchmark_decks_as_the_writer(tmp_path, family):
         err = float(np.abs(np.interp(b["time"], a["time"], a[vec]) - b[vec]).max()
                     / np.abs(b[vec]).max())
         assert err < SAME, f"{c.name}: {vec}: {err:.3g} of peak"
+
+
+AC_NET = """\
+netsim: 1
+name: rlc_ac
+elements:
+  V1: {type: voltage_source, nodes: [in, ground], waveform: {shape: step, value: 1 V, at: 1 ms}}
+  R1: {type: resistor, nodes: [in, a], R: 20 ohm}
+  L1: {type: inductor, nodes: [a, out], L: 10 mH}
+  C1: {type: capacitor, nodes: [out, ground], C: 1 uF}
+  T1: {type: transformer, nodes: [out, 0, sec, 0], n: 0.5}
+  R2: {type: resistor, nodes: [sec, 0], R: 1 kohm}
+analyses:
+  transient: {stop: 2 ms, step: 5 us}
+  ac: {start: 100 Hz, stop: 10 kHz, points: 10, input: V1, outputs: [v(out), i(L1), v(sec), i(R2)]}
+probes: [v(out)]
+"""
+
+
+@needs_ngspice
+def test_ac_against_netsim_frequency_response(tmp_path):
+    """`.ac dec 10 100 10k` with AC 1 on the input, its outputs saved beside the transient's
+    probes: ngspice's complex responses equal netsim's direct solve (analysis.responses) at
+    every frequency to 1e-9 of their peak (both are one linear solve per frequency; measured
+    below 1e-12)."""
+    from netsim.analysis.responses import frequency_response
+
+    net = netsim.loads(AC_NET, file="rlc_ac.yaml")
+    text = deck(net, data="out")
+    assert "V1 in 0 PWL(0.0 0.0 0.0009999999999999998 0.0 0.001 1.0) AC 1" in text
+    assert ".ac dec 10 100.0 10000.0" in text
+    run_deck(tmp_path, text)
+    out = tmp_path / "out_ac.txt"
+    head = out.read_text().splitlines()[0].split()
+    data = np.loadtxt(out, skiprows=1)
+    f = data[:, 0]
+    assert f.size == 21 and f[0] == 100.0 and abs(f[-1] - 1e4) < 1e-9
+    outputs = ["v(out)", "i(L1)", "v(sec)", "i(R2)"]
+    H, _, _ = frequency_response(net, f, "V1", outputs)
+    named = dict(re.findall(r"^\* probe (\S+) is (\S+)$", text, re.M))
+    for k, probe in enumerate(outputs):
+        col = head.index(named.get(probe, probe))
+        z = data[:, col] + 1j * data[:, col + 1]
+        err = np.abs(z - H[k]).max() / np.abs(H[k]).max()
+        assert err < 1e-9, f"{probe}: {err:.3g}"
