@@ -104,6 +104,7 @@ class MissingDependency(InputError):
 # the top-level module -> (pip extra, what needs it); pyproject.toml's optional-dependencies
 EXTRAS = {
     "sympy": ("symbolic", "symbolic transfer functions (netsim tf --symbolic)"),
+    "control": ("control", "python-control systems (netsim.to_control)"),
     "mpmath": ("symbolic", "symbolic transfer functions (netsim tf --symbolic)"),
     "dask": ("dask", "sweeps on Dask (netsim sweep --dask/--scheduler)"),
     "distributed": ("dask", "sweeps on Dask (netsim sweep --dask/--scheduler)"),

@@ -148,14 +148,16 @@ def cmd_dual(args) -> int:
     """Write the analog netlist of the other domain (stdout, or -o FILE)."""
     from ..model.netlist import load, loads
     from ..analogies.dual import build, dual_name, write
+    from ..analogies.options import parse_domains, parse_scales
     from ..model.results import atomic_write, check_name, check_writable
 
+    scale = parse_scales(args.scale)
     net = load(args.netlist, overrides=overrides(args.set))
     check_name(net, os.path.dirname(args.output or "") or ".",
-               len(dual_name(net.name, args.analogy, args.scale)) - len(net.name))
+               len(dual_name(net.name, args.analogy, scale)) - len(net.name))
     if args.output:
         check_writable(args.output, what="the netlist")
-    d = build(net, args.analogy, args.scale)
+    d = build(net, args.analogy, scale, domains=parse_domains(args.domains), to=args.to)
     text = write(d, args.output)
     loads(text, file=args.output or "<dual>")   # what we write must load
     for p in d.unpaired:
@@ -163,8 +165,11 @@ def cmd_dual(args) -> int:
               file=sys.stderr)
     if args.output:
         atomic_write(args.output, lambda fh: fh.write(text), what="the netlist")
+        S = d.scale
+        at = (f"scale {S:g}" if not isinstance(S, dict)
+              else "scales " + ", ".join(f"{k} {v:g}" for k, v in S.items()))
         print(f"wrote {args.output}: {len(d.elements)} elements, {d.analogy} analog of {net.name}"
-              f" at scale {args.scale:g}", file=sys.stderr)
+              f" at {at}", file=sys.stderr)
     else:
         sys.stdout.write(text)
     return EXIT_OK
@@ -216,8 +221,13 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--analogy", choices=("mobility", "impedance"), default="mobility",
                    help="mobility (force-current, same topology; default) or impedance"
                    " (force-voltage, planar dual)")
-    d.add_argument("--scale", type=_positive_float, default=1.0, metavar="S",
-                   help="impedance scale S of the analogy (default 1; the paper uses 100)")
+    d.add_argument("--scale", action="append", metavar="S|DOMAIN=S",
+                   help="impedance scale S of the analogy (default 1; the paper uses 100);"
+                   " DOMAIN=S gives one converted domain its own (repeatable)")
+    d.add_argument("--domains", metavar="D1,D2",
+                   help="convert only these domains into electrical (default: every other one)")
+    d.add_argument("--to", metavar="DOMAIN",
+                   help="convert an electrical network back into this domain (translational)")
     d.add_argument("-o", "--output", metavar="OUT.yaml", help="write here (default: stdout)")
     d.add_argument("--set", action="append", metavar="NAME=VALUE",
                    help="override a parameter (the generated netlist carries the value)")

@@ -26,6 +26,8 @@ SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netlist.
 GROUND = {"anyOf": [{"type": "string", "pattern": "^\\s*([Gg][Rr][Oo][Uu][Nn][Dd]|[Gg][Nn][Dd]|0)\\s*$"},
                    {"const": 0}], "description": "ground: ground or gnd in any case, or 0"}
 _VALUE = {"$ref": "#/$defs/value"}
+_SCALE_PAIR = {"type": "object", "properties": {"across": _VALUE, "through": _VALUE},
+               "additionalProperties": False}
 _NAME = {"anyOf": [{"type": "string", "minLength": 1}, {"type": "integer"}]}
 
 
@@ -230,8 +232,10 @@ def _top() -> dict:
         "analog_of": {"type": "string", "description": "the netlist this one is the analog of"},
         "map": {"type": "object", "additionalProperties": _NAME,
                 "description": "this netlist's probes, nodes or elements -> the other's"},
-        "scale": {"type": "object", "properties": {"across": _VALUE, "through": _VALUE},
-                  "additionalProperties": False},
+        "scale": {"anyOf": [_SCALE_PAIR, {
+            "type": "object", "propertyNames": {"enum": sorted(domains())},
+            "additionalProperties": _SCALE_PAIR,
+            "description": "per converted domain: {translational: {across: .., through: ..}, ...}"}]},
     }
     missing = [k for k in TOP_KEYS if k not in known]
     if missing:  # a new top-level key in the engine must get its schema here (a test says so)
