@@ -1,9 +1,11 @@
 #!/usr/bin/env python
-"""netsim vs ngspice on RLC ladders and mass-spring-damper chains — one command.
+"""netsim vs ngspice on RLC ladders, mass-spring-damper chains and motor chains (couplers:
+DC motors on gears, benchmarks/motors.py) — one command.
 
     python benchmarks/run.py                       # default: N = 10,100,1000,10000,100000, 3 repeats
     python benchmarks/run.py --quick               # N <= 1000, 1 repeat (about a minute)
     python benchmarks/run.py --sizes 10,1000,10000 --repeat 3 --families ladder,chain
+    python benchmarks/run.py --families motors --sizes 10,100,1000 --step-cost ''
 
 For each family and N it writes the same circuit as a netsim netlist and an ngspice deck
 (benchmarks/out/), runs both as whole processes (`python -m netsim run X.yaml --out DIR

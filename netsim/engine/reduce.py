@@ -118,6 +118,7 @@ def reduce_system(E, G, B, names=None) -> Reduced:
     E0 = E.copy()
     Bs = [B * dr[:, None]]
     H_rows, H_k = [], []
+    rowmap = np.eye(n)          # the current rows as combinations of the network's equations
     for _ in range(n + 2):
         # row-compress E by a nonsingular W (E balanced on its own): W·E = [E1; 0]
         P, _q, U, _s, _vt, r = _rank_svd(E) if n else (None, None, np.eye(0), None, None, 0)
@@ -130,7 +131,7 @@ def reduce_system(E, G, B, names=None) -> Reduced:
         size = (np.abs(W[r:]) @ np.abs(G)).max(axis=1, initial=0) if n - r else np.zeros(0)
         zero = np.abs(G2).max(axis=1, initial=0) <= RANK_TOL * np.maximum(size, 1e-300)
         if zero.any():
-            raise SimulationError(_singular_message(W[r:][zero], names))
+            raise SimulationError(_singular_message(W[r:][zero] @ rowmap, names))
         M = np.vstack([E1, G2])
         if n == 0 or _rank_svd(M)[5] == n:
             break
@@ -139,6 +140,7 @@ def reduce_system(E, G, B, names=None) -> Reduced:
         H_k.append(B2)
         E = M
         G = np.vstack([G1, np.zeros_like(G2)])
+        rowmap = W @ rowmap
         K = len(Bs) + 1
         B1 = _pad(B1, K, (r, nu))
         B2s = [np.zeros((n - r, nu))] + B2
@@ -161,7 +163,8 @@ def reduce_system(E, G, B, names=None) -> Reduced:
         X21 = la.solve(G22, G21) if n - r else np.zeros((0, r))
         XB2 = [la.solve(G22, b) if n - r else np.zeros((0, nu)) for b in B2]
     except la.LinAlgError:
-        raise SimulationError("the algebraic part of the network is singular") from None
+        rows = la.null_space(G22.T).T @ (W[r:] @ rowmap)      # the algebraic rows that cancel
+        raise SimulationError(_singular_message(rows, names)) from None
     A = -la.solve(E11, G11 - G12 @ X21) if r else np.zeros((0, 0))
     Bk = [la.solve(E11, b1 - G12 @ xb) if r else np.zeros((0, nu)) for b1, xb in zip(B1, XB2)]
     T = (V1 - V2 @ X21) * dc[:, None]

@@ -98,6 +98,8 @@ def _pencil_check(net):
     from .reduce import ruiz_scaling
 
     s = assemble(net, probes=[])
+    if index_one_pencil(s.E, s.G):  # index 1 (the cheap sparse test) implies a regular pencil
+        return
     rows = cols = None
     if s.n <= DENSE_NAMES:
         import scipy.linalg as la
