@@ -247,8 +247,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sizes", default="10,100,1000,10000,100000",
                     help="comma-separated section counts N (default %(default)s)")
-    ap.add_argument("--families", default="ladder,chain,motors",
-                    help="ladder,chain,motors (default all three)")
+    ap.add_argument("--families", default="ladder,chain",
+                    help="ladder,chain,motors (default ladder,chain; motors: ngspice takes\n"
+                         " about 3 minutes at N = 1000 and grows faster than N)")
     ap.add_argument("--repeat", type=int, default=3, help="runs per measurement; medians (default 3)")
     ap.add_argument("--rtol", default="1e-4,1e-3", help="netsim rtol values, one row each (default %(default)s)")
     ap.add_argument("--quick", action="store_true", help="N <= 1000, --repeat 1, no per-step section")
