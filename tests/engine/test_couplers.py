@@ -309,3 +309,16 @@ def test_reduce_names_the_laws_that_cancel():
     G = np.array([[1.0, 0, 1, 1], [0, 1, -2, -2], [1, -2, 0, 0], [1, -2, 0, 0]])
     with pytest.raises(SimulationError, match=r"T1, T2"):
         reduce_system(np.zeros((4, 4)), G, np.zeros((4, 1)), ["v(x)", "v(b)", "f(T1)", "f(T2)"])
+
+
+def test_reduce_names_the_laws_after_a_differentiation():
+    """Two across sources on one capacitor, by hand (unknowns v(a), f(V1), f(V2)): their rows
+    are independent of E's until they are differentiated, then they cancel; the message still
+    names them (the rows are traced back to the network's equations)."""
+    from netsim.engine.reduce import reduce_system
+
+    E = np.diag([2.0, 0, 0])
+    G = np.array([[0, 1.0, 1], [1, 0, 0], [1, 0, 0]])
+    B = np.array([[0, 0], [1.0, 0], [0, 1]])
+    with pytest.raises(SimulationError, match=r"laws of V1, V2"):
+        reduce_system(E, G, B, ["v(a)", "f(V1)", "f(V2)"])
