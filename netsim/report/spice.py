@@ -27,7 +27,7 @@ import re
 
 from ..errors import InputError
 from ..model.probes import GROUND
-from .spice_waves import num
+from .spice_waves import EDGE, num
 
 OPTIONS = {"reltol": None, "abstol": 1e-15, "vntol": 1e-12, "chgtol": 1e-20}
 RELTOL_FLOOR = 1e-7     # ngspice's reltol: netsim's rtol, not below this (as netsim's tests run it)
@@ -147,6 +147,13 @@ def deck(net, *, tmax: float | None = None, pwl_rtol: float | None = None,
     stop = tr.stop if tr is not None else 1.0
     rtol = pwl_rtol if pwl_rtol is not None else max(tr.rtol if tr is not None else 1e-6,
                                                       PWL_RTOL_FLOOR)
+    if tr is None:
+        big = stop
+    elif tmax is None:
+        big = tr.step / 10
+    else:
+        big = tmax or min(tr.step, (tr.stop - tr.start) / 50)   # 0: ngspice's own TMAX
+    d.edge = EDGE * big
     elements(d, stop, rtol)
     saved, lost = probes(d)
     if getattr(d, "ac_probes", None) is not None:

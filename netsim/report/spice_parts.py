@@ -79,7 +79,7 @@ def elements(d, stop: float, rtol: float) -> None:
             ic = _ic(net, el, init)
             d.lines.append(line + (f" IC={num(ic)}" if ic is not None else ""))
         elif k in (K.ACROSS_SOURCE, K.THROUGH_SOURCE):
-            value, note = source_value(_drive(el), stop, rtol)
+            value, note = source_value(_drive(el), stop, rtol, d.edge)
             if note:
                 d.notes.append(f"{name}: {note}")
             ac = " AC 1" if ac_input == el.name else ""

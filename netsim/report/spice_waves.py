@@ -2,11 +2,16 @@
 SPICE's shape is netsim's, else a PWL sampled adaptively to a tolerance (`netsim spice`).
 
 netsim's waveforms are right-continuous: at a jump the source already has its new value.
-SPICE has no jump: a PWL jump is written as two points an ulp apart (the first at the float
-just below the jump time, holding the old value), which ngspice runs as the ideal jump (its
-answer equals a 1e-12 s ramp's, and agrees with the closed form of an RC step to ngspice's
-own trapezoidal error); a PULSE edge of zero rise or fall gets a ramp of `EDGE` × the run's
-stop time that ends at the corner (SPICE's PULSE needs a rise, and replaces 0 by its TSTEP).
+SPICE has no jump: a jump is written as a ramp of `edge` seconds that ends at the jump time.
+The deck takes edge = EDGE × its TMAX: ngspice merges breakpoints closer than 5e-5 × TMAX,
+and a PWL whose points come closer than that (two points an ulp apart) loses its later
+breakpoints (ngspice steps over the PWL's next corners, 7e-5 of peak on a test circuit). The
+ramp's cost is a lead of edge/2: (edge/2)/τ of peak on a time constant τ (1e-7 on rc_step).
+A pulse with a zero rise or fall is written as the PWL of its corners (ngspice sets no
+breakpoint at the fall of a PULSE whose fall is 1e-12 s, and steps over it); a train of more
+than PULSE_AS_PWL corners as a PULSE with ramps of `edge` (SPICE's PULSE needs edges, and
+replaces 0 by its TSTEP). A PWL's last point before the run's end is repeated at the end
+(ngspice sets no breakpoint at a PWL's last point).
 
 Everything else (a crank-slider, a derivative of a waveform, a delayed shape...) is sampled:
 points where linear interpolation stays within ``rtol × peak`` of the exact waveform
@@ -18,7 +23,8 @@ import math
 
 import numpy as np
 
-EDGE = 1e-12          # a PULSE's zero rise or fall, as a fraction of the run's stop time
+EDGE = 2e-4           # a jump's ramp, as a fraction of ngspice's TMAX (4x its breakpoint merging)
+PULSE_AS_PWL = 10_000  # a pulse with a zero edge and at most this many corners is written as a PWL
 PER_LINE = 6           # PWL points per line (SPICE's `+` continues a line)
 MAX_SAMPLES = 5_000_000   # a sampled PWL longer than this is refused (the deck would be huge)
 
@@ -40,7 +46,7 @@ def _base(w):
     return w, gain
 
 
-def source_value(w, stop: float, rtol: float) -> tuple:
+def source_value(w, stop: float, rtol: float, edge: float | None = None) -> tuple:
     """The SPICE value text of waveform `w` over 0..stop and a comment (None when exact).
 
     Parameters
@@ -51,6 +57,8 @@ def source_value(w, stop: float, rtol: float) -> tuple:
         The run's end time (s): a sampled PWL covers 0..stop.
     rtol : float
         A sampled PWL stays within rtol × the waveform's peak of it.
+    edge : float, optional
+        The ramp a jump is written as, ending at the jump (s; default EDGE × stop / 1000).
 
     Returns
     -------
@@ -60,6 +68,7 @@ def source_value(w, stop: float, rtol: float) -> tuple:
     """
     from ..model import waveforms as wf
 
+    edge = EDGE * stop / 1000 if edge is None else float(edge)
     base, g = _base(w)
     kind = type(base)
     if kind is wf.Constant:
@@ -67,15 +76,23 @@ def source_value(w, stop: float, rtol: float) -> tuple:
     if kind is wf.Step:
         if base.at <= 0.0:
             return f"DC {num(g * base.value)}", None
-        return _pwl_text([0.0, base.at, base.at], [g * base.initial, g * base.initial, g * base.value]), None
+        return _pwl_text([0.0, base.at, base.at], [g * base.initial, g * base.initial, g * base.value],
+                         stop, edge), None
     if kind is wf.Sine:
         return _sine(base, g), None
+    if kind is wf.Pulse and base.rise > 0.0 and base.fall > 0.0:
+        return _pulse(base, g, stop, edge)
+    if kind is wf.Pulse and base.count_breakpoints(stop) <= PULSE_AS_PWL:
+        t, v = sample(w, stop, rtol)
+        return _pwl_text(t.tolist(), v.tolist(), stop, edge), (
+            f"a pulse with a zero edge written as a PWL of its {len(t)} corners (exact;"
+            " SPICE's PULSE needs edges, and ngspice steps over a fall of 1e-12 s)")
     if kind is wf.Pulse:
-        return _pulse(base, g, stop)
+        return _pulse(base, g, stop, edge)
     if kind in (wf.PWL, wf.Table):
-        return _pwl_text(base.times.tolist(), (g * base.values).tolist()), None
+        return _pwl_text(base.times.tolist(), (g * base.values).tolist(), stop, edge), None
     t, v = sample(w, stop, rtol)
-    return _pwl_text(t.tolist(), v.tolist()), (
+    return _pwl_text(t.tolist(), v.tolist(), stop, edge), (
         f"{describe(w)} sampled as a PWL of {len(t)} points: linear interpolation within"
         f" rtol {rtol:g} x its peak of the exact waveform")
 
@@ -101,11 +118,10 @@ def _sine(s, g) -> str:
             f" 0 {num(math.degrees(s.phase))})")
 
 
-def _pulse(p, g, stop) -> tuple:
-    """PULSE(V1 V2 TD TR TF PW PER); a zero edge becomes a ramp of EDGE·stop ending at the
+def _pulse(p, g, stop, eps) -> tuple:
+    """PULSE(V1 V2 TD TR TF PW PER); a zero edge becomes a ramp of `eps` ending at the
     corner (the delay or the width shortened by it); an infinite width or period one beyond
     the run."""
-    eps = EDGE * stop
     td, tr, tf, pw = p.delay, p.rise, p.fall, p.width
     notes = []
     if tr == 0.0:
@@ -127,19 +143,29 @@ def _pulse(p, g, stop) -> tuple:
     return text, note
 
 
-def _pwl_text(times, values) -> str:
+def _pwl_text(times, values, stop: float | None = None, edge: float = 0.0) -> str:
     """PWL(t1 v1 t2 v2 ...) from points whose times do not decrease: two equal times (a jump,
-    the later value from that time on) become an ulp apart; points before 0 are replaced by
-    the value at 0."""
+    the later value from that time on) become a ramp of `edge` ending at the jump (shorter
+    when the point before is nearer; an ulp at least); points before 0 are replaced by
+    the value at 0; a last point before `stop` gets the last value repeated at stop after it
+    (ngspice sets no breakpoint at a PWL's last point, and steps over that corner)."""
     t = [float(x) for x in times]
     v = [float(x) for x in values]
+    if stop is not None and t and t[-1] < stop:
+        t.append(float(stop))
+        v.append(v[-1])
     if t and t[0] < 0.0:
         v0 = float(np.interp(0.0, t, v, left=v[0]))
         keep = [k for k in range(len(t)) if t[k] > 0.0]
         t, v = [0.0] + [t[k] for k in keep], [v0] + [v[k] for k in keep]
+    while len(t) > 1 and t[0] == t[1] == 0.0:     # a jump at 0: the later value from 0 on
+        del t[0], v[0]
     for k in range(len(t) - 1, 0, -1):
         if t[k - 1] >= t[k]:
-            t[k - 1] = math.nextafter(t[k], -math.inf)
+            before = t[k - 2] if k >= 2 else 0.0
+            t[k - 1] = max(t[k] - edge, 0.5 * (before + t[k]))
+            if not t[k - 1] < t[k]:
+                t[k - 1] = math.nextafter(t[k], -math.inf)
     out, last = [], -math.inf
     for a, b in zip(t, v):
         if a <= last:     # a run of equal times: keep the first and the last
@@ -161,7 +187,7 @@ def sample(w, stop: float, rtol: float, peak: float | None = None):
     Each interval between breakpoints is bisected until the chord is within half the
     tolerance at its quarter points and midpoint (the chord's error of a smooth waveform is
     largest near the middle); at a breakpoint with a jump the left limit and the right value
-    are both kept (written an ulp apart by `_pwl_text`).
+    are both kept (written as a short ramp by `_pwl_text`).
 
     Returns
     -------

@@ -2,8 +2,8 @@
 atomically, the analog of a mechanical or multi-domain netlist, input errors as exit 2.
 
 Reference for the one run here: the closed form of rc_step, v(out) = 5(1 − e^(−(t − 1 ms)/1 ms)),
-against ngspice running the written deck (tolerance 1e-7 of peak: ngspice's own error at the
-deck's TMAX, measured 3.1e-8 in tests/report/test_spice_deck.py)."""
+against ngspice running the written deck (tolerance 2e-7 of peak: ngspice's own error at the
+deck's TMAX and the jump's 0.2 ns ramp, measured 1.0e-7 in tests/report/test_spice_deck.py)."""
 from __future__ import annotations
 
 import shutil
@@ -38,7 +38,7 @@ def test_set_overrides_a_parameter():
 @pytest.mark.skipif(NGSPICE is None, reason="ngspice is not installed")
 def test_output_file_runs_in_ngspice(tmp_path):
     """-o writes the deck (its wrdata file named after it) and says so on stderr; ngspice runs
-    it to the closed form within 1e-7 of peak."""
+    it to the closed form within 2e-7 of peak."""
     target = tmp_path / "rc.cir"
     status, out, err = run(["spice", RC, "-o", target])
     assert status == 0 and out == "" and f"wrote {target}" in err
@@ -50,7 +50,7 @@ def test_output_file_runs_in_ngspice(tmp_path):
     data = np.loadtxt(tmp_path / "rc_tran.txt", skiprows=1)
     t, v = data[:, 0], data[:, 2]
     ref = np.where(t >= 1e-3, 5.0 * (1 - np.exp(-(t - 1e-3) / 1e-3)), 0.0)
-    assert np.abs(v - ref).max() / 5.0 < 1e-7
+    assert np.abs(v - ref).max() / 5.0 < 2e-7
 
 
 def test_mechanical_netlist_as_its_analogs():

@@ -32,7 +32,7 @@ import pytest
 
 import netsim
 from netsim.report.spice import deck, electrical
-from netsim.report.spice_waves import sample, source_value
+from netsim.report.spice_waves import EDGE, sample, source_value
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "netlists" / "examples"
@@ -72,9 +72,18 @@ def breakpoints(net) -> list:
                    for b in el.waveform.breakpoints(stop)})
 
 
-def against(res, probe, spice, vec, bps) -> float:
-    """max |netsim − ngspice| / peak on netsim's samples from ngspice's first row on (at a
-    jump: ngspice's first sample at or after it)."""
+def jumps(net) -> list:
+    """The times in (0, stop] where a source's waveform jumps."""
+    stop = net.analyses["transient"].stop
+    return [b for b in breakpoints(net) if any(
+        el.waveform is not None and el.waveform(b) != el.waveform(b, left=True)
+        for el in net.elements.values())]
+
+
+def against(res, probe, spice, vec, bps, kinks=(), near=0.0) -> float:
+    """max |netsim − ngspice| / peak on netsim's samples from ngspice's first row on; at a
+    jump in `bps`, ngspice's first sample at or after it; samples within `near` of a time in
+    `kinks` left out (a corner where ngspice takes no step: its SIN's delay)."""
     t, ts, ys = res.t, spice["time"], spice[vec]
     ref = np.interp(t, ts, ys)
     for b in bps:
@@ -82,6 +91,8 @@ def against(res, probe, spice, vec, bps) -> float:
         if hit.size:
             ref[hit] = ys[min(np.searchsorted(ts, b), ts.size - 1)]
     keep = t >= ts[0]
+    for k in kinks:
+        keep &= np.abs(t - k) > near
     got = res[probe]
     return float(np.abs(got - ref)[keep].max() / np.abs(got).max())
 
@@ -89,8 +100,8 @@ def against(res, probe, spice, vec, bps) -> float:
 def probe_vectors(net, text) -> list:
     """(probe text, ngspice vector) of the probes the deck saves: the deck says each probe
     whose vector is not written as the probe ("* probe i(R1) is @r1[i]")."""
-    lost = {m.group(1) for m in re.finditer(r"^\* probe (\S+) is not saved", text, re.M)}
-    named = dict(re.findall(r"^\* probe (\S+) is (\S+)$", text, re.M))
+    lost = {m.group(1) for m in re.finditer(r"^\* probe (.+?) is not saved", text, re.M)}
+    named = dict(re.findall(r"^\* probe (.+?) is (\S+)$", text, re.M))
     pairs = [(p.text, named.get(p.text, p.text)) for p in net.probes if p.text not in lost]
     assert {v for _, v in pairs} == set(vectors(text))
     return pairs
@@ -135,28 +146,35 @@ def test_example_deck_vs_netsim(tmp_path, case):
 @needs_ngspice
 def test_ngspice_own_error_on_rc_step(tmp_path):
     """ngspice on the writer's rc_step deck against the closed form at its own points: below
-    1e-7 of peak (measured 3.1e-8); the jump at t0 is taken within 1e-12 s."""
+    2e-7 of peak (measured 1.0e-7: its trapezoidal error, 3e-8 at TMAX 1 µs, and the jump's
+    ramp of 2e-4 TMAX = 0.2 ns, which leads by 0.1 ns: 1e-7 on τ = 1 ms); ngspice steps onto
+    the jump's end, t0."""
     net = netsim.load(str(EXAMPLES / "rc_step.yaml"))
     spice = run_deck(tmp_path, deck(net, data="out"))
     t, v = spice["time"], spice["v(out)"]
     ref = np.where(t >= 1e-3, 5.0 * (1 - np.exp(-(t - 1e-3) / 1e-3)), 0.0)
-    assert np.abs(v - ref).max() / 5.0 < 1e-7
-    after = t[t >= 1e-3][0]
-    assert after - 1e-3 < 1e-12 and spice["v(in)"][t >= 1e-3][0] == 5.0
+    assert np.abs(v - ref).max() / 5.0 < 2e-7
+    assert 1e-3 in t and spice["v(in)"][t == 1e-3][0] == 5.0
 
 
 def test_step_and_jumps_written_exactly():
-    """A step is a PWL with the old value an ulp before the jump; a pwl's repeated time
-    likewise; a zero-rise pulse gets a ramp of 1e-12 × stop ending at the corner."""
+    """A step is a PWL ramp of `edge` ending at the jump, its last value held to the end; a
+    pwl's repeated time likewise; a zero-edge pulse is the PWL of its corners, a long train of
+    them a PULSE with `edge` ramps ending at the corners; a sine is SIN (phase in degrees)."""
     from netsim.model import waveforms as wf
 
-    text, note = source_value(wf.Step(5.0, at=1e-3), 8e-3, 1e-9)
-    assert text == f"PWL(0.0 0.0 {math.nextafter(1e-3, 0)!r} 0.0 0.001 5.0)" and note is None
-    text, _ = source_value(wf.PWL([0, 1, 1, 2], [0, 1, 3, 3]), 2.0, 1e-9)
-    assert text == f"PWL(0.0 0.0 {math.nextafter(1.0, 0)!r} 1.0 1.0 3.0 2.0 3.0)"
-    text, note = source_value(wf.Pulse(0, 2, delay=1e-3, width=1e-3, period=4e-3), 1.0, 1e-9)
-    eps = 1e-12
-    assert text == (f"PULSE(0.0 2.0 {1e-3 - eps!r} {eps!r} {eps!r} {1e-3 - eps!r} 0.004)")
+    e = 1e-10
+    text, note = source_value(wf.Step(5.0, at=1e-3), 8e-3, 1e-9, e)
+    assert text == f"PWL(0.0 0.0 {1e-3 - e!r} 0.0 0.001 5.0 0.008 5.0)" and note is None
+    text, _ = source_value(wf.PWL([0, 1, 1, 2], [0, 1, 3, 3]), 2.0, 1e-9, e)
+    assert text == f"PWL(0.0 0.0 {1 - e!r} 1.0 1.0 3.0 2.0 3.0)"
+    text, _ = source_value(wf.PWL([0, 0, 2], [1, 3, 3]), 2.0, 1e-9, e)   # a jump at 0
+    assert text == "PWL(0.0 3.0 2.0 3.0)"
+    text, note = source_value(wf.Pulse(0, 2, delay=1e-3, width=1e-3, period=4e-3), 5e-3, 1e-9, e)
+    assert text.startswith(f"PWL(0.0 0.0 {1e-3 - e!r} 0.0 0.001 2.0 {2e-3 - e!r} 2.0 0.002 0.0")
+    assert "zero edge" in note
+    text, note = source_value(wf.Pulse(0, 2, delay=1e-3, width=1e-5, period=4e-5), 1.0, 1e-9, e)
+    assert text == f"PULSE(0.0 2.0 {1e-3 - e!r} {e!r} {e!r} {1e-5 - e!r} 4e-05)"
     assert "rise and fall" in note
     text, _ = source_value(wf.Sine(2.0, 50.0, phase=math.pi / 2, offset=1.0, delay=0.1), 1.0, 1e-9)
     assert text == "SIN(1.0 2.0 50.0 0.1 0 90.0)"
@@ -372,8 +390,8 @@ def test_sampled_pwl_keeps_jumps_and_corners():
     s = Delayed(wf.Step(2.0, at=1e-3), 1e-3)
     t, v = sample(s, 5e-3, 1e-9)
     assert list(t) == [0.0, 1e-3, 2e-3, 2e-3, 5e-3] and list(v) == [0, 0, 0, 2, 2]
-    text, _ = source_value(s, 5e-3, 1e-9)
-    assert text == f"PWL(0.0 0.0 0.001 0.0 {math.nextafter(2e-3, 0)!r} 0.0 0.002 2.0 0.005 2.0)"
+    text, _ = source_value(s, 5e-3, 1e-9, 1e-10)
+    assert text == f"PWL(0.0 0.0 0.001 0.0 {2e-3 - 1e-10!r} 0.0 0.002 2.0 0.005 2.0)"
 
 
 # ---------------------------------------------------------------- the hand decks of the other tests
@@ -404,9 +422,10 @@ ENGINE_DECKS = {
 def test_examples_as_the_engine_hand_decks(tmp_path, case):
     """The writer's deck of each example, with test_ngspice.py's TMAX as output step and TMAX
     (so that ngspice takes the same steps), gives ngspice's answer to that test's hand deck to
-    SAME of peak. The hand decks ramp a step over the 1 ns before it, the writer over an ulp:
-    to first order the hand deck's response leads by 0.5 ns, so the writer's is read 0.5 ns
-    later (measured without that shift: 2.8e-6 of peak on rlc_series). On rlc_series the two
+    SAME of peak. The hand decks ramp a step over the 1 ns before it, the writer over
+    EDGE·TMAX: to first order the hand deck's response leads by the difference of their
+    halves, so the writer's is read that much later (measured without that shift: 2.8e-6 of
+    peak on rlc_series). On rlc_series the two
     jumps still make ngspice take different steps after t0, and its trapezoidal error,
     (ω0·TMAX)²/12 = 2e-6 of peak, differs between them: measured 8.2e-7, tolerance 2e-6."""
     import dataclasses
@@ -422,14 +441,15 @@ def test_examples_as_the_engine_hand_decks(tmp_path, case):
     a = run_deck(tmp_path / "mine", mine)
     b = run_deck(tmp_path / "hand", engine_hand_deck(lines, tstop, tmax, vecs))
     named = dict(probe_vectors(net, mine))
-    lead = 0.0 if case == "rlc_ladder" else 0.5e-9
+    lead = 0.0 if case == "rlc_ladder" else 0.5e-9 - EDGE * tmax / 2   # the writer's ramp: EDGE·TMAX
     for vec in vecs:
         va = a[named.get(vec, vec)]
         keep = (b["time"] < 1e-3 - 2e-9) | (b["time"] > 1e-3 + 2e-9)   # not inside the ramps
         ref = b[vec][keep]
         got = np.interp(b["time"][keep] + lead, a["time"], va)
         err = float(np.abs(got - ref).max() / np.abs(ref).max())
-        assert err < {"rlc_series": 2e-6}.get(case, SAME), f"{case}: {vec}: {err:.3g} of peak"
+        assert err < {"rlc_series": 2e-6, "rc_step": 1e-7}.get(case, SAME), \
+            f"{case}: {vec}: {err:.3g} of peak"
 
 
 def netsim_probe(net, text):
@@ -496,7 +516,7 @@ def test_ac_against_netsim_frequency_response(tmp_path):
 
     net = netsim.loads(AC_NET, file="rlc_ac.yaml")
     text = deck(net, data="out")
-    assert "V1 in 0 PWL(0.0 0.0 0.0009999999999999998 0.0 0.001 1.0) AC 1" in text
+    assert f"V1 in 0 PWL(0.0 0.0 {1e-3 - EDGE * 5e-7!r} 0.0 0.001 1.0 0.002 1.0) AC 1" in text
     assert ".ac dec 10 100.0 10000.0" in text
     run_deck(tmp_path, text)
     out = tmp_path / "out_ac.txt"
@@ -506,9 +526,52 @@ def test_ac_against_netsim_frequency_response(tmp_path):
     assert f.size == 21 and f[0] == 100.0 and abs(f[-1] - 1e4) < 1e-9
     outputs = ["v(out)", "i(L1)", "v(sec)", "i(R2)"]
     H, _, _ = frequency_response(net, f, "V1", outputs)
-    named = dict(re.findall(r"^\* probe (\S+) is (\S+)$", text, re.M))
+    named = dict(re.findall(r"^\* probe (.+?) is (\S+)$", text, re.M))
     for k, probe in enumerate(outputs):
         col = head.index(named.get(probe, probe))
         z = data[:, col] + 1j * data[:, col + 1]
         err = np.abs(z - H[k]).max() / np.abs(H[k]).max()
         assert err < 1e-9, f"{probe}: {err:.3g}"
+
+
+WAVES = """\
+netsim: 1
+name: waves
+elements:
+  V1: {type: voltage_source, nodes: [in, 0], waveform: {shape: sine, amplitude: 2 V,
+       frequency: 1 kHz, phase: 30 deg, offset: 0.5 V, delay: 0.2 ms}}
+  R1: {type: resistor, nodes: [in, a], R: 1 kohm}
+  C1: {type: capacitor, nodes: [a, 0], C: 100 nF}
+  I1: {type: current_source, nodes: [0, b], waveform: {shape: pulse, low: 0 A, high: 1 mA,
+       delay: 0.3 ms, width: 0.4 ms, period: 1 ms}}
+  R2: {type: resistor, nodes: [b, 0], R: 1 kohm}
+  C2: {type: capacitor, nodes: [b, 0], C: 200 nF}
+  V2: {type: voltage_source, nodes: [c, 0], waveform: {shape: pwl,
+       points: [[0, 0], [0.5 ms, 1 V], [0.5 ms, -1 V], [1.5 ms, 0.5 V]]}}
+  R3: {type: resistor, nodes: [c, d], R: 100 ohm}
+  L3: {type: inductor, nodes: [d, 0], L: 10 mH}
+analyses:
+  transient: {stop: 3 ms, step: 2 us, rtol: 1e-10, initial: {v(a): 1 V, i(L3): 2 mA}}
+probes: [v(in), v(a), "v(in, a)", i(I1), v(b), v(c), i(L3), i(V2), i(C1)]
+"""
+
+
+@needs_ngspice
+def test_waveforms_and_initial_values_vs_netsim(tmp_path):
+    """SIN with offset, delay and phase (held before the delay, as netsim), a current pulse
+    train with zero edges (the PWL of its corners), a PWL with a jump (an ulp), `.ic v(a)` and
+    an inductor's IC=, the current of a C (@c1[i]) and of an I source, a voltage difference:
+    every probe agrees with netsim to 5e-6 of peak (TMAX 0.2 µs). ngspice takes no step at
+    the SIN's delay (its corner falls between two steps): netsim's samples within 2 TMAX of
+    it are left out. Measured: up to 1.2e-6 (v(in, a), i(C1))."""
+    net = netsim.loads(WAVES, file="waves.yaml")
+    text = deck(net, data="out")
+    assert "V1 in 0 SIN(0.5 2.0 1000.0 0.0002 0 29.999999999999996)" in text
+    assert f"I1 0 b PWL(0.0 0.0 {3e-4 - EDGE * 2e-7!r} 0.0 0.0003 0.001 " in text
+    assert ".ic v(a)=1.0" in text and "L3 d 0 0.01 IC=0.002" in text
+    spice = run_deck(tmp_path, text)
+    res = netsim.simulate(net)
+    errs = {}
+    for probe, vec in probe_vectors(net, text):
+        errs[probe] = against(res, probe, spice, vec, jumps(net), [2e-4], 4e-7)
+    assert max(errs.values()) < 5e-6, errs
