@@ -575,3 +575,23 @@ def test_waveforms_and_initial_values_vs_netsim(tmp_path):
     for probe, vec in probe_vectors(net, text):
         errs[probe] = against(res, probe, spice, vec, jumps(net), [2e-4], 4e-7)
     assert max(errs.values()) < 5e-6, errs
+
+
+@needs_ngspice
+@pytest.mark.parametrize("example", ["dc_motor_gear", "loudspeaker"])
+def test_multi_domain_examples_vs_netsim(tmp_path, example):
+    """A multi-domain example (couplers between electrical and rotational/translational
+    nodes) → its mobility analog (netsim.dual) → deck → ngspice: every probe SPICE can name
+    agrees with netsim's run of the analog to TOL of peak, at TMAX = step/100 (at the default
+    step/10 dc_motor_gear's armature current, τ = La/Ra = 0.5 ms against TMAX 10 µs, is off by
+    ngspice's trapezoidal (TMAX/τ)²/12 = 3e-5: measured 2.5e-5). Measured at step/100:
+    dc_motor_gear 2.9e-7, loudspeaker 4.1e-8."""
+    enet = electrical(netsim.load(str(EXAMPLES / f"{example}.yaml")))
+    tr = enet.analyses["transient"]
+    text = deck(enet, data="out", tmax=tr.step / 100)
+    spice = run_deck(tmp_path, text)
+    res = netsim.simulate(enet)
+    pairs = probe_vectors(enet, text)
+    assert pairs
+    errs = {p: against(res, p, spice, v, jumps(enet)) for p, v in pairs}
+    assert max(errs.values()) < TOL, errs
