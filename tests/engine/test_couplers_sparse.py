@@ -262,3 +262,25 @@ def test_sparse_radau5_on_a_motor_chain_matches_the_hand_ode():
     assert res.method.startswith("radau5")
     ref = reference.solve(c)
     assert reference.max_error(res.values, ref) < 1e-6
+
+
+def test_radau5_matches_the_exact_path_on_random_index_one_coupler_networks():
+    """On every random network index_one accepts (with a source), the sparse radau5 run at
+    rtol 1e-9 agrees with `auto`'s exact path (the reduced ODE) to 1e-7 of the largest
+    probe peak: the sparse stepper takes couplers and controlled sources as they are."""
+    ran = 0
+    for text, net in _coupler_networks(120, seed=14):
+        if not topology.index_one(net):
+            continue
+        probes = ", ".join(f"v({n})" for n in sorted(net.nodes))
+        full = (text.replace("probes: [v(n1)]\n", f"probes: [{probes}]\n")
+                + "analyses:\n  transient: {stop: 2, step: 0.05, rtol: 1e-9, method: %s}\n")
+        exact = netsim.simulate(netsim.loads(full % "auto"))
+        peak = np.abs(exact.values).max()
+        if peak == 0:
+            continue                        # no source reaches the probes
+        sparse = netsim.simulate(netsim.loads(full % "radau5"))
+        assert sparse.method.startswith("radau5")
+        assert np.abs(sparse.values - exact.values).max() <= 1e-7 * peak, full
+        ran += 1
+    assert ran >= 25
