@@ -95,7 +95,7 @@ def elements(d, stop: float, rtol: float) -> None:
             d.lines += [f"* {el.name} (gyrator, g = {el.p:g}): i(a) = g v(b) by {name},"
                         f" i(b) = -g v(a) by {gb}",
                         f"{name} {a} {b} {num(el.p)}", f"{gb} {b} {a} {num(-el.p)}"]
-            d.elem[el.name + ".b"] = gb
+            d.elem[el.name, 1] = gb
         elif k == K.MUTUAL:
             l1, l2 = (d.elem[n] for n in el.coupled)
             d.lines.append(f"{name} {l1} {l2} {num(el.p)}")
@@ -139,7 +139,7 @@ def _transformer(d, el, nodes, name) -> None:
     """An ideal transformer: a 0 V sense source and E on port a, F on port b."""
     vs = d.sense.get((el.name, 0))
     ap, an, bp, bn = nodes
-    f = d.names.get(f"F{el.name}" if not name.startswith("F") else name + "_b", "F")
+    f = d.names.get(f"F{el.name}", "F")
     d.lines.append(f"* {el.name} (transformer, n = {el.p:g}): v(a) = n v(b) by {name},"
                    f" i(b) = -n i(a) by {f} reading the 0 V source {vs or 'Vsense_' + el.name + '_a'}")
     if vs is None:   # the F needs port a's current: a sense source of its own
@@ -150,7 +150,7 @@ def _transformer(d, el, nodes, name) -> None:
         ap = inner
         d.sense[el.name, 0] = vs
     d.lines += [f"{name} {ap} {an} {bp} {bn} {num(el.p)}", f"{f} {bp} {bn} {vs} {num(-el.p)}"]
-    d.elem[el.name + ".b"] = f
+    d.elem[el.name, 1] = f
 
 
 def _ic(net, el, init):
@@ -196,7 +196,7 @@ def _current(d, el, port: int) -> str:
     if (el.name, port) in d.sense:
         return f"i({d.sense[el.name, port]})"
     if k in (K.TRANSFORMER, K.GYRATOR):
-        name = d.elem[el.name + ".b"] if port else d.elem[el.name]
+        name = d.elem[el.name, 1] if port else d.elem[el.name]
         return f"@{name.lower()}[i]"
     name = d.elem[el.name]
     if k in BRANCH:
