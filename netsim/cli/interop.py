@@ -31,8 +31,11 @@ def register(sub) -> None:
     s.add_argument("--analogy", choices=("mobility", "impedance"), default="mobility",
                    help="the analog of a mechanical or multi-domain netlist: mobility"
                    " (force-current; default) or impedance (force-voltage)")
-    s.add_argument("--scale", type=_positive, default=1.0, metavar="S",
-                   help="impedance scale S of the analogy (default 1; the paper uses 100)")
+    s.add_argument("--scale", action="append", metavar="S|DOMAIN=S",
+                   help="impedance scale S of the analogy (default 1; the paper uses 100), or"
+                   " one domain's (repeatable), as netsim dual")
+    s.add_argument("--domains", metavar="D1,D2",
+                   help="the domains to convert into electrical (default every other one)")
     s.add_argument("--tmax", type=_positive, default=None, metavar="SECONDS",
                    help="ngspice's largest time step (default a tenth of the output step)")
     s.add_argument("--pwl-rtol", type=_positive, default=None, metavar="R",
@@ -44,6 +47,7 @@ def register(sub) -> None:
 
 def cmd_spice(args) -> int:
     """`netsim spice NETLIST [-o DECK]`: the deck on stdout, or written atomically to DECK."""
+    from ..analogies.options import parse_domains, parse_scales
     from ..model.netlist import load
     from ..model.results import atomic_write, check_writable
     from ..report.spice import deck, electrical
@@ -51,7 +55,7 @@ def cmd_spice(args) -> int:
     net = load(args.netlist, overrides=overrides(args.set))
     if args.output:
         check_writable(args.output, what="the deck")
-    enet = electrical(net, args.analogy, args.scale)
+    enet = electrical(net, args.analogy, parse_scales(args.scale), parse_domains(args.domains))
     stem = None
     if args.output:
         import os

@@ -38,8 +38,9 @@ PWL_RTOL_FLOOR = 1e-6
 _BAD = re.compile(r"[^A-Za-z0-9_.:+\-\[\]<>]")
 
 
-def electrical(net, analogy: str = "mobility", scale=1.0):
-    """`net` itself when it is electrical, else its analog (`netsim.analogies.dual`), loaded.
+def electrical(net, analogy: str = "mobility", scale=1.0, domains=None):
+    """`net` itself when it is electrical, else its analog (`netsim.analogies.dual.build`:
+    `scale` a number or {domain: S}, `domains` those to convert), loaded.
 
     Raises
     ------
@@ -51,7 +52,7 @@ def electrical(net, analogy: str = "mobility", scale=1.0):
     from ..analogies.dual import build, write
     from ..model.netlist import loads
 
-    d = build(net, analogy, scale)
+    d = build(net, analogy, scale, domains=domains)
     return loads(write(d, None), file=f"<{analogy} analog of {net.name}>")
 
 

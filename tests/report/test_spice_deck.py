@@ -578,15 +578,17 @@ def test_waveforms_and_initial_values_vs_netsim(tmp_path):
 
 
 @needs_ngspice
-@pytest.mark.parametrize("example", ["dc_motor_gear", "loudspeaker"])
-def test_multi_domain_examples_vs_netsim(tmp_path, example):
+@pytest.mark.parametrize("example, scale", [("dc_motor_gear", 1.0), ("loudspeaker", 1.0),
+                                            ("dc_motor_gear", {"rotational": 2.0})])
+def test_multi_domain_examples_vs_netsim(tmp_path, example, scale):
     """A multi-domain example (couplers between electrical and rotational/translational
-    nodes) → its mobility analog (netsim.dual) → deck → ngspice: every probe SPICE can name
+    nodes) → its mobility analog (netsim.dual; at a rotational scale of 2 the motor's coupler
+    becomes a pair of controlled sources, E and F here) → deck → ngspice: every probe SPICE can name
     agrees with netsim's run of the analog to TOL of peak, at TMAX = step/100 (at the default
     step/10 dc_motor_gear's armature current, τ = La/Ra = 0.5 ms against TMAX 10 µs, is off by
     ngspice's trapezoidal (TMAX/τ)²/12 = 3e-5: measured 2.5e-5). Measured at step/100:
     dc_motor_gear 2.9e-7, loudspeaker 4.1e-8."""
-    enet = electrical(netsim.load(str(EXAMPLES / f"{example}.yaml")))
+    enet = electrical(netsim.load(str(EXAMPLES / f"{example}.yaml")), "mobility", scale)
     tr = enet.analyses["transient"]
     text = deck(enet, data="out", tmax=tr.step / 100)
     spice = run_deck(tmp_path, text)
