@@ -124,7 +124,7 @@ def test_transformer_stamp_and_run():
     from netsim.analysis.symbolic import symbolic_transfer_function
 
     tf = symbolic_transfer_function(net, "V", "v(out)")     # the same stamp, in s
-    assert (str(tf.num), str(tf.den)) == ("1", "2")
+    assert (str(tf.num), str(tf.den)) == ("1", "n")         # the ratio a symbol, n = 2
 
 
 # the kinds whose elements are not one port between a and b (tested in test_couplers.py)
