@@ -368,15 +368,17 @@ def _nodes(full: str, spec: LMap, et: ElementType, port_map: dict, prefix: str) 
     """The element's nodes, canonical and mapped through a part's ports: as many as its
     type's ports have terminals (one fewer for a grounded type, whose last is ground)."""
     raw = spec.get("nodes")
-    where = spec.where("nodes") if "nodes" in spec else spec.pos
+    def where():                    # (only for a message: looking it up costs a third of a large load)
+        return spec.where("nodes") if "nodes" in spec else spec.pos
+
     if not isinstance(raw, list) or not raw:
-        raise InputError(f"element {full}: 'nodes' must be a list such as [a, b]", where)
+        raise InputError(f"element {full}: 'nodes' must be a list such as [a, b]", where())
     terminals = et.terminals
     if len(raw) != len(terminals) and not (et.grounded and len(raw) == len(terminals) - 1):
         listed = ", ".join(terminals)
         need = (f"[{', '.join(terminals[:-1])}] or [{listed}]" if et.grounded else
                 f"{_COUNTS.get(len(terminals), len(terminals))} nodes [{listed}]")
-        raise InputError(f"element {full}: {et.name} takes {need}, got {len(raw)}", where)
+        raise InputError(f"element {full}: {et.name} takes {need}, got {len(raw)}", where())
     names = []
     for i, n in enumerate(raw):
         if n is None or isinstance(n, (bool, float, dict, list)):
@@ -397,7 +399,7 @@ def _nodes(full: str, spec: LMap, et: ElementType, port_map: dict, prefix: str) 
     for k in range(0, len(names), 2):
         if names[k] == names[k + 1]:
             raise InputError(f"element {full}: both nodes are '{names[k]}', the element is shorted",
-                             where)
+                             where())
     return tuple(names)
 
 

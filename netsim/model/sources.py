@@ -143,7 +143,9 @@ def build_waveform(raw, pos, vals: Values, unit: str, what: str, base_dir: str):
     gain_q = vals.quantity(raw["gain"], raw.where("gain"), f"{what} gain") if "gain" in raw else Quantity(1.0, "")
     result = wave_q / Quantity(1.0, "s") ** deriv * gain_q
     target = Quantity(1.0, unit)
-    if not result.dimensionless and result.dimensionality != target.dimensionality:
+    # (bare numbers are SI: of whatever unit the gain and the derivative make fit the source)
+    if not wave_q.dimensionless and not result.dimensionless \
+            and result.dimensionality != target.dimensionality:
         hint = None
         if result.dimensionality == (target * Quantity(1.0, "s")).dimensionality:
             hint = "add 'derivative: 1'"
