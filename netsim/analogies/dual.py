@@ -21,10 +21,10 @@ from ..errors import InputError
 from ..model.kinds import ACROSS_STORE, KINDS, SOURCES, THROUGH_STORE, A, D, T
 from ..model.library import analogies, domains, element_types
 from ..model.probes import GROUND
-from .tables import (derived_row, element_name, factor_text, number_text, rows, scale_texts,
+from .tables import (converted_waveform, derived_row, element_name, factor_text, number_text, rows, scale_texts,
                      sides, unit_text)
 from .tables import value_of as _qtext
-from .yamltext import flow, node_text, overridden
+from .yamltext import flow, node_text, parameter_lines
 
 @dataclass
 class DualElement:
@@ -74,9 +74,6 @@ def _value(el, dual_type: str, rule: str, S: float, mech_is_source: bool) -> str
 
 def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
     """The dual source's waveform: the same shape, its signal converted into the other domain."""
-    from ..read.expr import evaluate
-    from ..read.values import Values
-
     et = el.etype
     if el.in_part:
         raise InputError(f"element {el.name}: the dual of a source inside a part is not supported yet",
@@ -88,19 +85,7 @@ def _waveform(el, row: dict, analogy: str, S: float, to_elec: bool):
         if d_add:
             raise InputError(f"element {el.name}: a constant displacement has no dual source", el.pos)
         return f"({_qtext(el, raw, et.unit)}) * {conv}"
-    wave = dict(raw)
-    d = int(wave.pop("derivative", 0)) + d_add
-    if not 0 <= d <= 2:
-        raise InputError(f"element {el.name}: the dual would need derivative {d} of the waveform", el.pos)
-    if d:
-        wave["derivative"] = d
-    old = wave.pop("gain", None)
-    total = evaluate(conv, {})
-    if old is not None:
-        total = total * Values(el.env).quantity(old, raw.where("gain"), f"{el.name} gain")
-    if not (total.dimensionless and abs(float(total.to_base_units().magnitude) - 1) < 1e-12):
-        wave["gain"] = f"({old}) * {conv}" if old is not None else conv
-    return wave
+    return converted_waveform(el, raw, conv, d_add)
 
 
 def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
@@ -277,18 +262,7 @@ def write(d: Dual, out_path: str | None) -> str:
     L += ["netsim: 1", f"name: {dual_name(src.name, d.analogy, S)}",
           f"title: {json.dumps(f'{src.title} — {d.analogy} analog', ensure_ascii=False)}",
           f"domain: {other}", f"analog_of: {json.dumps(rel)}"]
-    params = src.doc.get("parameters") or {}
-    if params:
-        changed = overridden(src)
-        L.append(f"parameters:                 # as in {src.name}"
-                 + (" (with the overrides it was loaded with)" if changed else ""))
-        for k, v in params.items():
-            if k in changed:
-                was = " ".join(flow(v).split())
-                L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
-                         f"   # overridden (the netlist has {was})")
-            else:
-                L.append(f"  {k}: {flow(v)}")
+    L += parameter_lines(src)
     L.append("elements:")
     ptypes = element_types()
     for de in d.elements:

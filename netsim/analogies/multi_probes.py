@@ -14,7 +14,7 @@ from ..errors import InputError
 from ..model.kinds import KINDS, A, D, T
 from ..model.library import domains
 from ..model.probes import GROUND
-from .tables import number_text, ratio_text, units_text
+from .tables import converted_waveform, number_text, ratio_text, units_text
 
 ELECTRICAL = "electrical"
 
@@ -215,16 +215,4 @@ def waveform(el, row: dict, analogy: str, S: float, analog_unit: str):
         except Exception:       # an offset unit (degC) does not multiply: its value in SI
             text = quantity_text(Values(el.env).quantity(raw, el.pos, el.name).to_base_units())
         return f"({text}) * {conv}"
-    wave = dict(raw)
-    dv = int(wave.pop("derivative", 0)) + d_add
-    if not 0 <= dv <= 2:
-        raise InputError(f"element {el.name}: the dual would need derivative {dv} of the waveform", el.pos)
-    if dv:
-        wave["derivative"] = dv
-    old = wave.pop("gain", None)
-    total = evaluate(conv, {})
-    if old is not None:
-        total = total * Values(el.env).quantity(old, raw.where("gain"), f"{el.name} gain")
-    if not (total.dimensionless and abs(float(total.to_base_units().magnitude) - 1) < 1e-12):
-        wave["gain"] = f"({old}) * {conv}" if old is not None else conv
-    return wave
+    return converted_waveform(el, raw, conv, d_add)

@@ -8,7 +8,7 @@ import os
 
 from ..model.library import analogies, domains
 from .tables import number_text, ratio_text
-from .yamltext import flow, node_text, overridden
+from .yamltext import flow, node_text, parameter_lines
 
 ELECTRICAL = "electrical"
 
@@ -53,18 +53,7 @@ def write_multi(d, out_path: str | None) -> str:
     L += ["netsim: 1", f"name: {dual_name_multi(src.name, d.analogy, d.scales)}",
           f"title: {json.dumps(f'{src.title} — {d.analogy} analog', ensure_ascii=False)}",
           f"domain: {ELECTRICAL}", f"analog_of: {json.dumps(rel)}"]
-    params = src.doc.get("parameters") or {}
-    if params:
-        changed = overridden(src)
-        L.append(f"parameters:                 # as in {src.name}"
-                 + (" (with the overrides it was loaded with)" if changed else ""))
-        for k, v in params.items():
-            if k in changed:
-                was = " ".join(flow(v).split())
-                L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
-                         f"   # overridden (the netlist has {was})")
-            else:
-                L.append(f"  {k}: {flow(v)}")
+    L += parameter_lines(src)
     L.append("elements:")
     for ae in d.elements:
         fields = [f"type: {ae.type}"]

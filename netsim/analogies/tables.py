@@ -206,3 +206,27 @@ def value_of(el, raw, unit: str) -> str:
         return f"{el.value!r} {unit_text(unit)}"
     q = Values(el.env).quantity(raw, el.pos, el.name)
     return f"({raw}) * 1 {unit_text(unit)}" if q.dimensionless else str(raw) if isinstance(raw, str) else repr(raw)
+
+
+def converted_waveform(el, raw, conv: str, d_add: int) -> dict:
+    """An analog source's waveform mapping: `raw` (the source's) with `d_add` more orders of
+    derivative and its gain times the conversion factor `conv` (a gain of exactly 1 left
+    out); an InputError when the analog would need a derivative beyond 2."""
+    from ..errors import InputError
+    from ..read.expr import evaluate
+    from ..read.values import Values
+
+    wave = dict(raw)
+    order = int(wave.pop("derivative", 0)) + d_add
+    if not 0 <= order <= 2:
+        raise InputError(f"element {el.name}: the dual would need derivative {order} of the"
+                         " waveform", el.pos)
+    if order:
+        wave["derivative"] = order
+    old = wave.pop("gain", None)
+    total = evaluate(conv, {})
+    if old is not None:
+        total = total * Values(el.env).quantity(old, raw.where("gain"), f"{el.name} gain")
+    if not (total.dimensionless and abs(float(total.to_base_units().magnitude) - 1) < 1e-12):
+        wave["gain"] = f"({old}) * {conv}" if old is not None else conv
+    return wave

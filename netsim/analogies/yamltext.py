@@ -84,3 +84,25 @@ def flow(v) -> str:
     if isinstance(v, (int, float)):
         return repr(v)
     return json.dumps(str(v))
+
+
+def parameter_lines(src) -> list:
+    """The `parameters:` section of an analog of `src`: its parameters as written, each one
+    it was loaded with an override of written with its new value and the old in a comment
+    (none when it has no parameters)."""
+    import json
+
+    params = src.doc.get("parameters") or {}
+    if not params:
+        return []
+    changed = overridden(src)
+    L = [f"parameters:                 # as in {src.name}"
+         + (" (with the overrides it was loaded with)" if changed else "")]
+    for k, v in params.items():
+        if k in changed:
+            was = " ".join(flow(v).split())
+            L.append(f"  {k}: {json.dumps(changed[k], ensure_ascii=False)}"
+                     f"   # overridden (the netlist has {was})")
+        else:
+            L.append(f"  {k}: {flow(v)}")
+    return L
