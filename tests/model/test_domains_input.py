@@ -205,16 +205,16 @@ def test_no_zero_kelvin_warning_without_thermal_stores():
 
 @pytest.mark.parametrize("name", ["spin_down", "hydraulic_rc", "thermal_rc"])
 @pytest.mark.parametrize("analogy", ["mobility", "impedance"])
-def test_dual_has_no_analogy_for_the_new_domains(tmp_path, name, analogy):
-    """A3 is not built: `netsim dual` says the analogy table has no entry for the domain."""
-    r = run_netsim(["dual", EXAMPLES / f"{name}.yaml", "--analogy", analogy,
-                    "-o", tmp_path / "d.yaml"])
-    assert r.returncode == 2, r.stderr
-    assert "Traceback" not in r.stderr
-    dom = netsim.load(str(EXAMPLES / f"{name}.yaml")).elements
-    domain = next(iter(dom.values())).domain
-    assert f"no analogy is defined for the {domain} domain" in r.stderr
-    assert not (tmp_path / "d.yaml").exists()
+def test_dual_of_the_new_domains_compares(tmp_path, name, analogy):
+    """A3: `netsim dual` writes the electrical analog of each one-domain example and
+    `netsim compare` passes on every probe with no more input (exit 0, every row ok)."""
+    out = tmp_path / "d.yaml"
+    r = run_netsim(["dual", EXAMPLES / f"{name}.yaml", "--analogy", analogy, "-o", out])
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+    assert netsim.load(str(out)).node_domain and set(netsim.load(str(out)).node_domain.values()) == {"electrical"}
+    r = run_netsim(["compare", EXAMPLES / f"{name}.yaml", out, "--tol", "1e-9"])
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "every pair within tolerance" in r.stdout
 
 
 @pytest.mark.parametrize("name", ["spin_down", "hydraulic_rc", "thermal_rc"])
