@@ -83,7 +83,7 @@ def flow(v) -> str:
         return json.dumps(v)
     if isinstance(v, (int, float)):
         return repr(v)
-    return json.dumps(str(v))
+    return json.dumps(str(v), ensure_ascii=False)     # (a unit's · and µ as written)
 
 
 def parameter_lines(src) -> list:
