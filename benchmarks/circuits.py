@@ -1,7 +1,8 @@
 """The benchmark families, each written three ways from the same numbers:
 
 - a netsim netlist (YAML, one flow mapping per element, plain SI numbers),
-- an ngspice deck (`.tran TSTEP TSTOP`, default tolerances, `wrdata` of the same probes),
+- an ngspice deck, `netsim spice`'s of that netlist (`.tran TSTEP TSTOP`, default tolerances,
+  `wrdata` of the same probes),
 - a hand-derived state-space ODE  y' = A·y + b·u(t)  for the reference solution
   (written here from the circuit laws, not from netsim's assembly).
 
@@ -63,7 +64,6 @@ class Circuit:
     stop: float
     step: float
     probes: list            # netsim probe texts, e.g. 'v(n1)'
-    spice_vectors: list     # ngspice vectors in the same order, e.g. 'v(n1)'
 
     @property
     def name(self) -> str:
@@ -74,16 +74,14 @@ def circuit(family: str, n: int) -> Circuit:
     secs = probe_sections(n)
     if family == "ladder":
         nodes = [f"n{k}" for k in secs]
-        return Circuit(family, n, LADDER["stop"], LADDER["step"], [f"v({x})" for x in nodes],
-                       [f"v({x})" for x in nodes])
+        return Circuit(family, n, LADDER["stop"], LADDER["step"], [f"v({x})" for x in nodes])
     if family == "chain":
         nodes = [f"m{k}" for k in secs]
-        return Circuit(family, n, CHAIN["stop"], CHAIN["step"], [f"v({x})" for x in nodes],
-                       [f"v({x})" for x in nodes])
+        return Circuit(family, n, CHAIN["stop"], CHAIN["step"], [f"v({x})" for x in nodes])
     if family == "motors":       # motors.py: DC motors on gears, a chain of inertias
         nodes = [f"w{k}" for k in secs]
         return Circuit(family, n, motors.MOTORS["stop"], motors.MOTORS["step"],
-                       [f"w({x})" for x in nodes], [f"v({x})" for x in nodes])
+                       [f"w({x})" for x in nodes])
     raise ValueError(f"unknown family {family!r} (known: {', '.join(FAMILIES)})")
 
 
@@ -127,46 +125,18 @@ def netsim_netlist(c: Circuit, rtol: float, method: str | None = None) -> str:
 
 
 # ---------------------------------------------------------------- ngspice decks
-def spice_deck(c: Circuit, out_file: str, save_probes: bool = True) -> str:
-    """The ngspice deck: default tolerances, `.tran TSTEP TSTOP`, wrdata of the probes.
-    `save_probes`: a `.save` line keeps only the probed vectors, as netsim records only its
-    probes (ngspice's default keeps every node voltage and branch current of every point)."""
-    n = c.n
-    lines = [f"* {c.name}: netsim benchmark deck"]
-    if c.family == "ladder":
-        p = LADDER["pulse"]
-        lines.append("V1 in 0 PULSE(" + " ".join(_num(p[k]) for k in
-                     ("low", "high", "delay", "rise", "fall", "width", "period")) + ")")
-        prev = "in"
-        R, L, C = _num(LADDER["R"]), _num(LADDER["L"]), _num(LADDER["C"])
-        for k in range(1, n + 1):
-            lines += [f"R{k} {prev} a{k} {R}", f"L{k} a{k} n{k} {L}", f"C{k} n{k} 0 {C}"]
-            prev = f"n{k}"
-        lines.append(f"RL n{n} 0 {_num(LADDER['RL'])}")
-    elif c.family == "motors":
-        lines += motors.deck_lines(n)
-    else:   # electrical mobility analog, scale 1: C = m, L = 1/k, R = 1/b
-        lines.append(f"V1 base 0 SIN(0 {_num(CHAIN['amp'])} {_num(CHAIN['freq'])})")
-        prev = "base"
-        L, R, C = _num(1 / CHAIN["k"]), _num(1 / CHAIN["b"]), _num(CHAIN["m"])
-        for k in range(1, n + 1):
-            lines += [f"L{k} {prev} m{k} {L}", f"R{k} {prev} m{k} {R}", f"C{k} m{k} 0 {C}"]
-            prev = f"m{k}"
-    if save_probes:
-        lines.append(".save " + " ".join(c.spice_vectors))
-    lines += [
-        f".tran {_num(c.step)} {_num(c.stop)}",
-        ".control",
-        "set wr_singlescale",
-        "set wr_vecnames",
-        "set numdgt=12",
-        "run",
-        f"wrdata {out_file} {' '.join(c.spice_vectors)}",
-        ".endc",
-        ".end",
-        "",
-    ]
-    return "\n".join(lines)
+def spice_deck(c: Circuit, stem: str, save_probes: bool = True) -> str:
+    """The ngspice deck, written by `netsim spice` from the netsim netlist (the chain and the
+    motors through their mobility analog at scale 1): ngspice's default tolerances (no
+    `.options`), `.tran TSTEP TSTOP` (its own TMAX, from its operating point: no `uic`), and
+    `wrdata` of the probes, in their order, to ``STEM_tran.txt``. `save_probes`: a `.save`
+    line keeps only the probed vectors, as netsim records only its probes (ngspice's default
+    keeps every node voltage and branch current of every point)."""
+    import netsim
+    from netsim.report.spice import deck, electrical
+
+    net = electrical(netsim.loads(netsim_netlist(c, 1e-6), file=f"{c.name}.yaml"))
+    return deck(net, tmax=0, options=False, uic=False, save=save_probes, data=stem)
 
 
 # ---------------------------------------------------------------- reference ODE

@@ -8,7 +8,7 @@ DC motors on gears, benchmarks/motors.py) — one command.
     python benchmarks/run.py --families motors --sizes 10,100,1000 --step-cost ''
 
 For each family and N it writes the same circuit as a netsim netlist and an ngspice deck
-(benchmarks/out/), runs both as whole processes (`python -m netsim run X.yaml --out DIR
+(`netsim spice`'s of that netlist, benchmarks/out/), runs both as whole processes (`python -m netsim run X.yaml --out DIR
 --json`, `ngspice -b X.cir`), takes wall-clock medians of --repeat runs and the peak
 resident memory of each process (os.wait4), checks both against an independent reference
 (reference.py: DOP853 at rtol 1e-11 on a hand-derived ODE), and prints the table. Above
@@ -129,9 +129,9 @@ NGSPICE_SAVE = [True]
 def bench_ngspice(c, repeat):
     """Run the deck --repeat times; timings plus ngspice's own (t, values) of the first run."""
     tag = f"{c.name}_ngspice"
-    data = OUT / f"{tag}.txt"
+    data = OUT / f"{tag}_tran.txt"        # the deck's wrdata file: STEM_tran.txt
     cir = OUT / f"{tag}.cir"
-    cir.write_text(circuits.spice_deck(c, str(data), NGSPICE_SAVE[0]))
+    cir.write_text(circuits.spice_deck(c, str(OUT / tag), NGSPICE_SAVE[0]))
     walls, mems = [], []
     raw = None
     for r in range(repeat):

@@ -5,8 +5,8 @@
   c·v(body) from body into ground is a damper b = c to ground) and against the closed form of
   the mass-spring-damper driven by a ramp through the spring.
 - SPICE's E, G, H, F and K elements (netsim's vcvs, vccs, ccvs, cccs, mutual_inductance) in
-  circuits run by ngspice (batch mode, the decks and options of tests/engine/test_ngspice.py:
-  reltol 1e-7, TMAX 0.1 µs, `uic`). Tolerance: 5e-6 of each probe's peak, measured against
+  circuits run by ngspice (batch mode, the deck `netsim spice` writes of the very netlist netsim
+  runs, as in tests/engine/test_ngspice.py: reltol 1e-7, TMAX 0.1 µs, `uic`). Tolerance: 5e-6 of each probe's peak, measured against
   ngspice's own error: ngspice at TMAX 0.1 µs differs from ngspice at 25 ns by up to 1.6e-6 of
   peak on these circuits (its trapezoidal error, which falls 16-fold at a quarter of the step),
   netsim from ngspice at 0.1 µs by up to 1.7e-6 and from ngspice at 25 ns by up to 1.1e-7; so
@@ -27,20 +27,20 @@ import numpy as np
 import pytest
 
 import netsim
-from test_ngspice import NGSPICE, ngspice
+from test_ngspice import NGSPICE, spice_of
 
 TOL = 5e-6
 TMAX = 1e-7
 STOP = 4e-3
-PULSE = "PULSE(0 1 0.1m 20u 20u 0.5m 2m)"
 PULSE_YAML = ("{shape: pulse, low: 0 V, high: 1 V, delay: 0.1 ms, rise: 20 us, fall: 20 us,"
               " width: 0.5 ms, period: 2 ms}")
 
 needs_ngspice = pytest.mark.skipif(NGSPICE is None, reason="ngspice is not installed")
 
 
-def circuit(body: str, probes) -> "netsim.Results":
-    """netsim's run of a circuit driven by V1 = the pulse at node `in`."""
+def circuit(body: str, probes) -> "netsim.Network":
+    """A circuit driven by V1 = the pulse at node `in`, loaded (netsim runs it, and
+    ngspice the deck `netsim spice` writes of it)."""
     net = netsim.loads(f"""\
 netsim: 1
 name: controlled
@@ -51,7 +51,7 @@ probes: [{', '.join(f'"{p}"' for p in probes)}]
 analyses:
   transient: {{stop: {STOP!r} s, step: 2 us, rtol: 1e-10}}
 """, file="controlled.yaml")
-    return netsim.simulate(net)
+    return net
 
 
 def error(res, probe, ref_t, ref) -> float:
@@ -60,12 +60,16 @@ def error(res, probe, ref_t, ref) -> float:
     return float(np.abs(res[probe] - r).max() / np.abs(r).max())
 
 
-def against_ngspice(tmp_path, name, deck, res, pairs, tol=TOL):
-    spice = ngspice(tmp_path, name, [f"V1 in 0 {PULSE}", *deck], STOP, TMAX,
-                    sorted({v for _, v in pairs}))
-    for probe, vec in pairs:
-        err = error(res, probe, spice["time"], spice[vec])
-        assert err < tol, f"{name}: {probe} vs ngspice {vec}: {err:.3g} of peak (tolerance {tol:g})"
+def against_ngspice(tmp_path, name, net, probes, tol=TOL):
+    """netsim's run of `net` against ngspice's run of the writer's deck of it (TMAX 0.1 µs):
+    each of `probes` (all saved by the deck) within `tol` of its peak; returns netsim's run."""
+    res = netsim.simulate(net)
+    spice = spice_of(tmp_path, net, name, TMAX)
+    for probe in probes:
+        assert probe in spice, f"{name}: the deck saves no vector of {probe}"
+        err = error(res, probe, spice["time"], spice[probe])
+        assert err < tol, f"{name}: {probe} vs ngspice: {err:.3g} of peak (tolerance {tol:g})"
+    return res
 
 
 # --- the sky-hook damper -----------------------------------------------------------------------
@@ -126,7 +130,7 @@ def test_vcvs_and_vccs_vs_ngspice(tmp_path):
     """E (gain 3, controlled by an RC node) driving an RLC, and G (2 mA/V of the inductor's
     voltage, pushing into node e) into an RC: every node, the inductor's current and the E's
     own current (SPICE's sign: p to n through the source). Tolerance 5e-6 of peak."""
-    res = circuit("""\
+    net = circuit("""\
   R1: {type: resistor, nodes: [in, a], R: 1 kohm}
   C1: {type: capacitor, nodes: [a, 0], C: 100 nF}
   E1: {type: vcvs, nodes: [b, 0], control: v(a), gain: 3}
@@ -137,10 +141,7 @@ def test_vcvs_and_vccs_vs_ngspice(tmp_path):
   R3: {type: resistor, nodes: [e, 0], R: 1 kohm}
   C3: {type: capacitor, nodes: [e, 0], C: 1 uF}""",
                   ["v(a)", "v(b)", "v(d)", "v(e)", "i(L1)", "i(E1)"])
-    against_ngspice(tmp_path, "vcvs_vccs", [
-        "R1 in a 1k", "C1 a 0 100n", "E1 b 0 a 0 3", "R2 b c 200", "L1 c d 10m", "C2 d 0 1u",
-        "G1 0 e c d 2m", "R3 e 0 1k", "C3 e 0 1u",
-    ], res, [(p, p) for p in ("v(a)", "v(b)", "v(d)", "v(e)", "i(L1)", "i(E1)")])
+    against_ngspice(tmp_path, "vcvs_vccs", net, ("v(a)", "v(b)", "v(d)", "v(e)", "i(L1)", "i(E1)"))
 
 
 CCXS = """\
@@ -153,21 +154,20 @@ CCXS = """\
   F1: {type: cccs, nodes: [0, d], control: SENSE, gain: 2}
   R3: {type: resistor, nodes: [d, 0], R: 100 ohm}
   C2: {type: capacitor, nodes: [d, 0], C: 1 uF}"""
-CCXS_DECK = ["R1 in a 100", "L1 a s 10m", "Vs s 0 0", "H1 b 0 Vs 50", "R2 b c 100", "C1 c 0 1u",
-             "F1 0 d Vs 2", "R3 d 0 100", "C2 d 0 1u"]
 
 
 @needs_ngspice
 @pytest.mark.parametrize("sense", ["i(Vs)", "i(L1)"])
 def test_ccvs_and_cccs_vs_ngspice(tmp_path, sense):
     """H (50 Ω of the current through a 0 V sense source) and F (twice it, pushing into node
-    d): every node and current, H's own current included. netsim may sense the current of any
-    element: controlled by i(L1), the same current, it must match the same SPICE deck.
+    d): every node and current, H's and F's own currents included. netsim may sense the current of any
+    element: controlled by i(L1), the same current (the writer senses it with a 0 V source in
+    series with L1), it must match.
     Tolerance 5e-6 of peak."""
     probes = ["v(b)", "v(c)", "v(d)", "i(L1)", "i(Vs)", "i(H1)", "i(F1)"]
-    res = circuit(CCXS.replace("SENSE", sense), probes)
-    against_ngspice(tmp_path, "ccvs_cccs", CCXS_DECK, res, [(p, p) for p in probes[:-1]])
-    # i(F1) is the source's own value, 2·i(Vs) (ngspice has no current vector for an F source)
+    res = against_ngspice(tmp_path, "ccvs_cccs", circuit(CCXS.replace("SENSE", sense), probes),
+                          probes)
+    # i(F1) (ngspice's @f1[i]) is the source's own value, 2·i(Vs)
     assert np.abs(res["i(F1)"] - 2 * res["i(Vs)"]).max() <= 1e-12 * np.abs(res["i(F1)"]).max()
 
 
@@ -187,24 +187,18 @@ def coupled(k) -> str:
   K1: {{type: mutual_inductance, inductors: [L1, L2], k: {k!r}}}"""
 
 
-def coupled_deck(k) -> list:
-    return [f"R1 in a {R1!r}", f"L1 a 0 {L1!r}", f"L2 b 0 {L2!r}", f"R2 b 0 {R2!r}",
-            f"C2 b 0 {C2!r}", f"K1 L1 L2 {k!r}"]
-
-
 @needs_ngspice
 @pytest.mark.parametrize("k", [0.9, -0.9, 0.3])
 def test_mutual_inductance_vs_ngspice(tmp_path, k):
     """A pulse into L1 (10 mH, through 10 Ω), L2 (40 mH) loaded by 100 Ω ∥ 100 nF, coupled by
     k (negative: the dots on opposite ends, as in SPICE); both voltages and currents.
     Tolerance 5e-6 of peak."""
-    res = circuit(coupled(k), PROBES_K)
-    against_ngspice(tmp_path, f"mutual_{k:+.1f}", coupled_deck(k), res,
-                    [(p, p) for p in PROBES_K])
+    against_ngspice(tmp_path, f"mutual_{k:+.1f}", circuit(coupled(k), PROBES_K), PROBES_K)
 
 
 def pulse(t: float) -> float:
-    """The deck's PULSE(0 1 0.1m 20u 20u 0.5m 2m) at time t."""
+    """V1's pulse (0 to 1 V, delay 0.1 ms, rise and fall 20 µs, width 0.5 ms, period 2 ms)
+    at time t."""
     if t < 0.1e-3:
         return 0.0
     return float(np.interp((t - 0.1e-3) % 2e-3, [0, 20e-6, 520e-6, 540e-6, 2e-3], [0, 1, 1, 0, 0]))
@@ -240,7 +234,7 @@ def ideal_transformer(t):
 
 def test_ideal_coupling_vs_direct_calculation():
     """k = 1 against the ideal transformer calculated directly: tolerance 1e-10 of peak."""
-    res = circuit(coupled(1.0), PROBES_K)
+    res = netsim.simulate(circuit(coupled(1.0), PROBES_K))
     ref = ideal_transformer(res.t)
     for p in PROBES_K:
         err = np.abs(res[p] - ref[p]).max() / np.abs(ref[p]).max()
@@ -251,9 +245,9 @@ def test_ideal_coupling_vs_direct_calculation():
 def test_ideal_coupling_vs_ngspice_extrapolated(tmp_path):
     """k = 1 against ngspice at k = 1 − 1e-5 and 1 − 1e-6, extrapolated linearly in 1 − k to
     k = 1 (ngspice cannot run k = 1 itself). Tolerance 3e-5 of peak."""
-    res = circuit(coupled(1.0), PROBES_K)
-    runs = [ngspice(tmp_path, f"k{j}", [f"V1 in 0 {PULSE}", *coupled_deck(1 - 10.0 ** -j)],
-                    STOP, TMAX, PROBES_K) for j in (5, 6)]
+    res = netsim.simulate(circuit(coupled(1.0), PROBES_K))
+    runs = [spice_of(tmp_path, circuit(coupled(1 - 10.0 ** -j), PROBES_K), f"k{j}", TMAX)
+            for j in (5, 6)]
     for p in PROBES_K:
         r5, r6 = (np.interp(res.t, r["time"], r[p]) for r in runs)
         ref = (10 * r6 - r5) / 9

@@ -1,16 +1,20 @@
 """netsim's electrical networks against ngspice (an independent, mature circuit simulator).
 
-Each test writes the SPICE deck equivalent to a netsim netlist from the same values, runs
-`ngspice -b` with tight options (reltol 1e-7, abstol 1e-15, vntol 1e-12, a small TMAX, `uic`),
-reads its `wrdata` table and compares it with netsim on netsim's output times (ngspice's samples
-linearly interpolated). Tolerance: 1e-4 of each probe's peak. SPICE's own sign convention is the
-spec's: i(V) flows from p to n through the source, so i(V1) = −(current delivered into the circuit).
-Ideal jumps are written in SPICE as 1 ns ramps that end at the jump time (netsim's waveforms are
-right-continuous: at the jump time the source already has its new value).
+Each test has ngspice run the deck `netsim spice` writes of the netlist netsim runs
+(netsim/report/spice.py `deck`: reltol 1e-7, abstol 1e-15, vntol 1e-12, the test's TMAX, `uic`;
+every value with all its digits), reads its `wrdata` table and compares it with netsim on
+netsim's output times (ngspice's samples linearly interpolated; it writes no row at t = 0).
+Tolerance: 1e-4 of each probe's peak. SPICE's own sign convention is the spec's: i(V) flows
+from p to n through the source, so i(V1) = −(current delivered into the circuit). The writer
+writes an ideal jump as a short ramp that ends at the jump time (netsim's waveforms are
+right-continuous: at the jump time the source already has its new value). The rail test keeps
+a hand-written deck (`hand_deck`): its crank-slider velocity is a B-source formula there, where
+the writer's sampled PWL of it takes ngspice 121 s.
 """
 from __future__ import annotations
 
 import math
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -20,6 +24,7 @@ import pytest
 
 import netsim
 from conftest import EXAMPLES, NETLISTS
+from netsim.report.spice import deck
 
 NGSPICE = shutil.which("ngspice")
 TOL = 1e-4
@@ -27,10 +32,44 @@ TOL = 1e-4
 pytestmark = pytest.mark.skipif(NGSPICE is None, reason="ngspice is not installed (no `ngspice` on PATH)")
 
 
-def ngspice(tmp_path, name, elements, tstop, tmax, vectors):
-    """Run a deck in batch mode; return {'time': t, vector: values} from its wrdata output."""
+def run_ngspice(tmp_path, name, text, out):
+    """Run deck `text` (written to NAME.cir) in batch mode; return {column: values} of the
+    `wrdata` table `out` ('time' and the vectors, as its header names them)."""
+    cir = tmp_path / f"{name}.cir"
+    cir.write_text(text)
+    proc = subprocess.run([NGSPICE, "-b", str(cir)], capture_output=True, text=True, timeout=120,
+                          cwd=tmp_path)
+    # in batch mode with only a .control block ngspice notes "no simulations run" and exits 1
+    log = proc.stdout + proc.stderr
+    ok = proc.returncode in (0, 1) and out.exists() and "error" not in log.lower()
+    assert ok, f"ngspice failed (exit {proc.returncode}):\n{log}"
+    with open(out) as fh:
+        header = fh.readline().split()
+    data = np.loadtxt(out, skiprows=1, ndmin=2)
+    assert header[0] == "time" and len(header) == data.shape[1], header
+    return {h: data[:, j] for j, h in enumerate(header)}
+
+
+def spice_of(tmp_path, net, name, tmax):
+    """ngspice's answer to `net` itself: the deck `netsim spice` writes (TMAX `tmax`), run;
+    returns {'time': t, probe text: values} for every probe the deck saves (its
+    "* probe P is VEC" comments name the vectors whose text differs from the probe's)."""
+    text = deck(net, tmax=tmax, data=str(tmp_path / name))
+    vec = dict(re.findall(r"^\* probe (.+) is (\S+)$", text, re.M))
+    table = run_ngspice(tmp_path, name, text, tmp_path / f"{name}_tran.txt")
+    out = {"time": table["time"]}
+    for pr in net.probes:
+        v = vec.get(pr.text, pr.text)
+        if v in table:
+            out[pr.text] = table[v]
+    return out
+
+
+def hand_deck(tmp_path, name, elements, tstop, tmax, vectors):
+    """Run a hand-written deck of `elements` (the options of `deck`, `uic`); return
+    {'time': t, vector: values}."""
     out = tmp_path / f"{name}.txt"
-    deck = "\n".join([
+    text = "\n".join([
         f"* {name}: netsim comparison deck",
         *elements,
         ".options reltol=1e-7 abstol=1e-15 vntol=1e-12 chgtol=1e-20",
@@ -44,19 +83,9 @@ def ngspice(tmp_path, name, elements, tstop, tmax, vectors):
         ".end",
         "",
     ])
-    cir = tmp_path / f"{name}.cir"
-    cir.write_text(deck)
-    proc = subprocess.run([NGSPICE, "-b", str(cir)], capture_output=True, text=True, timeout=120,
-                          cwd=tmp_path)
-    # in batch mode with only a .control block ngspice notes "no simulations run" and exits 1
-    log = proc.stdout + proc.stderr
-    ok = proc.returncode in (0, 1) and out.exists() and "error" not in log.lower()
-    assert ok, f"ngspice failed (exit {proc.returncode}):\n{log}"
-    with open(out) as fh:
-        header = fh.readline().split()
-    data = np.loadtxt(out, skiprows=1)
-    assert header[0] == "time" and len(header) == len(vectors) + 1, header
-    return {"time": data[:, 0], **{v: data[:, j] for j, v in enumerate(vectors, start=1)}}
+    table = run_ngspice(tmp_path, name, text, out)
+    assert list(table) == ["time", *vectors], list(table)
+    return table
 
 
 def compare(res, probe, spice, vec, sign=1.0, scale=1.0, tol=TOL):
@@ -76,56 +105,36 @@ def simulate(path_or_text, probes):
     return netsim.simulate(net, probes=probes)
 
 
+def against_writer(tmp_path, name, probes, tmax):
+    """netsim's run of netlists/examples/NAME.yaml and ngspice's run of the writer's deck of
+    it (both with `probes`), every probe compared to 1e-4 of its peak."""
+    net = netsim.load(str(EXAMPLES / f"{name}.yaml"), probes=probes)
+    spice = spice_of(tmp_path, net, name, tmax)
+    assert sorted(spice) == sorted(["time", *probes]), sorted(spice)
+    res = netsim.simulate(net)
+    for p in probes:
+        compare(res, p, spice, p)
+
+
 def test_rc_step_vs_ngspice(tmp_path):
     """netlists/examples/rc_step.yaml (R 1 kΩ, C 1 µF, 5 V step at 1 ms) against ngspice
-    (PWL step, TMAX 1 µs): v(out), v(in) and the source current i(V1) = −i(R1). Tolerance 1e-4 of peak."""
-    R, C, V, t0 = 1e3, 1e-6, 5.0, 1e-3
-    spice = ngspice(tmp_path, "rc", [
-        f"V1 in 0 PWL(0 0 {t0 - 1e-9!r} 0 {t0!r} {V!r})",
-        f"R1 in out {R!r}",
-        f"C1 out 0 {C!r}",
-    ], tstop=8e-3, tmax=1e-6, vectors=["v(in)", "v(out)", "i(V1)"])
-    res = simulate(EXAMPLES / "rc_step.yaml", ["v(in)", "v(out)", "i(R1)", "i(V1)"])
-    compare(res, "v(out)", spice, "v(out)")
-    compare(res, "v(in)", spice, "v(in)")
-    compare(res, "i(V1)", spice, "i(V1)")
-    compare(res, "i(R1)", spice, "i(V1)", sign=-1)
+    (TMAX 1 µs): v(out), v(in), i(R1) and the source current i(V1) = −i(R1). Tolerance 1e-4
+    of peak."""
+    against_writer(tmp_path, "rc_step", ["v(in)", "v(out)", "i(R1)", "i(V1)"], 1e-6)
 
 
 def test_rlc_series_vs_ngspice(tmp_path):
     """netlists/examples/rlc_series.yaml (R 20 Ω, L 10 mH, C 1 µF, 1 V step at 1 ms) against ngspice
     (TMAX 0.5 µs): v(out), v(a), i(L1) and i(V1) = −i(L1). Tolerance 1e-4 of peak."""
-    R, L, C, V, t0 = 20.0, 10e-3, 1e-6, 1.0, 1e-3
-    spice = ngspice(tmp_path, "rlc", [
-        f"V1 in 0 PWL(0 0 {t0 - 1e-9!r} 0 {t0!r} {V!r})",
-        f"R1 in a {R!r}",
-        f"L1 a out {L!r}",
-        f"C1 out 0 {C!r}",
-    ], tstop=11e-3, tmax=5e-7, vectors=["v(out)", "v(a)", "i(L1)", "i(V1)"])
-    res = simulate(EXAMPLES / "rlc_series.yaml", ["v(out)", "v(a)", "i(L1)", "i(V1)"])
-    compare(res, "v(out)", spice, "v(out)")
-    compare(res, "v(a)", spice, "v(a)")
-    compare(res, "i(L1)", spice, "i(L1)")
-    compare(res, "i(V1)", spice, "i(V1)")
+    against_writer(tmp_path, "rlc_series", ["v(out)", "v(a)", "i(L1)", "i(V1)"], 5e-7)
 
 
 def test_rlc_ladder_pulse_vs_ngspice(tmp_path):
     """netlists/examples/rlc_ladder.yaml: three sections of series R (5 Ω) and L (2 mH) with a shunt
-    C (1 µF), 50 Ω load, driven by PULSE(0 1 0.1m 20u 20u 0.5m 2m) (the same shape in both), against
-    ngspice (TMAX 0.1 µs): every node voltage and inductor current. Tolerance 1e-4 of peak."""
-    Rs, Ls, Cs, Rl = 5.0, 2e-3, 1e-6, 50.0
-    spice = ngspice(tmp_path, "ladder", [
-        "V1 in 0 PULSE(0 1 0.1m 20u 20u 0.5m 2m)",
-        f"R1 in a1 {Rs!r}", f"L1 a1 n1 {Ls!r}", f"C1 n1 0 {Cs!r}",
-        f"R2 n1 a2 {Rs!r}", f"L2 a2 n2 {Ls!r}", f"C2 n2 0 {Cs!r}",
-        f"R3 n2 a3 {Rs!r}", f"L3 a3 out {Ls!r}", f"C3 out 0 {Cs!r}",
-        f"RL out 0 {Rl!r}",
-    ], tstop=6e-3, tmax=1e-7,
-        vectors=["v(in)", "v(n1)", "v(n2)", "v(out)", "i(L1)", "i(L2)", "i(L3)", "i(V1)"])
-    probes = ["v(in)", "v(n1)", "v(n2)", "v(out)", "i(L1)", "i(L2)", "i(L3)", "i(V1)"]
-    res = simulate(EXAMPLES / "rlc_ladder.yaml", probes)
-    for p in probes:
-        compare(res, p, spice, p)
+    C (1 µF), 50 Ω load, driven by PULSE(0 1 0.1m 20u 20u 0.5m 2m), against ngspice (TMAX 0.1 µs):
+    every node voltage and inductor current. Tolerance 1e-4 of peak."""
+    against_writer(tmp_path, "rlc_ladder",
+                   ["v(in)", "v(n1)", "v(n2)", "v(out)", "i(L1)", "i(L2)", "i(L3)", "i(V1)"], 1e-7)
 
 
 # The paper's rail vehicle (Table II) as its mobility analog, S = 100: C = m/S, L = S/k, R = S/b,
@@ -172,7 +181,7 @@ def test_rail_mobility_analog_vs_ngspice(tmp_path):
     th = f"({w!r}*time)"
     ydot = (f"-{R!r}*{w!r}*sin({th}) - {R * R!r}*{w!r}*sin({th})*cos({th})"
             f"/sqrt({l * l!r} - {R * R!r}*sin({th})*sin({th}))")
-    spice = ngspice(tmp_path, "rail", [
+    spice = hand_deck(tmp_path, "rail", [
         f"C1 body 0 {M1 / S!r}",
         f"C2 bogie 0 {M2 / S!r}",
         f"L1 bogie body {S / K1!r}",
