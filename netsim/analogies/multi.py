@@ -231,11 +231,12 @@ def _coupler(d, el, taken):
     if rel.ideal and kept:
         ct = couplers()[kept[0]]
         name = element_name(el.name, kept[0], taken)
-        value = mono_text(rel.m1, P)
-        if ct.reciprocal:
-            value = f"(1 {units_text([ct.unit], [])}) / ({value})"
-        elif ct.unit:
-            value = f"({value}) * 1 {units_text([ct.unit], [])}"
+        c, k = rel.m1
+        if ct.reciprocal:               # its parameter is 1/constant (a gyrator's r = 1/g)
+            c, k = 1.0 / c, -k
+        value = mono_text((c, k), P)
+        if ct.unit:
+            value = f"{_paren(value)} * 1 {units_text([ct.unit], [])}"
         d.elements.append(AnalogElement(name, kept[0], na + nb, {ct.param: value}, origin))
         d.branch[f"{el.name}.a"], d.branch[f"{el.name}.b"] = (name, ".a"), (name, ".b")
         return

@@ -123,7 +123,7 @@ def test_gyrator_sign_is_proved_by_compare(name, coupler, tmp_path):
     src, good, _, text = _dual(name, "impedance", 1.0, tmp_path)
     assert good.elements[coupler].p < 0
     line = next(x for x in text.splitlines() if x.startswith(f"  {coupler}:"))
-    bad_text = text.replace(line, line.replace("/ (-1 /", "/ (1 /"))
+    bad_text = text.replace(line, line.replace("(-(", "((", 1))      # the constant negated
     assert bad_text != text
     out = tmp_path / "bad.yaml"
     out.write_text(bad_text)
