@@ -69,25 +69,6 @@ def netlist_lines(n: int) -> list:
     return lines
 
 
-def deck_lines(n: int) -> list:
-    """The ngspice elements (mobility analog, ideal couplers as E/F pairs with 0 V sensors)."""
-    m = MOTORS
-    lines = [f"V1 in 0 SIN(0 {_num(m['amp'])} {_num(m['freq'])})"]
-    for k in range(1, n + 1):
-        lines += [f"R{k} in m{k} {_num(r_of(k))}", f"L{k} m{k} e{k} {_num(m['L'])}",
-                  # dc_motor: v(e) = K·w(r); torque -K·i(a) from r to ground through it
-                  f"VSA{k} e{k} ea{k} 0", f"EM{k} ea{k} 0 r{k} 0 {_num(m['K'])}",
-                  f"FM{k} r{k} 0 VSA{k} {_num(-m['K'])}",
-                  # gear: w(r) = n·w(w); through(b) = -n·through(a)
-                  f"VSG{k} r{k} rg{k} 0", f"EG{k} rg{k} 0 w{k} 0 {_num(m['n'])}",
-                  f"FG{k} w{k} 0 VSG{k} {_num(-m['n'])}",
-                  f"CJ{k} w{k} 0 {_num(j_of(k))}", f"RB{k} w{k} 0 {_num(1 / m['b0'])}"]
-        if k < n:
-            lines += [f"LS{k} w{k} w{k + 1} {_num(1 / m['ks'])}",
-                      f"RD{k} w{k} w{k + 1} {_num(1 / m['bc'])}"]
-    return lines
-
-
 def state_space(n: int, probe_sections):
     """(A, b, u, probe_index, breakpoints) of the hand-derived ODE (module docstring)."""
     m = MOTORS

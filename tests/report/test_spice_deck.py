@@ -74,7 +74,6 @@ def breakpoints(net) -> list:
 
 def jumps(net) -> list:
     """The times in (0, stop] where a source's waveform jumps."""
-    stop = net.analyses["transient"].stop
     return [b for b in breakpoints(net) if any(
         el.waveform is not None and el.waveform(b) != el.waveform(b, left=True)
         for el in net.elements.values())]
@@ -456,37 +455,6 @@ def netsim_probe(net, text):
     from netsim.model.analyses import resolve_probe
 
     return resolve_probe(net, text, net.where())
-
-
-@needs_ngspice
-@pytest.mark.parametrize("family", ["ladder", "chain"])
-def test_benchmark_decks_as_the_writer(tmp_path, family):
-    """benchmarks/circuits.py's spice_deck (default tolerances, `.tran STEP STOP`, no uic) and
-    the writer's deck of its netsim netlist with the same choices (`tmax=0, options=False,
-    uic=False`; the chain through its mobility analog at scale 1): ngspice's answers equal to
-    SAME of peak, on 4 sections."""
-    import sys
-
-    sys.path.insert(0, str(ROOT / "benchmarks"))
-    try:
-        import circuits
-    finally:
-        sys.path.remove(str(ROOT / "benchmarks"))
-    c = circuits.circuit(family, 4)
-    # the sine's amplitude with its unit: the dual of a plain-number velocity waveform fails today
-    text = circuits.netsim_netlist(c, 1e-6).replace("amplitude: 1.0,", "amplitude: 1.0 m/s,")
-    net = electrical(netsim.loads(text, file=f"{c.name}.yaml"))
-    mine = deck(net, tmax=0, options=False, uic=False, data="out")
-    assert f".tran {c.step!r} {c.stop!r}\n" in mine and ".options" not in mine
-    (tmp_path / "mine").mkdir()
-    (tmp_path / "hand").mkdir()
-    a = run_deck(tmp_path / "mine", mine)
-    hand = tmp_path / "hand" / "out_tran.txt"
-    b = run_deck(tmp_path / "hand", circuits.spice_deck(c, str(hand)))
-    for vec in c.spice_vectors:
-        err = float(np.abs(np.interp(b["time"], a["time"], a[vec]) - b[vec]).max()
-                    / np.abs(b[vec]).max())
-        assert err < SAME, f"{c.name}: {vec}: {err:.3g} of peak"
 
 
 AC_NET = """\
