@@ -90,12 +90,12 @@ def cards(text: str) -> tuple:
         if not body or body.startswith("*"):
             continue
         if body.startswith("+"):
-            col = len(raw) - len(body) + 1
-            toks = tokens_of(body[1:], k, col)
+            toks = tokens_of(body[1:], k, len(raw) - len(body) + 1)
             if out:
                 out[-1].tokens.extend(toks)
                 continue
-        toks = tokens_of(raw, k)
+        else:
+            toks = tokens_of(raw, k)
         if toks:
             out.append(Card(toks, k))
     return title, out

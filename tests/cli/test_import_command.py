@@ -263,3 +263,40 @@ def test_unsupported_exits_2_at_line_col(tmp_path, what):
 def test_missing_deck(tmp_path):
     status, _, err = run(["import", tmp_path / "none.cir"])
     assert status == 2 and "cannot read the deck" in err
+
+
+def _waveform_samples(w, stop):
+    """`w` at its breakpoints in [0, stop] (both sides) and 2001 even times: the function
+    that drives the run."""
+    if w is None:
+        return np.zeros(1)
+    t = np.unique(np.concatenate([np.linspace(0.0, stop, 2001), np.asarray(w.breakpoints(stop))]))
+    t = t[(t >= 0) & (t <= stop)]
+    return np.concatenate([np.asarray(w(t), float), np.asarray(w(t, left=True), float)])
+
+
+@pytest.mark.parametrize("name", sorted(DECKS))
+def test_round_trip_import_spice_import(name):
+    """import, then `netsim spice` (netsim.report.spice.deck), then import again: the same
+    elements (names, types, nodes, controls, couplings), values to 1e-15 relative, and the
+    same source functions over the run to 1e-15 of their peak (the deck writes an infinite
+    pulse width as one beyond the run, and holds a PWL's last value to the stop with a point:
+    the same function over the run, not the same record)."""
+    import netsim
+    from netsim.model.spice_import import to_yaml
+    from netsim.report.spice import deck
+
+    first = netsim.loads(to_yaml(DECKS[name][0], f"{name}.cir", name))
+    second = netsim.loads(to_yaml(deck(first), "again.cir", name))
+    stop = first.analyses["transient"].stop
+    one, two = first.elements, second.elements
+    assert sorted(one) == sorted(two)
+    for n, a in one.items():
+        b = two[n]
+        assert (a.etype.name, a.nodes, a.coupled) == (b.etype.name, b.nodes, b.coupled), n
+        assert (a.control and a.control.ref.text) == (b.control and b.control.ref.text), n
+        if a.value is not None:
+            assert abs(b.value - a.value) <= 1e-15 * abs(a.value), n
+        wa, wb = _waveform_samples(a.waveform, stop), _waveform_samples(b.waveform, stop)
+        peak = max(np.abs(wa).max(), 1e-300)
+        assert np.abs(wa - wb).max() <= 1e-15 * peak, n
