@@ -24,8 +24,8 @@ from conftest import run
 
 cli_main = importlib.import_module("netsim.cli.main")   # netsim.cli.main is also a function
 NGSPICE = shutil.which("ngspice")
-TOL_TRAN = 1e-4
-TOL_AC = 1e-6
+TOL_TRAN = 1e-5      # measured worst 2.4e-6 of peak (the PWL-driven tank), the rest <= 4.5e-7
+TOL_AC = 1e-12       # measured worst 2.4e-14
 
 
 @pytest.fixture(autouse=True)
