@@ -5,10 +5,11 @@ Eleven decks of the kind textbooks and ngspice's examples of linear circuits sho
 and run by `ngspice -b` with a `.control` block appended (tight options reltol 1e-7,
 abstol 1e-15, vntol 1e-12, TMAX a hundredth of the output step, `uic`: both start at rest),
 as tests/engine/test_ngspice.py does (at a tenth, the parallel tank's ngspice error is 2.4e-4 of
-peak; at a hundredth 2.4e-6, measured). Reference: ngspice. Tolerance: 1e-4 of each probe's peak
-(transient, ngspice's samples linearly interpolated onto netsim's times; ngspice's own error
-at these options, as in tests/engine/test_ngspice.py) and 1e-6 relative on ac magnitudes
-(ac is a linear solve at each frequency in both programs; no time-step error).
+peak; at a hundredth 2.4e-6, measured). Reference: ngspice. Tolerance: 1e-5 of each probe's
+peak (transient, ngspice's samples linearly interpolated onto netsim's times: ngspice's own
+error at these options, measured 2.4e-6 at worst, 4.5e-7 for every other deck) and 1e-12
+relative on ac magnitudes (a linear solve at each frequency in both programs, no time-step
+error; measured 2.4e-14). The round trip (import, `netsim spice`, import) is checked here too.
 Unsupported decks exit 2 at their LINE:COL with the message saying what is not supported.
 """
 from __future__ import annotations
