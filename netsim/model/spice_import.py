@@ -123,6 +123,11 @@ def _source(r: _Reader, name: str, toks: list, nodes: str, kind: str, line: int)
             args, k = toks[k + 1:k + 3], k + 1
             if args and (is_number(args[0].text) or args[0].text.startswith("{")):
                 k += 1
+                mag = r.value(args[0])
+                if mag != 1.0:
+                    r.notes.append(f"deck line {t.line}: {name} AC {args[0].text}: netsim's ac"
+                                   " analysis gives the response to a unit input (SPICE's"
+                                   f" is {args[0].text} times it)")
                 if len(args) > 1 and is_number(args[1].text):
                     if number(args[1], r.file) != 0:
                         r.fail(args[1], "an AC phase other than 0 is not supported")
@@ -249,6 +254,8 @@ def _card(r: _Reader, toks: list, line: int, prefix: str = "", nodemap=None):
         nmap = {p: node(t) for p, t in zip(ports, toks[1:-1])}
         for card in body:
             _card(r, card.tokens, card.line, inner, nmap)
+            name_, fields, line_ = r.elements[-1]
+            r.elements[-1] = (name_, fields, f"{line_} ({inner}, line {head.line})")
     elif letter in SEMICONDUCTORS:
         r.fail(head, f"{head.text} is {SEMICONDUCTORS[letter]}: not supported",
                "netsim import reads the linear elements R L C V I E F G H K and X")
@@ -261,6 +268,9 @@ def _dot(r: _Reader, toks: list):
     head = toks[0]
     if head.low == ".tran":
         vals = [t for t in toks[1:] if t.low != "uic"]
+        if len(vals) == len(toks) - 1:
+            r.notes.append(f"deck line {head.line}: .tran without UIC: SPICE starts from its"
+                           " operating point, netsim from rest (every state 0)")
         if len(vals) < 2:
             r.fail(head, ".tran needs TSTEP and TSTOP")
         step, stop = (number(t, r.file, "a time") for t in vals[:2])
@@ -345,7 +355,8 @@ def to_yaml(text: str, file: str = "<deck>", name: str = "deck") -> str:
         raise InputError("the deck has no elements", Pos(file))
     els = list(r.elements)
     for src, kind, nodes, wave, line, k in r.pending:
-        els[k] = (src, f"type: {kind}, nodes: {nodes}, waveform: {_waveform(r, wave)}", line)
+        els[k] = (src, f"type: {kind}, nodes: {nodes}, waveform: {_waveform(r, wave)}",
+                  els[k][2])
     out = [f"# imported by netsim import from {file}", "netsim: 1", f"name: {_q(name)}",
            f"title: {_q(r.title or name)}", "domain: electrical"]
     if r.params:

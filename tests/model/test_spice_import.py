@@ -106,3 +106,18 @@ def test_unsupported_at_line_col(what):
     with pytest.raises(InputError) as e:
         to_yaml(text, "d.cir")
     assert str(e.value.pos) == where and message in e.value.message, e.value.lines()
+
+
+def test_notes_where_netsim_differs_from_the_deck():
+    """.tran without UIC (SPICE starts from its operating point), an AC magnitude other than 1
+    (netsim's ac is per unit input), skipped output cards: comments in the YAML; an element of
+    a subcircuit names its body line and its instance's line."""
+    y = to_yaml("t\nV1 in 0 AC 2\nR1 in 0 1k\n.ac dec 2 10 100\n.tran 1u 1m\n.save v(in)\n",
+                "d.cir")
+    assert "# deck line 5: .tran without UIC: SPICE starts from its operating point" in y
+    assert "# deck line 2: V1 AC 2: netsim's ac analysis gives the response to a unit input" in y
+    assert "# deck line 6: .save skipped" in y
+    assert "without UIC" not in to_yaml("t\nR1 a 0 1\n.tran 1u 1m uic\n", "d.cir")
+    y = to_yaml("t\n.subckt s a b\nR1 a b 1\nVs b 0 0\n.ends\nX1 in o s\nV1 in 0 1\n", "d.cir")
+    assert '"V.X1.Vs": {type: voltage_source, nodes: ["o", "ground"], waveform: 0.0}' \
+           '    # deck line 4 (X1, line 6)' in y
