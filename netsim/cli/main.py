@@ -14,7 +14,8 @@ from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, add_json, add_
 from .progress import simulation_progress
 
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
-PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study", "netsim.cli.interop")
+PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study", "netsim.cli.interop",
+           "netsim.cli.importer")
 
 
 class _Parser(argparse.ArgumentParser):
