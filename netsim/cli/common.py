@@ -54,3 +54,16 @@ def add_set(p, help: str = "override a parameter") -> None:
 def add_json(p, instead_of: str = "the table") -> None:
     """``--json``: one JSON object on stdout instead of the text."""
     p.add_argument("--json", action="store_true", help=f"print one JSON object instead of {instead_of}")
+
+
+def positive_float(text):
+    """An argparse type: a positive number (`--tol`, `--tmax`), else argparse's error (exit 2)."""
+    import argparse
+
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not v > 0:
+        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
+    return v

@@ -6,20 +6,9 @@ this module in PLUGINS). The deck writer (`netsim.report.spice`) and everything 
 """
 from __future__ import annotations
 
-import argparse
 import sys
 
-from .common import EXIT_OK, add_set, overrides
-
-
-def _positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
-    return v
+from .common import EXIT_OK, add_set, overrides, positive_float
 
 
 def register(sub) -> None:
@@ -36,9 +25,9 @@ def register(sub) -> None:
                    " one domain's (repeatable), as netsim dual")
     s.add_argument("--domains", metavar="D1,D2",
                    help="the domains to convert into electrical (default every other one)")
-    s.add_argument("--tmax", type=_positive, default=None, metavar="SECONDS",
+    s.add_argument("--tmax", type=positive_float, default=None, metavar="SECONDS",
                    help="ngspice's largest time step (default a tenth of the output step)")
-    s.add_argument("--pwl-rtol", type=_positive, default=None, metavar="R",
+    s.add_argument("--pwl-rtol", type=positive_float, default=None, metavar="R",
                    help="tolerance of a waveform sampled as a PWL, times its peak (default"
                    " the netlist's rtol, not below 1e-6)")
     add_set(s)

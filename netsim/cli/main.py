@@ -10,7 +10,7 @@ import json
 import os
 import sys
 
-from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, add_json, add_out, add_set, overrides
+from .common import EXIT_INPUT, EXIT_MISMATCH, EXIT_OK, EXIT_SIM, add_json, add_out, add_set, overrides, positive_float
 from .progress import simulation_progress
 
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
@@ -176,16 +176,6 @@ def cmd_dual(args) -> int:
     return EXIT_OK
 
 
-def _positive_float(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not v > 0:
-        raise argparse.ArgumentTypeError(f"must be positive: {text!r}")
-    return v
-
-
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="netsim", description="Simulate mechanical and electrical networks written as"
                 " YAML netlists (modified nodal analysis), and their analogs.")
@@ -207,7 +197,7 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("compare", help="simulate two netlists side by side and report their correspondence")
     c.add_argument("a", metavar="A", help="netlist path or name (NAME.yaml or *_NAME.yaml, in netlists/ or here)")
     c.add_argument("b", metavar="B", help="netlist path or name")
-    c.add_argument("--tol", type=_positive_float, default=1e-6, help="relative tolerance (default 1e-6)")
+    c.add_argument("--tol", type=positive_float, default=1e-6, help="relative tolerance (default 1e-6)")
     c.add_argument("--plot", nargs="?", const="", default=None, metavar="PNG",
                    help="write the overlay plot (default DIR/A_vs_B.png)")
     add_json(c)
