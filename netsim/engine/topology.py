@@ -165,14 +165,13 @@ def index_one(net) -> bool:
     A network with couplers, controlled sources or couplings is not judged by its graph
     (their constraints tie ports the graph does not join): `pencil.index_one` decides on its
     matrices (False where it cannot tell)."""
-    g = _Graph(net)
-    if any(not KINDS[k].passive and not KINDS[k].drive for k in set(g.kinds)) or \
-            any(el.etype.couples for el in net.elements.values()):
+    if _has_constraints(net):
         from .assemble import assemble
         from .pencil import index_one as pencil_index_one
 
         s = assemble(net, probes=[])        # (no probe integrals: they never feed back)
         return pencil_index_one(s.E, s.G)
+    g = _Graph(net)
     labels = g.labels(_across_store)
     uf = UnionFind()
     for el in _of_kind(net, ACROSS_SOURCE):
