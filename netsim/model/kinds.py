@@ -86,6 +86,10 @@ class Kind:
     coupler: bool = False       # an ideal two-port joining two domains (transformer, gyrator)
     controlled: bool = False    # a source whose value is p × a probe of the network
     couples: int = 0            # a port-less kind that couples this many T-kind elements
+    law_of: str = ""            # a law in place of p (extension B1) is of this variable: "x" the
+                                # integral of the across difference, "v" the across difference
+    law_gives: str = ""         # ... and gives "through" (spring, damper) or "integral", the
+                                # integral of the through variable (a capacitor's charge)
 
     @property
     def ports(self) -> int:
@@ -171,15 +175,16 @@ _MOBILITY_IMPEDANCE = ("mobility", "impedance")
 KINDS = {
     A: Kind(A, "A, across stores", "through = p·d(across)/dt",
             through=(_rate_of_across("p"),), state=ACROSS_STORE, admittance=(1, 1),
+            law_of="v", law_gives="integral",
             analog=tuple(zip(_MOBILITY_IMPEDANCE, (A, T)))),
     T: Kind(T, "T, through stores", "d(through)/dt = across / p",
             through=((Term(X, "j0", "1"),),), unknowns=("j0",),
             rows=(Entry("E", "j0", "j0", "p"), Entry("G", "j0", "p0", "-1"),
                   Entry("G", "j0", "n0", "1")),
-            state=THROUGH_STORE, admittance=(-1, -1),
+            state=THROUGH_STORE, admittance=(-1, -1), law_of="x", law_gives="through",
             analog=tuple(zip(_MOBILITY_IMPEDANCE, (T, A)))),
     D: Kind(D, "D, dissipators", "through = across / p",
-            through=(_across("1/p"),), admittance=(0, -1),
+            through=(_across("1/p"),), admittance=(0, -1), law_of="v", law_gives="through",
             analog=tuple(zip(_MOBILITY_IMPEDANCE, (D, D)))),
     ACROSS_SOURCE: Kind(ACROSS_SOURCE, "across sources", "across(p) - across(n) = u(t)",
                         through=((Term(X, "j0", "1"),),), unknowns=("j0",),

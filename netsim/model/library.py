@@ -45,6 +45,9 @@ class ElementType:
     signed: bool = False           # the parameter may be negative (never 0): a coupler's ratio
     control: bool = False          # a controlled-source alias: `control:` + `gain:` only (vcvs)
     couples: str = ""              # a port-less type's key naming the elements it couples
+    law: str = ""                  # the key of a law that may stand for the parameter (B1): "force"
+    params: tuple = ()             # a type of several parameters (a stop, a diode): its
+                                   # `parameters:` mapping as (name, spec) pairs (netsim.model.switched)
 
     @property
     def terminals(self) -> tuple:
@@ -109,6 +112,7 @@ def _types(entries, domain: str | None) -> dict:
         if kind not in KINDS:
             raise InputError(f"element type '{tname}': unknown kind '{kind}'", spec.where("kind"))
         param = spec.get("parameter") or {}
+        several = spec.get("parameters") or {}
         ports = _ports(tname, spec, domain)
         types[tname] = ElementType(
             name=tname, domain=domain or ports[0].domain, kind=kind, param=param.get("name"),
@@ -116,7 +120,8 @@ def _types(entries, domain: str | None) -> dict:
             reciprocal=spec.get("p") == "reciprocal", grounded=bool(spec.get("grounded")),
             derivative=int(spec.get("derivative", 0)), ports=ports,
             signed=bool(spec.get("signed")), control=bool(spec.get("control")),
-            couples=str(spec.get("couples", "")),
+            couples=str(spec.get("couples", "")), law=str(spec.get("law", "")),
+            params=tuple((str(k), v) for k, v in several.items()),
         )
     return types
 

@@ -296,7 +296,16 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
         return
     nodes = _nodes(full, spec, et, port_map, prefix)
     el = Element(full, et, nodes, pos, raw=spec, env=vals.env, in_part=bool(prefix))
-    if et.param:
+    if et.law and et.law in spec:           # a law in place of the parameter (extension B1)
+        from .laws import law_element
+
+        law_element(el, spec, vals, what)
+    elif et.params:                         # several parameters: a switched element (B2)
+        from .switched import switched_element
+
+        check_table_files(spec.get("closed"), base_dir, confine)
+        switched_element(el, spec, vals, what, base_dir)
+    elif et.param:
         if et.param not in spec:
             raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit or 'a number'})",
                              spec.pos)
@@ -321,8 +330,10 @@ def _keys(et: ElementType) -> set:
     """The keys an element of type `et` may have."""
     if et.couples:
         return {"type", "domain", et.couples, et.param}
+    if et.params:
+        return {"type", "nodes", "domain"} | {name for name, _ in et.params}
     if et.param:
-        return {"type", "nodes", "domain", et.param}
+        return {"type", "nodes", "domain", et.param} | ({et.law} if et.law else set())
     if et.control:
         return {"type", "nodes", "domain", "control", "gain"}
     from .controlled import can_be_controlled

@@ -40,6 +40,8 @@ class Element:
     in_part: bool = False                     # expanded from a part (raw refers to part parameters)
     control: object = None                    # a controlled source: its control Probe (value = gain)
     coupled: tuple = ()                       # a coupling (mutual inductance): the elements it couples
+    law: object = None                        # a nonlinear law (B1): its read.law_code.LawCode
+    values: dict = field(default_factory=dict)   # a type of several parameters: name -> SI value
 
     @property
     def pos(self) -> Pos:
