@@ -13,16 +13,19 @@ through_rate:     {quantity: current rate, unit: A/s}
 elements:
   capacitor:                # i = C * d(v(p) - v(n))/dt
     kind: A
+    law: charge             # a law of v may stand for the parameter (extension B1)
     parameter: {name: C, unit: F}
     p: direct
     nodes: [p, n]
   inductor:                 # di/dt = (v(p) - v(n)) / L
     kind: T
+    law: current             # a law of x may stand for the parameter (extension B1)
     parameter: {name: L, unit: H}
     p: direct
     nodes: [p, n]
   resistor:                 # i = (v(p) - v(n)) / R
     kind: D
+    law: current             # a law of v may stand for the parameter (extension B1)
     parameter: {name: R, unit: ohm}
     p: direct
     nodes: [p, n]

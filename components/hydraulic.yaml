@@ -13,17 +13,20 @@ through_rate:     {quantity: flow rate, unit: m^3/s^2}
 elements:
   fluid_capacitance:        # q = C * dp(node)/dt, flowing node -> ambient
     kind: A
+    law: volume             # a law of v may stand for the parameter (extension B1)
     parameter: {name: C, unit: m^3/Pa}
     p: direct
     nodes: [node, ground]
     grounded: true          # referenced to the ambient pressure
   fluid_inertance:          # dq/dt = (p(p) - p(n)) / I
     kind: T
+    law: flow             # a law of x may stand for the parameter (extension B1)
     parameter: {name: I, unit: Pa*s^2/m^3}
     p: direct
     nodes: [p, n]
   fluid_resistance:         # q = (p(p) - p(n)) / R
     kind: D
+    law: flow             # a law of v may stand for the parameter (extension B1)
     parameter: {name: R, unit: Pa*s/m^3}
     p: direct
     nodes: [p, n]

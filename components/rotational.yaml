@@ -20,11 +20,13 @@ elements:
     grounded: true          # referenced to the inertial frame
   torsion_spring:           # d(tau)/dt = k * (w(p) - w(n))
     kind: T
+    law: torque             # a law of x may stand for the parameter (extension B1)
     parameter: {name: k, unit: N*m/rad}
     p: reciprocal           # p = compliance 1/k
     nodes: [p, n]
   rotary_damper:            # tau = b * (w(p) - w(n))
     kind: D
+    law: torque             # a law of v may stand for the parameter (extension B1)
     parameter: {name: b, unit: N*m*s/rad}
     p: reciprocal           # p = 1/b
     nodes: [p, n]

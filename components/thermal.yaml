@@ -21,6 +21,7 @@ elements:
     grounded: true          # referenced to absolute zero
   thermal_resistance:       # heat = (T(p) - T(n)) / R
     kind: D
+    law: heat             # a law of v may stand for the parameter (extension B1)
     parameter: {name: R, unit: K/W}
     p: direct
     nodes: [p, n]

@@ -21,11 +21,13 @@ elements:
     grounded: true          # referenced to the inertial frame: the second node is always ground
   spring:                   # f = f0 + k * (x(p) - x(n)), i.e. df/dt = (v(p) - v(n)) / (1/k)
     kind: T
+    law: force             # a law of x may stand for the parameter (extension B1)
     parameter: {name: k, unit: N/m}
     p: reciprocal           # p = compliance 1/k
     nodes: [p, n]
   damper:                   # f = b * (v(p) - v(n))
     kind: D
+    law: force             # a law of v may stand for the parameter (extension B1)
     parameter: {name: b, unit: N*s/m}
     p: reciprocal           # p = 1/b
     nodes: [p, n]

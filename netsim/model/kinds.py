@@ -35,6 +35,10 @@ GYRATOR = "gyrator"                     # two ports: through(a) = p·across(b), 
 CONTROLLED_ACROSS = "controlled_across_source"    # across(p) - across(n) = p·control(t)
 CONTROLLED_THROUGH = "controlled_through_source"  # through = p·control(t), from p to n
 MUTUAL = "mutual"                       # no port: couples two T-kind elements' rows by M = p
+STOP = "stop"                           # switched (extension B2): free / contact beyond lower, upper
+FRICTION = "friction"                   # switched: stuck (across 0) / sliding (Coulomb + viscous)
+DIODE = "diode"                         # switched: on / off, a piecewise-linear resistor
+SWITCH = "switch"                       # switched by time: closed / open
 
 # What a kind stores (its state): the across difference, the through variable, or nothing.
 ACROSS_STORE = "across"
@@ -88,6 +92,8 @@ class Kind:
     couples: int = 0            # a port-less kind that couples this many T-kind elements
     law_of: str = ""            # a law in place of p (extension B1) is of this variable: "x" the
                                 # integral of the across difference, "v" the across difference
+    modes: tuple = ()           # a switched kind's modes (extension B2): its row in each mode
+                                # is written by netsim.engine.switched, from the element's values
     law_gives: str = ""         # ... and gives "through" (spring, damper) or "integral", the
                                 # integral of the through variable (a capacitor's charge)
 
@@ -224,6 +230,16 @@ KINDS[CONTROLLED_THROUGH] = Kind(
 # coupled inductors: M·d(through of the other)/dt in each one's T-kind row
 KINDS[MUTUAL] = Kind(MUTUAL, "couplings", "M = p: each row gains M·d(other's through)/dt",
                      through=(), couples=2)
+
+# switched kinds: one own unknown j0, the through variable (a stop's also d, its deflection
+# x(p) − x(n) from rest); their law row depends on the mode (netsim.engine.switched)
+for _name, _modes, _unknowns in ((STOP, ("free", "contact"), ("j0", "d")),
+                                 (FRICTION, ("stuck", "sliding"), ("j0",)),
+                                 (DIODE, ("off", "on"), ("j0",)),
+                                 (SWITCH, ("open", "closed"), ("j0",))):
+    KINDS[_name] = Kind(_name, "switched elements", f"{' / '.join(_modes)}, by mode",
+                        through=((Term(X, "j0", "1"),),), unknowns=_unknowns, modes=_modes)
+SWITCHED = tuple(k for k, kind in KINDS.items() if kind.modes)
 
 # a controlled source's kind, by the kind of its type (a source driven by a waveform)
 CONTROLLED = {ACROSS_SOURCE: CONTROLLED_ACROSS, THROUGH_SOURCE: CONTROLLED_THROUGH}
