@@ -37,6 +37,9 @@ class System:
     n_nodes: int = 0
     Du1: sp.csr_matrix | None = None
     e0: np.ndarray | None = None  # E·x the start must keep (x0's, with floating charges set)
+    laws: object = None          # laws.LawTerms: the −S·g(L·x) of the law elements (B1), or None
+    modes: dict | None = None    # the switched elements' modes this system was stamped in (B2)
+    const: int | None = None     # the column of B whose input is the constant 1 (a mode's offsets)
 
     @property
     def n(self) -> int:
@@ -193,8 +196,9 @@ def _control_terms(net, el, node_ix, var, col, seen=()):
     return _through_terms(other, node_ix, var, col, ref.port or 0, net, tuple(seen) + (el.name,))
 
 
-def assemble(net, probes=None, initial=()) -> System:
-    """Stamp the network; `probes` default to the netlist's, `initial` is [(Probe, value, pos)]."""
+def assemble(net, probes=None, initial=(), modes=None) -> System:
+    """Stamp the network; `probes` default to the netlist's, `initial` is [(Probe, value, pos)],
+    `modes` the switched elements' modes ({name: mode}; a kind's first mode where absent)."""
     probes = list(net.probes if probes is None else probes)
     node_ix = {n: i for i, n in enumerate(net.nodes)}
     names = [f"v({n})" for n in net.nodes]
@@ -217,11 +221,32 @@ def assemble(net, probes=None, initial=()) -> System:
             else:
                 (E if space == DX else G).add(row, j, coef * v)
 
+    const = []                              # the column of the constant input 1, once asked
+
+    def constant() -> int:
+        if not const:
+            from ..model.waveforms import Constant
+
+            const.append(len(inputs))
+            inputs.append(Constant(1.0))
+        return const[0]
+
     for k, els in by_kind.items():
-        if KINDS[k].couples:
+        kind = KINDS[k]
+        if kind.couples:
             _couple(E, net, els, var)
+        elif kind.modes:                    # switched (B2): the rows of each one's mode
+            from .switched.stamp import stamp_switched
+
+            stamp_switched(mats, els, kind, _locals(els, kind, node_ix, var, col), modes or {},
+                           constant)
         else:
-            _stamp(mats, els, KINDS[k], node_ix, var, col, control)
+            _stamp(mats, els, kind, node_ix, var, col, control)
+    laws = None
+    if any(KINDS[k].law_row for k in by_kind):
+        from .laws import law_terms
+
+        laws = law_terms(net, by_kind, node_ix, var, n)
     for node, j in integ.items():
         E.add(j, j, 1.0)
         G.add(j, node_ix[node], -1.0)
@@ -304,7 +329,10 @@ def assemble(net, probes=None, initial=()) -> System:
         q = e_integ.get((el.name, 0))
         if q is not None:              # its x(E) starts at x0 whatever the initial charge
             e0[q] = x0[q] - el.p * want
+    if laws is not None:                   # a spring law starts at g(x0(p) − x0(n)) (B1)
+        laws.start(x0, xinit, e0)
     nu = len(inputs)
     return System(Em, G.matrix((n, n)), B.matrix((n, nu)), inputs, names,
                   Cx.matrix((m, n)), Cd.matrix((m, n)), Du.matrix((m, nu)), x0, probes,
-                  len(net.nodes), Du1.matrix((m, nu)), e0)
+                  len(net.nodes), Du1.matrix((m, nu)), e0, laws,
+                  None if modes is None else dict(modes), const[0] if const else None)

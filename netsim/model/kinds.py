@@ -35,6 +35,9 @@ GYRATOR = "gyrator"                     # two ports: through(a) = p·across(b), 
 CONTROLLED_ACROSS = "controlled_across_source"    # across(p) - across(n) = p·control(t)
 CONTROLLED_THROUGH = "controlled_through_source"  # through = p·control(t), from p to n
 MUTUAL = "mutual"                       # no port: couples two T-kind elements' rows by M = p
+LAW_T = "law_T"                         # a T-kind type with a law (B1): through = g(∫across), its
+LAW_D = "law_D"                         # ... a D-kind one: through = h(across)
+LAW_A = "law_A"                         # ... an A-kind one: ∫through = c(across) (a charge law)
 STOP = "stop"                           # switched (extension B2): free / contact beyond lower, upper
 FRICTION = "friction"                   # switched: stuck (across 0) / sliding (Coulomb + viscous)
 DIODE = "diode"                         # switched: on / off, a piecewise-linear resistor
@@ -92,6 +95,8 @@ class Kind:
     couples: int = 0            # a port-less kind that couples this many T-kind elements
     law_of: str = ""            # a law in place of p (extension B1) is of this variable: "x" the
                                 # integral of the across difference, "v" the across difference
+    law_row: str = ""           # a law kind: the own unknown whose row gets −g(argument)
+    law_arg: tuple = ()         # ... and the argument of g, a linear form (Terms over x)
     modes: tuple = ()           # a switched kind's modes (extension B2): its row in each mode
                                 # is written by netsim.engine.switched, from the element's values
     law_gives: str = ""         # ... and gives "through" (spring, damper) or "integral", the
@@ -230,6 +235,26 @@ KINDS[CONTROLLED_THROUGH] = Kind(
 # coupled inductors: M·d(through of the other)/dt in each one's T-kind row
 KINDS[MUTUAL] = Kind(MUTUAL, "couplings", "M = p: each row gains M·d(other's through)/dt",
                      through=(), couples=2)
+
+# law kinds (B1): the linear part of the stamp here, the law's −g(argument) in row `law_row`
+# laid in by netsim.engine.laws; a law's dual exists under the mobility analogy only (B4)
+KINDS[LAW_T] = Kind(LAW_T, "laws", "through = g(x), x = ∫(across) from rest",
+                    through=((Term(X, "j0", "1"),),), unknowns=("j0", "d"),
+                    rows=(Entry("E", "d", "d", "1"), Entry("G", "d", "p0", "-1"),
+                          Entry("G", "d", "n0", "1"), Entry("G", "j0", "j0", "1")),
+                    law_row="j0", law_arg=(Term(X, "d", "1"),), law_of="x", law_gives="through",
+                    analog=(("mobility", LAW_T),))
+KINDS[LAW_D] = Kind(LAW_D, "laws", "through = h(across)",
+                    through=((Term(X, "j0", "1"),),), unknowns=("j0",),
+                    rows=(Entry("G", "j0", "j0", "1"),),
+                    law_row="j0", law_arg=_across("1"), law_of="v", law_gives="through",
+                    analog=(("mobility", LAW_D),))
+KINDS[LAW_A] = Kind(LAW_A, "laws", "∫through = c(across): through = d/dt c(across)",
+                    through=((Term(DX, "j0", "1"),),), unknowns=("j0",),
+                    rows=(Entry("G", "j0", "j0", "1"),),
+                    law_row="j0", law_arg=_across("1"), law_of="v", law_gives="integral",
+                    analog=(("mobility", LAW_A),))
+LAWS = {A: LAW_A, T: LAW_T, D: LAW_D}      # the law kind of a passive kind
 
 # switched kinds: one own unknown j0, the through variable (a stop's also d, its deflection
 # x(p) − x(n) from rest); their law row depends on the mode (netsim.engine.switched)

@@ -75,13 +75,16 @@ def test_kind_table_is_complete():
     assert set(kinds.TITLE) == set(kinds.KINDS) == {
         kinds.A, kinds.T, kinds.D, kinds.ACROSS_SOURCE, kinds.THROUGH_SOURCE,
         kinds.TRANSFORMER, kinds.GYRATOR, kinds.CONTROLLED_ACROSS, kinds.CONTROLLED_THROUGH,
-        kinds.MUTUAL, kinds.STOP, kinds.FRICTION, kinds.DIODE, kinds.SWITCH}
+        kinds.MUTUAL, kinds.LAW_T, kinds.LAW_D, kinds.LAW_A, kinds.STOP, kinds.FRICTION, kinds.DIODE, kinds.SWITCH}
     assert set(kinds.SWITCHED) == {kinds.STOP, kinds.FRICTION, kinds.DIODE, kinds.SWITCH}
     for kind in kinds.KINDS.values():
         assert kind.title
         if kind.modes:                  # switched: no analog in the library (B4), rows by mode
             assert len(kind.modes) == 2 and not kind.analog and not kind.rows
             assert "f" in kind.probes
+            continue
+        if kind.law_row:                # a law: the mobility analog only (B4)
+            assert {a for a, _ in kind.analog} == {"mobility"} and kind.law_arg
             continue
         if kind.couples:                # a coupling of other elements: no port, no probe
             assert not kind.through and not kind.probes
