@@ -65,3 +65,23 @@ elements:
     p: direct
     signed: true
     couples: inductors
+  # Switched elements (extension B2): the `parameters:` format is described in
+  # translational.yaml (netsim.model.switched reads it).
+  diode:                    # ideal: on i = (v - vf)/r_on, off i = (v - vf)/r_off; or Shockley's law
+    kind: diode
+    nodes: [p, n]           # anode, cathode
+    parameters:
+      model: {word: [ideal, shockley], default: ideal}
+      vf:    {unit: V, default: 0, for: ideal}
+      r_on:  {unit: ohm, default: 0, sign: nonnegative, for: ideal}   # 0: v = vf when on
+      r_off: {unit: ohm, default: .inf, sign: positive, for: ideal}   # inf: i = 0 when off
+      is:    {unit: A, required: true, sign: positive, for: shockley}  # i = is*(exp(v/(n*vt)) - 1)
+      n:     {unit: "", default: 1, sign: positive, for: shockley}
+      vt:    {unit: V, default: 25.85 mV, sign: positive, for: shockley}
+  switch:                   # closed where the waveform `closed` is > 0.5, by time (breakpoints)
+    kind: switch
+    nodes: [p, n]
+    parameters:
+      closed: {waveform: true, unit: "", required: true}
+      r_on:   {unit: ohm, default: 0, sign: nonnegative}    # 0: v = 0 when closed
+      r_off:  {unit: ohm, default: .inf, sign: positive}    # inf: i = 0 when open

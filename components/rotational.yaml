@@ -43,3 +43,20 @@ elements:
     unit: rad
     derivative: 1
     nodes: [p, n]
+  # Switched elements (extension B2): the `parameters:` format is described in
+  # translational.yaml (netsim.model.switched reads it).
+  rotary_stop:              # tau = 0 inside [lower, upper] of the angle d = phi(p) - phi(n)
+    kind: stop
+    nodes: [p, n]
+    parameters:
+      k:     {unit: N*m/rad, required: true, sign: positive}
+      b:     {unit: N*m*s/rad, default: 0, sign: nonnegative}
+      lower: {unit: rad, default: -.inf}   # -inf: no lower stop; lower, upper: one at least
+      upper: {unit: rad, default: .inf}    # inf: no upper stop
+  rotary_friction:          # sliding: tau = coulomb*sign(w) + b*w; stuck: w = 0, |tau| <= static
+    kind: friction
+    nodes: [p, n]
+    parameters:
+      coulomb: {unit: N*m, required: true, sign: positive}
+      static:  {unit: N*m, same_as: coulomb, sign: positive}  # breakaway, >= coulomb
+      b:       {unit: N*m*s/rad, default: 0, sign: nonnegative}

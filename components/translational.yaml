@@ -44,3 +44,33 @@ elements:
     unit: m
     derivative: 1
     nodes: [p, n]
+  # Switched elements (extension B2): piecewise linear, one linear row per mode, the modes
+  # changing at events located exactly (netsim.engine.switched knows the kinds, not these
+  # names). A switched type lists `parameters:` (netsim.model.switched reads it), a mapping
+  # name -> spec, each spec a mapping of:
+  #   unit:     the parameter's unit ("" dimensionless); the netlist may write any value of it
+  #   default:  its value when absent, a value of `unit` (.inf, -.inf: unbounded)
+  #   same_as:  when absent it takes this other parameter's value (a static friction: coulomb)
+  #   required: true: the netlist must give it
+  #   sign:     positive (> 0) or nonnegative (>= 0)
+  #   waveform: true: a waveform as a source's (`unit` its unit), e.g. a switch's `closed`
+  #   word:     [w1, w2, ...]: one of these words, not a value (a diode's model), `default` one
+  #   for:      a word of the type's word parameter: the parameter belongs to that model only
+  #             (given with another model it is an input error); `required` then holds there
+  # Each parameter has one of default, same_as, required, or is a `for:` one left out. The
+  # cross-checks (lower < upper, static >= coulomb, r_off > r_on) are the kind's, in code.
+  stop:                     # f = 0 inside [lower, upper] of d = x(p) - x(n); beyond, a contact
+    kind: stop              #   f = max(0, k*(d - upper) + b*dd/dt) above, min(0, ...) below
+    nodes: [p, n]
+    parameters:
+      k:     {unit: N/m, required: true, sign: positive}
+      b:     {unit: N*s/m, default: 0, sign: nonnegative}
+      lower: {unit: m, default: -.inf}   # -inf: no lower stop; lower, upper: one at least
+      upper: {unit: m, default: .inf}    # inf: no upper stop
+  friction:                 # sliding: f = coulomb*sign(v) + b*v; stuck: v = 0, |f| <= static
+    kind: friction
+    nodes: [p, n]
+    parameters:
+      coulomb: {unit: N, required: true, sign: positive}
+      static:  {unit: N, same_as: coulomb, sign: positive}    # breakaway, >= coulomb
+      b:       {unit: N*s/m, default: 0, sign: nonnegative}
