@@ -12,7 +12,10 @@ Grammar (lowest precedence first, as in Python)::
 Names and units
 ---------------
 * A bare name is a parameter, a constant (``pi``, ``e``) or -- when followed by
-  ``(`` -- a function (``sqrt exp log sin cos tan abs min max``); never a unit.
+  ``(`` -- a function (``sqrt exp log log10 sin cos tan atan atan2 sinh cosh tanh abs
+  sign heaviside min max``, see :mod:`netsim.read.expr_eval`); never a unit.
+* Unary minus and ``^`` (the same as ``**``) hold in every expression: ``-k*x``,
+  ``x^-2``, ``2*-3``, ``-2^2 == -4``, ``(-2)^2 == 4``.
   A parameter of the same name shadows a constant.
 * A number may be followed by a unit: ``25 mm``, ``57.53 N*s/m``, ``9.81 m/s^2``,
   ``3 N·s/m``, ``10 µF``.  The first word after the number must be a unit
@@ -50,7 +53,7 @@ import re
 from typing import Any, Collection, Mapping
 
 from . import units as _u
-from .expr_eval import _BIN, _CALL, _LOAD, _NEG, _PUSH, FUNCTIONS, Expr, ExprError
+from .expr_eval import _BIN, _CALL, _LOAD, _NEG, _PUSH, FUNCTIONS, VARIADIC, Expr, ExprError
 from .spelling import suggest, unit_hint
 
 __all__ = ["ExprError", "Expr", "parse", "evaluate", "CONSTANTS", "FUNCTIONS",
@@ -235,8 +238,10 @@ class _Parser:
             self.take()
         self.close(opener)
         least = FUNCTIONS[name.text]
-        if nargs < least or (least == 1 and nargs > 1):
-            want = "1 argument" if least == 1 else f"at least {least} arguments"
+        variadic = name.text in VARIADIC
+        if nargs < least or (nargs > least and not variadic):
+            want = ("1 argument" if least == 1 else f"at least {least} arguments" if variadic
+                    else f"{least} arguments")
             raise ExprError(f"{name.text}() takes {want}, given {nargs}", name.pos)
         self.code.append((_CALL, name.text, nargs, name.pos))
 

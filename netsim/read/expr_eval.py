@@ -4,6 +4,16 @@ quantities with units, and the built-in functions.
 An :class:`Expr` is what :func:`netsim.read.expr.parse` compiles; evaluating it runs its
 code on a stack of pint Quantities, turning pint's and Python's errors into ExprErrors
 (an undefined parameter comes with a did-you-mean hint).
+
+The functions (`FUNCTIONS`, name -> arity; min and max take two or more):
+
+* ``sqrt abs`` of any value (sqrt halves its unit's powers);
+* ``exp log log10 sinh cosh tanh atan`` of a dimensionless value, giving one;
+* ``sin cos tan`` of an angle or a dimensionless value (radians);
+* ``atan2(y, x)`` of two values of one dimension: the angle in rad, as a plain number;
+* ``sign`` (-1, 0, 1) and ``heaviside`` (0 below 0, 1 from 0 on) of any value, giving a
+  plain number;
+* ``min max`` of two or more values of one dimension.
 """
 from __future__ import annotations
 
@@ -14,11 +24,15 @@ from typing import Any, Mapping
 from . import units as _u
 from .spelling import suggest
 
-__all__ = ["ExprError", "Expr", "FUNCTIONS", "MAX_EXPONENT"]
+__all__ = ["ExprError", "Expr", "FUNCTIONS", "VARIADIC", "MAX_EXPONENT"]
 
 MAX_EXPONENT = 1000.0
 FUNCTIONS = {"sqrt": 1, "exp": 1, "log": 1, "sin": 1, "cos": 1, "tan": 1, "abs": 1,
-             "min": 2, "max": 2}  # minimum arity; min and max take any number >= 2
+             "min": 2, "max": 2, "sign": 1, "tanh": 1, "sinh": 1, "cosh": 1, "atan": 1,
+             "atan2": 2, "log10": 1, "heaviside": 1}  # the arity; min and max: at least this
+VARIADIC = frozenset({"min", "max"})            # the functions of any number of arguments
+_PLAIN = {"exp": math.exp, "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh,
+          "atan": math.atan}                    # dimensionless in, dimensionless out
 _PUSH, _LOAD, _BIN, _NEG, _CALL = range(5)      # the opcodes of the postfix code
 _OPS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
 
@@ -170,6 +184,13 @@ def _call(name: str, args: list[Any], pos: int) -> Any:
             return _u.Quantity(math.sqrt(a.magnitude)) if not a._units else a ** 0.5
         if name in ("min", "max"):
             return _extreme(name, args, pos)
+        if name == "sign":
+            m = float(a.magnitude)
+            return _u.Quantity(float((m > 0) - (m < 0)))
+        if name == "heaviside":
+            return _u.Quantity(1.0 if float(a.magnitude) >= 0 else 0.0)
+        if name == "atan2":
+            return _atan2(a, args[1], pos)
         if name in ("sin", "cos", "tan"):
             if a.dimensionality:
                 raise ExprError(f"{name} needs an angle or a dimensionless value, "
@@ -177,13 +198,22 @@ def _call(name: str, args: list[Any], pos: int) -> Any:
             x = float(a.magnitude) if not a._units else float(a.to("rad").magnitude)
             return _u.Quantity(getattr(math, name)(x))
         x = _plain(a, name, pos)
-        if name == "exp":
-            return _u.Quantity(math.exp(x))
+        if name in _PLAIN:
+            return _u.Quantity(_PLAIN[name](x))
         if x <= 0:
-            raise ExprError("log of a value that is not positive", pos)
-        return _u.Quantity(math.log(x))
+            raise ExprError(f"{name} of a value that is not positive", pos)
+        return _u.Quantity(math.log(x) if name == "log" else math.log10(x))
     except OverflowError:
         raise ExprError(f"{name}() result too large", pos) from None
+
+
+def _atan2(y: Any, x: Any, pos: int) -> Any:
+    """atan2(y, x) of two quantities of one dimension: the angle in rad, a plain number."""
+    if y.dimensionality != x.dimensionality:
+        raise ExprError(f"atan2() of incompatible units {_u.unit_text(y)} and "
+                        f"{_u.unit_text(x)}", pos)
+    xv = float(x.magnitude) if x._units == y._units else float(x.to(y.units).magnitude)
+    return _u.Quantity(math.atan2(float(y.magnitude), xv))
 
 
 def _extreme(name: str, args: list[Any], pos: int) -> Any:
