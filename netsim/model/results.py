@@ -30,6 +30,11 @@ class TransientResult:
         ASCII unit of each probe (``"m/s"``, ``"m/s^2"``, ``"N"``, ``"V"`` ...).
     values : ndarray
         One row per probe, one column per time.
+    events : list of dict
+        A network with switched elements (B2): every mode change after t = 0, in time order,
+        ``{"t": T, "element": NAME, "from": MODE, "to": MODE}``; empty otherwise.
+    initial_modes : dict
+        The switched elements' modes at the start, ``{NAME: MODE}``.
     """
 
     name: str
@@ -41,6 +46,16 @@ class TransientResult:
     method: str = ""
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
+    events: list = field(default_factory=list)
+    initial_modes: dict = field(default_factory=dict)
+
+    def event_counts(self) -> dict:
+        """Mode changes per switched element ({NAME: count}, every element of
+        `initial_modes`, in its order)."""
+        out = {name: 0 for name in self.initial_modes}
+        for e in self.events:
+            out[e["element"]] = out.get(e["element"], 0) + 1
+        return out
 
     def __getitem__(self, probe: str) -> np.ndarray:
         """The samples of one probe (SI magnitudes)."""

@@ -1,0 +1,166 @@
+"""One mode configuration of a switched network: its linear system, reduced exactly, built
+once (`Configs` caches them by the modes of every switched element).
+
+A configuration holds what the run needs of that linear network: the assembled system, its
+reduction ẏ = A·y + Σ B_k·u⁽ᵏ⁾, x = T·y + Σ W_k·u⁽ᵏ⁾, the probe map of the netlist's probes
+and of the guards, the exponential integrator (engine/integrators/expo.py), a propagator
+kept for locating events (its cache apart from the march's), and the consistent restart
+from the unknowns x at any instant (keeping the stored quantities E·x: reduce's
+consistent_start).
+"""
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import scipy.sparse as sp
+
+from ...errors import SimulationError
+from ...model.kinds import KINDS
+from ..integrators.expo import NODES, Exponential, Propagator
+from .guards import GuardSet
+from .stamp import word
+
+
+class _Expo(Exponential):
+    """The exponential integrator, remembering how many substeps per knot interval its last
+    accepted pass took (`last_m`): an event is located with as many."""
+
+    last_m = 1
+
+    def states(self, y, knots, spans, m, q):
+        self.last_m = m
+        return super().states(y, knots, spans, m, q)
+
+
+class Config:
+    """The linear network of one mode configuration (`modes`: {name: internal mode})."""
+
+    def __init__(self, net, probes, initial, modes, els, start_d):
+        from ..assemble import assemble
+        from ..integrators.ode import Integrator
+        from ..reduce import reduce_system
+        from ..signals import ProbeMap
+        from ..transient import MAX_EXPO_STATES
+
+        self.modes = dict(modes)
+        s = self.system = assemble(net, probes, initial, self.modes)
+        start_d(s)
+        self.red = red = reduce_system(s.E, s.G, s.B, s.names)
+        if red.A.shape[0] > MAX_EXPO_STATES:
+            raise SimulationError(
+                f"this network with switched elements has {red.A.shape[0]} states: netsim"
+                f" integrates switched networks exactly only up to {MAX_EXPO_STATES}",
+                hint="fewer states, or replace the switched elements by smooth laws (B1)")
+        self.probes = ProbeMap(s, red)
+        self.ode = Integrator(s, red, "auto", None, self.probes)
+        self.expo = _Expo(self.ode)
+        self.inputs = self.ode.inputs
+        self.gs = GuardSet(els, self.modes, s.names, s.B.shape[1], s.const)
+        zero = sp.csr_matrix((self.gs.size, s.n))
+        fake = SimpleNamespace(Cx=self.gs.Cg, Cd=zero, Du=self.gs.Dg, Du1=None)
+        self.gmap = ProbeMap(fake, red)
+        self.locator = Propagator(red.A, NODES + 2, accurate=True)
+        self.need = max(len(red.Wk), len(red.Hk), len(red.Bk)) + 1
+
+    # ---- states
+    def u_derivs(self, t):
+        """u⁽ᵏ⁾(t), right-continuous, for k = 0 .. as far as this system needs."""
+        return [self.inputs.at(t, k) for k in range(self.need)]
+
+    def x_of(self, y, t) -> np.ndarray:
+        """The assembled unknowns x = T·y + Σ W_k·u⁽ᵏ⁾(t)."""
+        x = self.red.T @ y
+        for k, W in enumerate(self.red.Wk):
+            if np.any(W):
+                x = x + W @ self.inputs.at(t, k)
+        return x
+
+    def first(self) -> np.ndarray:
+        """The start at t = 0 from the netlist's initial values (x0, e0 of the system)."""
+        from ..reduce import consistent_start
+
+        return consistent_start(self.red, self.system.x0, self.u_derivs(0.0), self.system.e0)
+
+    def restart(self, x, t) -> np.ndarray:
+        """y at t from the unknowns x of the configuration before: E·x kept as far as this
+        configuration's constraints allow, then x itself (reduce.consistent_start)."""
+        from ..reduce import consistent_start
+
+        return consistent_start(self.red, x, self.u_derivs(t), self.system.E @ x)
+
+    def rate(self, y, t) -> np.ndarray:
+        """ẏ = A·y + Σ B_k·u⁽ᵏ⁾(t)."""
+        dy = self.red.A @ y
+        for k, B in enumerate(self.red.Bk):
+            if np.any(B):
+                dy = dy + B @ self.inputs.at(t, k)
+        return dy
+
+    # ---- guards
+    def guard_rows(self, Y, times) -> np.ndarray:
+        """The guard rows' values at states Y (r × m) at `times` (m,)."""
+        return self.gmap.values(Y, np.asarray(times, float), self.inputs)
+
+    def guard_now(self, y, t):
+        """(values, rates, scales) of every guard at one instant: the value (min of its
+        rows), the rate of its least row, and the size of the terms of that row (what a
+        value or a rate is small against)."""
+        rows = self.guard_rows(y[:, None], [t])[:, 0]
+        dy = self.rate(y, t)
+        rate = self.gmap.Py @ dy
+        size = np.abs(self.gmap.Py) @ np.abs(y)
+        dsize = np.abs(self.gmap.Py) @ np.abs(dy)
+        for k, P in self.gmap.Pk:
+            rate = rate + P @ self.inputs.at(t, k + 1)
+            size = size + np.abs(P) @ np.abs(self.inputs.at(t, k))
+            dsize = dsize + np.abs(P) @ np.abs(self.inputs.at(t, k + 1))
+        which = self.gs.argmin_rows(rows) if self.gs.guards else []
+        vals = self.gs.values(rows[:, None])[:, 0] if which else np.zeros(0)
+        return vals, rate[which], size[which], dsize[which]
+
+    def evaluate(self, y, t, tau, m):
+        """The exact state at t + tau from y at t: e^{Aτ} and the forcing's Gauss quadrature
+        on m equal substeps (as many as the march's accepted pass)."""
+        if tau <= 0.0:
+            return y
+        h = tau / m
+        Phi, W = self.locator.at(h)
+        c = self.locator.c
+        for i in range(m):
+            t0 = t + i * h
+            b = self.expo.forcing(t0 + h * c)                  # r × q
+            y = Phi @ y + np.einsum("jab,bj->a", W, b)
+        return y
+
+
+def describe(modes, net) -> str:
+    """The switched elements' modes in words: 'D1 off, D2 off'."""
+    return ", ".join(f"{name} {word(m)}" for name, m in modes.items())
+
+
+class Configs:
+    """The configurations of one run, each built once (`get`); a singular one is a
+    SimulationError that names the elements' modes and the time."""
+
+    def __init__(self, net, probes, initial, start_d):
+        self.net, self.probes, self.initial, self.start_d = net, probes, initial, start_d
+        self.els = [el for el in net.elements.values() if KINDS[el.etype.kind].modes]
+        self.cache: dict = {}
+
+    def get(self, modes: dict, t: float) -> Config:
+        key = tuple(modes[el.name] for el in self.els)
+        hit = self.cache.get(key)
+        if hit is None:
+            try:
+                hit = Config(self.net, self.probes, self.initial, modes, self.els, self.start_d)
+            except SimulationError as exc:
+                if "states: netsim integrates" in str(exc):
+                    raise
+                raise SimulationError(
+                    f"at t = {t:.9g} s, with the switched elements {describe(modes, self.net)},"
+                    f" {exc}", hint="a finite r_off (a diode, a switch) or a path to ground"
+                    " that does not pass through a switched element keeps every mode"
+                    " solvable") from None
+            self.cache[key] = hit
+        return hit

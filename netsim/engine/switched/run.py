@@ -1,0 +1,341 @@
+"""The transient of a network with switched elements (B2): exact per mode, events located.
+
+Between events every switched element keeps its mode, so the network is linear: its
+configuration (`modes.Config`, built once per set of modes) is integrated by the
+exponential integrator on the detection grid of `locate`; the first guard that turns
+positive is located on the exact solution, the run lands there, switches, restarts
+consistently (the stored quantities E·x kept) and goes on. A switch's changes are read
+from its waveform: at its breakpoints, and where a smooth waveform crosses 0.5 (a time
+guard, located like the others). Source breakpoints cut the run into stretches as for
+every integrator (the inputs' jumps applied there).
+
+At one instant the modes are resolved until no guard is positive, or positive and rising
+from zero (`_resolve`): a friction that reaches v_rel = 0 sticks, and its stuck mode's
+own breakaway guard says at once whether the holding force exceeds ±F_s (then it slides
+on, the other way). Where an element would come back to a mode it left at the same
+instant (stick and slip at once), it is held in the mode that admits the exact solution
+(`HOLD`: stuck, contact, on) and the instant's resolution ends. More than 10⁵ mode changes
+per second of simulated time (at least `MIN_BUDGET` in a run) is a SimulationError that
+names the element that chatters.
+"""
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+
+import numpy as np
+
+from ...errors import SimulationError
+from ...model.kinds import DIODE, FRICTION, KINDS, STOP, SWITCH
+from ..signals import Inputs
+from .locate import XTOL, first_event, knots, spacing
+from .modes import Configs
+from .stamp import internal, values, word
+
+MAX_RATE = 1e5          # mode changes per second of simulated time a run may need
+MIN_BUDGET = 100        # ... but at least this many in a run (a 1 ms run may switch 100 times)
+CHUNK = 256             # detection knots marched at a time
+TOL = 1e-9              # a guard within TOL of its terms' size is zero (rounding)
+HOLD = {FRICTION: "stuck", STOP: "contact", DIODE: "on"}   # the held mode of a chattering element
+
+
+class SwitchedRun:
+    """One transient of a switched network; `run` gives the probe values on the grid and
+    leaves `events`, `initial_modes` and `used` (the method's description)."""
+
+    def __init__(self, net, tr, probes=None):
+        self.net, self.tr = net, tr
+        self.initial = list(tr.initial)
+        self.configs = Configs(net, probes, self.initial, self._start_d)
+        self.els = self.configs.els
+        self.by_name = {el.name: el for el in self.els}
+        self.switches = [el for el in self.els if el.etype.kind == SWITCH]
+        self.events: list = []
+        self.initial_modes: dict = {}
+        self.changes: Counter = Counter()
+        self.budget = max(MAX_RATE * tr.stop, MIN_BUDGET)
+        self.used = "exponential"
+
+    # ------------------------------------------------------------------ the start
+    def _start_d(self, system):
+        """A stop's deflection d starts at x0(p) − x0(n) where `initial` gives the nodes'
+        displacements (its row ḋ = v(p) − v(n); E·x keeps it)."""
+        xinit = {pr.ref.targets[0]: value for pr, value, _ in self.initial
+                 if pr.ref.letter == "x" and not pr.ref.element}
+        if not xinit:
+            return
+        index = {nm: i for i, nm in enumerate(system.names)}
+        for el in self.els:
+            if el.etype.kind == STOP:
+                i = index[f"f({el.name}#1)"]
+                d = xinit.get(el.nodes[0], 0.0) - xinit.get(el.nodes[1], 0.0)
+                system.x0[i] = d
+                system.e0[i] = d
+
+    def _switch_mode(self, el, t) -> str:
+        return "closed" if el.waveform(float(t)) > 0.5 else "open"
+
+    def _start(self):
+        """The modes at t = 0 and the start state: given by `initial: state(E)`, else from
+        the initial values (a stop beyond its range in contact, a friction at v_rel = 0
+        stuck, else sliding its way, a diode on where v > vf, a switch by its waveform),
+        then resolved (`_resolve`) without recording events."""
+        given = dict(getattr(self.tr, "modes", None) or {})
+        modes = {}
+        for el in self.els:
+            kind = el.etype.kind
+            modes[el.name] = ("sliding+" if kind == FRICTION else
+                              self._switch_mode(el, 0.0) if kind == SWITCH else
+                              KINDS[kind].modes[0])
+        probe = self.configs.get(modes, 0.0)
+        x = probe.x_of(probe.first(), 0.0)
+        index = {nm: i for i, nm in enumerate(probe.system.names)}
+
+        def across(el):
+            a, b = (index.get(f"v({n})") for n in el.nodes)
+            return (x[a] if a is not None else 0.0) - (x[b] if b is not None else 0.0)
+
+        for el in self.els:
+            v, kind = values(el), el.etype.kind
+            if el.name in given:
+                modes[el.name] = internal(el, given[el.name])
+                if modes[el.name] == "sliding+" and kind == FRICTION:
+                    modes[el.name] = "sliding-" if across(el) < 0 else "sliding+"
+            elif kind == STOP:
+                d = x[index[f"f({el.name}#1)"]]
+                modes[el.name] = ("contact+" if d > v["upper"] else
+                                  "contact-" if d < v["lower"] else "free")
+            elif kind == FRICTION:
+                vr = across(el)
+                small = TOL * max([abs(x[index[f"v({n})"]]) for n in el.nodes
+                                   if f"v({n})" in index] + [0.0])
+                modes[el.name] = ("sliding+" if vr > small else "sliding-" if vr < -small
+                                  else "stuck")
+            elif kind == DIODE:
+                modes[el.name] = "on" if across(el) > v["vf"] else "off"
+        cfg = self.configs.get(modes, 0.0)
+        y = cfg.first()
+        x0 = cfg.x_of(y, 0.0)
+        cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False)
+        self.initial_modes = {name: word(m) for name, m in modes.items()}
+        return cfg, y, modes
+
+    # ------------------------------------------------------------------ one instant
+    def _firing(self, cfg, y, t, held):
+        """The first guard that is positive at (y, t), or zero and rising; None if none."""
+        vals, rates, size, dsize = cfg.guard_now(y, t)
+        for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
+            if g.name in held:
+                continue
+            tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
+            if v > tol or (v > -tol and r > dtol):
+                return g.name, g.target
+        return None
+
+    def _resolve(self, cfg, y, modes, t, x, trigger=None, forced=None, record=True):
+        """Change modes at instant t until no guard fires; the restarts keep E·x of the
+        unknowns `x` just before t. `trigger` (element, mode): the event located there;
+        `forced` {element: mode}: the switches' changes at a breakpoint, applied first.
+        Returns (cfg, y, modes)."""
+        before = dict(modes)
+        modes = dict(modes)
+        if forced:
+            for name, mode in forced.items():
+                modes[name] = mode
+                self._count(name, t)
+            cfg = self.configs.get(modes, t)
+            y = cfg.restart(x, t)
+        seen = {name: {m} for name, m in modes.items()}
+        held: set = set()
+        first = trigger
+        for _ in range(4 * len(self.els) + 4):
+            fire = first or self._firing(cfg, y, t, held)
+            first = None
+            if fire is None:
+                break
+            name, target = fire
+            if target in seen[name]:             # back to a mode it left at this instant
+                el = self.by_name[name]
+                modes[name] = internal(el, HOLD.get(el.etype.kind, modes[name]))
+                if el.etype.kind == STOP and modes[name] not in seen[name]:
+                    modes[name] = next(iter(m for m in seen[name] if m != "free"), modes[name])
+                held.add(name)
+            else:
+                modes[name] = target
+                seen[name].add(target)
+            if record:
+                self._count(name, t)
+            cfg = self.configs.get(modes, t)
+            y = cfg.first() if not record and t == 0.0 else cfg.restart(x, t)
+        else:
+            names = sorted(n for n in modes if modes[n] != before[n]) or sorted(modes)
+            raise SimulationError(f"the switched element(s) {', '.join(names)} keep switching at"
+                                  f" t = {t:.9g} s: no mode admits the solution there")
+        if record:
+            for el in self.els:
+                a, b = word(before[el.name]), word(modes[el.name])
+                if a != b:
+                    self.events.append({"t": float(t), "element": el.name, "from": a, "to": b})
+        return cfg, y, modes
+
+    def _count(self, name, t):
+        """Count one mode change; past the budget, the chattering element is named."""
+        self.changes[name] += 1
+        if sum(self.changes.values()) > self.budget:
+            worst, n = self.changes.most_common(1)[0]
+            raise SimulationError(
+                f"{worst} chatters: {n} mode changes by t = {t:.6g} s, and the run may have at"
+                f" most {MAX_RATE:.0e} per second of simulated time ({int(self.budget)} for"
+                f" stop = {self.tr.stop:g} s)",
+                hint="a switched element that keeps switching: damping (b), a finite r_off or"
+                     " r_on, or a smooth law (B1) in its place")
+
+    # ------------------------------------------------------------------ the run
+    def run(self, grid, t_stop, rtol, atol=None):
+        """Probe values on `grid` (sorted, snapped onto the breakpoints)."""
+        self.grid = np.asarray(grid, float)
+        self.rtol, self.atol, self.t_stop = rtol, atol, t_stop
+        cfg, y, modes = self._start()
+        self.out = np.full((cfg.probes.Py.shape[0], self.grid.size), np.nan)
+        waves = list(cfg.system.inputs) + [el.waveform for el in self.switches]
+        ends = Inputs(waves).iter_breakpoints(t_stop) if waves else iter(())
+        t = 0.0
+        for b in itertools.chain(ends, [t_stop]):
+            last = b == t_stop
+            while True:
+                t, y, fire = self._advance(cfg, y, t, b, last)
+                if fire is None:
+                    break
+                x = cfg.x_of(y, t)
+                cfg, y, modes = self._resolve(cfg, y, modes, t, x, trigger=fire)
+            if last:
+                break
+            y = cfg.ode.across_jump(y, b)
+            x = cfg.x_of(y, b)
+            forced = {el.name: self._switch_mode(el, b) for el in self.switches
+                      if self._switch_mode(el, b) != modes[el.name]}
+            cfg, y, modes = self._resolve(cfg, y, modes, b, x, forced=forced)
+        self.events.sort(key=lambda e: e["t"])
+        self.last_modes = modes
+        n = len(self.configs.cache)
+        floor = max((c.expo.floor or 0.0) for c in self.configs.cache.values())
+        self.used = (f"exponential, switched: {n} mode configuration{'s' * (n != 1)},"
+                     f" {len(self.events)} event{'s' * (len(self.events) != 1)} located")
+        if floor:
+            self.used += f" (at the rounding floor, about {floor:.1g} of the peaks)"
+        return self.out
+
+    def _series(self, cfg, Y, ks):
+        """Guard values and rates at the knots (guards × knots), the switches' time guards
+        after the state guards."""
+        rows = cfg.guard_rows(Y, ks)
+        dY = cfg.red.A @ Y + cfg.expo.forcing(ks)
+        drows = cfg.gmap.Py @ dY
+        for k, P in cfg.gmap.Pk:
+            drows = drows + P @ cfg.inputs.at(ks, k + 1)
+        G = np.empty((len(cfg.gs.guards) + len(self.switches), ks.size))
+        dG = np.empty_like(G)
+        for j, g in enumerate(cfg.gs.guards):
+            sel = list(g.rows)
+            pick = np.argmin(rows[sel], axis=0)
+            G[j] = rows[sel].min(axis=0)
+            dG[j] = drows[sel][pick, np.arange(ks.size)]
+        off = len(cfg.gs.guards)
+        for j, el in enumerate(self.switches):
+            s = 1.0 if cfg.modes[el.name] == "open" else -1.0
+            G[off + j] = s * (el.waveform(ks) - 0.5)
+            dG[off + j] = s * el.waveform(ks, 1)
+        return G, dG
+
+    def _fire_of(self, cfg, j):
+        """(element, target mode) of guard j (a state guard, then the time guards)."""
+        off = len(cfg.gs.guards)
+        if j < off:
+            g = cfg.gs.guards[j]
+            return g.name, g.target
+        el = self.switches[j - off]
+        return el.name, "closed" if cfg.modes[el.name] == "open" else "open"
+
+    def _funcs(self, cfg, Y, ks, m):
+        """funcs(j, i): guard j's value τ after knot i, on the exact solution."""
+        off = len(cfg.gs.guards)
+
+        def funcs(j, i):
+            t0, y0 = float(ks[i]), Y[:, i]
+            if j >= off:
+                el = self.switches[j - off]
+                s = 1.0 if cfg.modes[el.name] == "open" else -1.0
+                return lambda tau: s * (el.waveform(t0 + tau) - 0.5)
+            rows = list(cfg.gs.guards[j].rows)
+            return lambda tau: float(cfg.guard_rows(cfg.evaluate(y0, t0, tau, m)[:, None],
+                                                    [t0 + tau])[rows, 0].min())
+        return funcs
+
+    def _advance(self, cfg, y, t, b, last):
+        """Integrate from t towards the breakpoint b in `cfg`, recording the output times
+        before the first event; (t, y, fire) at that event, or (b, y(b), None)."""
+        if not hasattr(cfg, "spacing"):
+            cfg.spacing = spacing(cfg, self.tr.step, self.t_stop,
+                                  [el.waveform for el in self.switches])
+        h, h0 = cfg.spacing
+        while True:
+            ks = knots(t, b, h, h0, self.grid, CHUNK)
+            h0 = h
+            if ks.size < 2:
+                self._record(cfg, y[:, None], ks, t, b, last)
+                return b, y, None
+            Y = cfg.expo._segment(y, ks, self.rtol, self.atol)
+            m = cfg.expo.last_m
+            G, dG = self._series(cfg, Y, ks)
+            G[:, 0] = np.minimum(G[:, 0], 0.0)     # resolved at the start: none fires there
+            ev = first_event(cfg, Y, ks, G, dG, self._funcs(cfg, Y, ks, m), XTOL * self.t_stop)
+            if ev is not None:
+                tau, i, j = ev
+                te = float(ks[i]) + tau
+                self._record(cfg, Y, ks, t, te, False)
+                return te, cfg.evaluate(Y[:, i], float(ks[i]), tau, m), self._fire_of(cfg, j)
+            end = float(ks[-1])
+            self._record(cfg, Y, ks, t, end, last and end >= b)
+            t, y = end, Y[:, -1]
+            if t >= b:
+                return b, y, None
+
+    def _record(self, cfg, Y, ks, a, b, closed):
+        """The output times in [a, b) ([a, b] when `closed`) from the states at the knots."""
+        g = self.grid
+        lo = int(np.searchsorted(g, a, "left"))
+        hi = int(np.searchsorted(g, b, "right" if closed else "left"))
+        if hi <= lo:
+            return
+        te = g[lo:hi]
+        pos = np.searchsorted(ks, te)
+        pos = np.minimum(pos, ks.size - 1)
+        if not np.all(ks[pos] == te):
+            raise SimulationError("internal: an output time is not a detection knot")
+        self.out[:, lo:hi] = cfg.probes.values(Y[:, pos], te, cfg.inputs)
+
+
+def simulate_switched(net, tr, probes=None, progress=None):
+    """`engine.transient.simulate_transient` for a network with switched elements: the
+    TransientResult with `events` and `initial_modes`; `method` says what ran."""
+    import time as _time
+
+    from ...errors import InputError
+    from ...model.results import TransientResult
+
+    t0 = _time.perf_counter()
+    if tr.method != "auto":
+        raise InputError(f"method {tr.method} cannot integrate switched elements (B2): netsim"
+                         " integrates each mode exactly and locates the events itself",
+                         tr.pos or net.where(), "use method auto")
+    run = SwitchedRun(net, tr, probes)
+    grid = tr.grid()
+    waves = [w for w in (getattr(el, "waveform", None) for el in net.elements.values()) if w]
+    at = Inputs(waves).snap(grid, tr.stop) if waves else np.asarray(grid, float)
+    values_ = run.run(at, tr.stop, tr.rtol, tr.atol)
+    if not np.all(np.isfinite(values_)):
+        raise SimulationError("the solution is not finite (the network is unstable)")
+    prs = run.configs.get(run.last_modes, tr.stop).system.probes
+    return TransientResult(net.name, net.title, grid, [p.text for p in prs], [p.unit for p in prs],
+                           values_, method=run.used, seconds=_time.perf_counter() - t0,
+                           events=run.events, initial_modes=run.initial_modes)
