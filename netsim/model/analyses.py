@@ -13,6 +13,7 @@ from ..read.values import Values
 
 ANALYSES = ("transient", "ac", "transfer_function", "modes")
 TRANSIENT_KEYS = ("stop", "step", "start", "rtol", "atol", "method", "initial")
+EQUILIBRIUM = "equilibrium"     # `initial: equilibrium`: start from the operating point (B3)
 METHODS = ("auto", "dop853", "radau", "bdf", "lsoda", "radau5", "trapezoid")
 MAX_POINTS = 100_000_000   # output times, whatever the probes (results.MAX_CELLS with one probe)
 
@@ -43,6 +44,8 @@ class Transient:
     method: str = "auto"
     initial: list = field(default_factory=list)   # [(Probe, SI value, Pos)]
     pos: Pos | None = None
+    modes: dict = field(default_factory=dict)     # switched element name -> its mode at start (B2)
+    equilibrium: bool = False                     # start from the operating point (B3)
 
     def grid(self):
         """Output times: start, start+step, ... and stop itself, each the float nearest to the
@@ -342,16 +345,40 @@ def _transient(net, spec, pos) -> Transient:
         raise InputError(f"transient: unknown method '{method}'", w("method"),
                          suggest(method, METHODS) or "methods: " + ", ".join(METHODS))
     tr = Transient(stop, step, start, rtol, atol, method, [], pos)
+    _initial(net, tr, spec, vals)
+    _check_preload(net, tr)
+    return tr
+
+
+def _initial(net, tr: Transient, spec, vals: Values) -> None:
+    """`initial:`: probe values, switched elements' modes (``state(E): MODE``, B2) and
+    ``equilibrium`` (B3: the word alone, or ``equilibrium: true`` among the values)."""
+    from .switched import initial_mode, state_target
+
     init = spec.get("initial") or {}
+    if isinstance(init, str) and init.strip() == EQUILIBRIUM:
+        tr.equilibrium = True
+        return
     if not isinstance(init, dict):
-        raise InputError("transient initial: expected a mapping such as {v(body): 0.1 m/s}", w("initial"))
+        raise InputError("transient initial: expected a mapping such as {v(body): 0.1 m/s}"
+                         " or the word equilibrium", spec.where("initial"),
+                         suggest(init, (EQUILIBRIUM,)) if isinstance(init, str) else None)
     for text, value in init.items():
         p = init.where_key(text)
+        if text == EQUILIBRIUM:
+            if not isinstance(value, bool):
+                raise InputError(f"initial {EQUILIBRIUM}: expected true or false", init.where(text))
+            tr.equilibrium = value
+            continue
+        name = state_target(text)
+        if name is not None:
+            if name in tr.modes:
+                raise InputError(f"initial state({name}): given twice", p)
+            tr.modes[name] = initial_mode(net, name, value, p, init.where(text))
+            continue
         pr = resolve_probe(net, text, p)
         _check_initial(net, pr, p)
         tr.initial.append((pr, vals.si(value, init.where(text), f"initial {pr.text}", pr.unit), p))
-    _check_preload(net, tr)
-    return tr
 
 
 def _check_initial(net, pr: Probe, pos: Pos):

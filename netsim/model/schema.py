@@ -115,6 +115,8 @@ def _element_branch(et) -> dict:
                           "description": "[node] or [node, ground]: referenced to the inertial frame"}
     else:
         props["nodes"] = {"$ref": "#/$defs/nodes"}
+    if et.params:                   # several parameters (a switched element, B2)
+        return _params_branch(et, props)
     if et.param:
         props[et.param] = {**_VALUE, "description": f"{et.param} in {et.unit} (or any unit of"
                            " that dimension)"}
@@ -126,6 +128,10 @@ def _element_branch(et) -> dict:
     then = {"properties": props, "required": ["type", "nodes", key],
             "additionalProperties": False,
             "description": f"{et.name}: {et.domain}, kind {et.kind}"}
+    if et.law:                      # a law may stand for the parameter (B1): one or the other
+        props[et.law] = _law_key(et)
+        then["required"] = ["type", "nodes"]
+        then["oneOf"] = [{"required": [key]}, {"required": [et.law]}]
     if not et.param and not et.derivative:      # a source: a waveform, or a control and a gain
         from .controlled import can_be_controlled
 
@@ -141,6 +147,63 @@ def _element_branch(et) -> dict:
             then["oneOf"] = [{"required": ["waveform"]}, {"required": ["control", "gain"]}]
     return {"if": {"properties": {"type": {"const": et.name}}, "required": ["type"]},
             "then": then}
+
+
+def _law_key(et) -> dict:
+    """The schema of a type's law key (B1): an expression in the variable its kind's law is of."""
+    from .kinds import KINDS
+    from .library import domains
+
+    kind, dom = KINDS[et.kind], domains()[et.domain]
+    var = {"x": dom.integral, "v": dom.across}[kind.law_of]
+    gives = dom.through if kind.law_gives == "through" else dom.through_integral
+    return {"type": "string", "minLength": 1,
+            "description": f"in place of {et.param}: a law giving the {gives['quantity']}"
+                           f" ({gives['unit']}), an expression in {kind.law_of}, the"
+                           f" {var['quantity']} ({var['unit']})"}
+
+
+def _params_branch(et, props: dict) -> dict:
+    """The branch of a type of several parameters (`parameters:` in the library, B2): each
+    one a value, a waveform or a word; required ones required; the keys of a model (`for:`)
+    allowed only with that model."""
+    word = next((n for n, ps in et.params if "word" in ps), None)
+    required = ["type", "nodes"]
+    for name, ps in et.params:
+        unit = str(ps.get("unit", "")) or "1"
+        if "word" in ps:
+            props[name] = {"enum": [str(w) for w in ps["word"]],
+                           "description": f"default {ps.get('default', ps['word'][0])}"}
+            continue
+        if ps.get("waveform"):
+            props[name] = {"$ref": "#/$defs/waveform", "description": f"a waveform in {unit}"}
+        else:
+            default = (f"default {ps['default']}" if "default" in ps else
+                       f"default: {ps['same_as']}" if "same_as" in ps else "required")
+            props[name] = {**_VALUE, "description": f"{name} in {unit} ({default})"}
+        if ps.get("required") and "for" not in ps:
+            required.append(name)
+    then = {"properties": props, "required": required, "additionalProperties": False,
+            "description": f"{et.name}: {et.domain}, kind {et.kind}"}
+    if word is not None:
+        then["allOf"] = [_model_branch(et, word, w) for w in dict(et.params)[word]["word"]]
+    return {"if": {"properties": {"type": {"const": et.name}}, "required": ["type"]},
+            "then": then}
+
+
+def _model_branch(et, word: str, value) -> dict:
+    """With `word: value` (or without `word`, for its default), that model's required keys
+    are required and every other model's keys are absent."""
+    spec = dict(et.params)[word]
+    cond = {"properties": {word: {"const": value}}, "required": [word]}
+    if str(spec.get("default", spec["word"][0])) == str(value):
+        cond = {"anyOf": [cond, {"not": {"required": [word]}}]}
+    own = [n for n, ps in et.params if ps.get("for") == value and ps.get("required")]
+    other = [n for n, ps in et.params if "for" in ps and ps["for"] != value]
+    then = {"required": own}
+    if other:
+        then["not"] = {"anyOf": [{"required": [n]} for n in other]}
+    return {"if": cond, "then": then}
 
 
 def _part_branch(name: str, part) -> dict:
@@ -179,9 +242,7 @@ def _analyses() -> dict:
 
     from .freq_spec import AC_KEYS, TF_KEYS
     special = {"method": {"enum": list(METHODS)},
-               "initial": {"type": "object", "additionalProperties": _VALUE,
-                           "propertyNames": {"$ref": "#/$defs/probe"},
-                           "description": "initial state in probe syntax, {v(body): 0.1 m/s}"},
+               "initial": _initial(),
                "points": {"anyOf": [{"type": "integer", "minimum": 1}, {"type": "string"}],
                           "description": "per decade (20, or \"20 per decade\") or a total"
                                          " (\"200 total\")"},
@@ -208,6 +269,34 @@ def _analyses() -> dict:
              "modes": {"anyOf": [empty, fields(())]}}
     return {"type": "object", "properties": {k: table.get(k, {}) for k in ANALYSES},
             "additionalProperties": False}
+
+
+def _words(words) -> list:
+    """Mode words for the schema; `on` and `off` also as the booleans a YAML 1.1 reader (an
+    editor's) makes of them (netsim reads YAML 1.2's core schema: they stay words)."""
+    out = list(words)
+    return out + [w == "on" for w in ("on", "off") if w in out]
+
+
+def _initial() -> dict:
+    """A transient's `initial:`: probe values, switched elements' modes (``state(E)``) and
+    ``equilibrium`` (the word alone, or a key beside the values)."""
+    from .analyses import EQUILIBRIUM
+    from .switched import STATE_PATTERN, initial_words
+
+    values = {"type": "object", "additionalProperties": _VALUE,
+              "properties": {EQUILIBRIUM: {"type": "boolean",
+                                           "description": "start from the operating point,"
+                                                          " then apply the values given"}},
+              "patternProperties": {STATE_PATTERN: {"enum": _words(initial_words()),
+                                                    "description": "a switched element's mode"
+                                                                   " at the start"}},
+              "propertyNames": {"anyOf": [{"$ref": "#/$defs/probe"}, {"pattern": STATE_PATTERN},
+                                          {"const": EQUILIBRIUM}]},
+              "description": "initial state in probe syntax, {v(body): 0.1 m/s}; state(E):"
+                             " MODE; equilibrium: true"}
+    return {"anyOf": [{"const": EQUILIBRIUM, "description": "start from the operating point"},
+                      values]}
 
 
 def _top() -> dict:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 
 from ..errors import InputError
 from ..read.spelling import suggest
@@ -163,7 +164,8 @@ def _stop(values: dict, spec, what: str) -> None:
     lo, hi = values["lower"], values["upper"]
     if math.isinf(lo) and math.isinf(hi):
         raise InputError(f"{what}: a stop needs 'lower', 'upper' or both", spec.pos,
-                         "the deflection x(p) - x(n) where contact begins, e.g. upper: 5 mm")
+                         "the deflection of p relative to n at which a contact begins: below lower,"
+                         " above upper")
     if lo >= hi:
         raise InputError(f"{what}: lower ≥ upper ({lo:g} ≥ {hi:g} in SI): the free range is"
                          " empty", _where(spec, "upper", "lower"),
@@ -195,3 +197,70 @@ def _no_check(values: dict, spec, what: str) -> None:
 
 _CHECKS = {kinds.STOP: _stop, kinds.FRICTION: _friction, kinds.DIODE: _resistances,
            kinds.SWITCH: _resistances}
+
+
+# --- initial modes (B2): `initial: {state(E): MODE}` of a transient --------------------------
+
+STATE_PATTERN = r"^\s*state\s*\(\s*([^()\s][^()]*?)\s*\)\s*$"   # (also the JSON Schema's)
+_STATE = re.compile(STATE_PATTERN)
+SET_BY_TIME = (kinds.SWITCH,)   # kinds whose mode the time fixes (a waveform): never `initial`
+
+
+def initial_words() -> tuple:
+    """Every mode word `initial: {state(E): MODE}` may set, over the switched kinds."""
+    out = []
+    for k in kinds.SWITCHED:
+        if k not in SET_BY_TIME:
+            out += [m for m in kinds.KINDS[k].modes if m not in out]
+    return tuple(out)
+
+
+def state_target(key) -> str | None:
+    """The element name of an `initial:` key ``state(E)``, or None for any other key."""
+    m = _STATE.match(key) if isinstance(key, str) else None
+    return m.group(1) if m else None
+
+
+def initial_mode(net, name: str, mode, key_pos, value_pos) -> str:
+    """The mode word `initial: {state(NAME): mode}` sets, checked against the element.
+
+    Parameters
+    ----------
+    net : netsim.model.network.Network
+        The network the element must be in.
+    name : str
+        The element named in ``state(...)``.
+    mode : object
+        The value as written: one of the element's kind's modes.
+    key_pos, value_pos : Pos
+        Where the key and its value are, for messages.
+
+    Raises
+    ------
+    InputError
+        At the key: no such element, not a switched one, or a switch (its waveform fixes its
+        state); at the value: a word that is not one of its kind's modes.
+    """
+    el = net.elements.get(name)
+    switched = [e.name for e in net.elements.values() if e.kind in kinds.SWITCHED]
+    if el is None:
+        raise InputError(f"initial state({name}): no element '{name}'", key_pos,
+                         suggest(name, switched) or (
+                             "switched elements: " + ", ".join(switched) if switched else
+                             "the network has no switched element (stop, friction, diode)"))
+    if el.kind not in kinds.SWITCHED:
+        law = " (a Shockley diode is a smooth law)" if el.kind == kinds.LAW_D and el.values else ""
+        raise InputError(f"initial state({name}): {name} is a {el.etype.name}{law}, not a"
+                         " switched element; it has no modes", key_pos,
+                         suggest(name, switched) if switched else None)
+    if el.kind in SET_BY_TIME:
+        wave = next((n for n, ps in el.etype.params if ps.get("waveform")), "waveform")
+        raise InputError(f"initial state({name}): a {el.etype.name}'s state is fixed by its"
+                         f" waveform '{wave}'", key_pos,
+                         f"set the value of '{wave}' at t = 0 instead")
+    modes = kinds.KINDS[el.kind].modes
+    if not isinstance(mode, str) or mode not in modes:
+        shown = mode if isinstance(mode, str) else repr(mode)
+        raise InputError(f"initial state({name}): a {el.etype.name} has no mode '{shown}'",
+                         value_pos, suggest(shown, modes) or "modes: " + ", ".join(modes))
+    return mode

@@ -61,7 +61,13 @@ def test_in_sync_with_the_library():
     branches = {b["if"]["properties"]["type"]["const"]: b["then"] for b in el["allOf"]}
     for name, et in element_types().items():
         props = branches[name]["properties"]
-        assert (et.param or ("control" if et.control else "waveform")) in props, name
+        if et.params:               # several parameters (a switched element): each a key
+            assert {n for n, _ in et.params} | {"type", "nodes", "domain"} == set(props), name
+        else:
+            assert (et.param or ("control" if et.control else "waveform")) in props, name
+        if et.law:                  # its law key: a text, standing for the parameter
+            assert props[et.law]["type"] == "string", name
+            assert branches[name]["oneOf"] == [{"required": [et.param]}, {"required": [et.law]}]
         if len(et.ports) == 1:      # (a coupler's domains are its ports')
             assert props["domain"] == {"const": et.domain}
         else:
