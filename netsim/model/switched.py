@@ -137,18 +137,17 @@ def _waveform(el, name: str, ps, spec, vals: Values, what: str, base_dir: str) -
 
 
 def _law(el, model: str, values: dict, spec, what: str) -> None:
-    """A word model that is a smooth law (a Shockley diode): the element becomes its type's
-    law kind with that law, its constants the element's parameters."""
+    """A word model that is a smooth law of the across difference v (a Shockley diode): the
+    element becomes a D-kind copy of its type, which `law_from_text` compiles the law for
+    (giving the law kind, LAW_D), its constants the element's parameters alone."""
     from ..read.units import Quantity
     from .laws import law_from_text
 
     units = {name: str(ps.get("unit", "")) for name, ps in el.etype.params}
-    env = dict(el.env)
-    env.update({name: Quantity(v, units[name]) for name, v in values.items()})
-    el.etype = dataclasses.replace(el.etype, kind=kinds.LAW_D)
+    env = {name: Quantity(v, units[name]) for name, v in values.items()}
+    el.etype = dataclasses.replace(el.etype, kind=kinds.D)
     el.values = values
-    pos = spec.where("model")
-    law_from_text(el, LAW_OF_MODEL[model], env, pos, what)
+    law_from_text(el, LAW_OF_MODEL[model], env, spec.where("model"), what)
 
 
 def _where(spec, *names):

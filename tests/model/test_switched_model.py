@@ -114,6 +114,24 @@ def test_parameters_of_the_netlist_in_values(tmp_path):
     assert s["k"] == 1e5 and close(s["upper"], 5e-3)
 
 
+@pytest.mark.parametrize("given, n, vt", [("", 1.0, 25.85e-3), (", n: 1.8", 1.8, 25.85e-3),
+                                           (", n: 2, vt: 30 mV", 2.0, 30e-3)])
+def test_shockley_diode_is_a_law(tmp_path, given, n, vt):
+    """Reference: i = is·(exp(v/(n·vt)) − 1) and di/dv = is/(n·vt)·exp(v/(n·vt)), written
+    here with math.exp; the law's value and exact derivative agree to 4e-15 of is·(exp + 1) (a few ulp)."""
+    old = "D: {type: diode, nodes: [f, g], vf: 0.7 V, r_on: 1 ohm}"
+    path, _ = netlist(tmp_path, old, "D: {type: diode, nodes: [f, g], model: shockley,"
+                                     f" is: 10 fA{given}}}")
+    d = netsim.load(str(path)).elements["D"]
+    assert d.kind == kinds.LAW_D and d.value is None and d.etype.name == "diode"
+    assert d.values == {"is": pytest.approx(1e-14, rel=REL), "n": n, "vt": vt}
+    for v in (-1.0, 0.0, 0.3, 0.65):
+        g, dg = d.law(v)
+        e = math.exp(v / (n * vt))
+        assert abs(g - 1e-14 * (e - 1)) <= 4e-15 * 1e-14 * (e + 1)
+        assert abs(dg - 1e-14 / (n * vt) * e) <= 4e-15 * 1e-14 / (n * vt) * e
+
+
 def test_good_netlist_checks(tmp_path):
     status, out, err = run(["check", netlist(tmp_path)[0]])
     assert status == 0, err
