@@ -55,20 +55,31 @@ def spacing(cfg, step, t_stop, extra_waves=()) -> tuple:
 
 
 def knots(t, b, h, h0, grid, limit):
-    """Up to `limit` detection knots from t (included) towards b: spacings h0, 2·h0, ...
-    up to h, then h, with the output times between them; b last once reached."""
-    pts = [t]
-    d = h0
-    while len(pts) < limit:
-        nxt = pts[-1] + d
-        d = min(2.0 * d, h)
-        if nxt >= b:
-            pts.append(b)
-            break
-        pts.append(nxt)
-    lo, hi = np.searchsorted(grid, [t, pts[-1]], side="right")
-    out = np.asarray(pts)
-    return np.union1d(out, grid[lo:hi]) if hi > lo else out
+    """Up to about `limit` detection knots from t (included) towards b (last, once reached).
+
+    The output grid's intervals each cut into n = ceil(spacing / h) equal parts (so that
+    the march meets few distinct step lengths: one propagator serves them), and after a
+    (re)start at t the ramp t + h0, t + 3·h0, t + 7·h0, ... (spacings doubling from h0) up
+    to the first of those points."""
+    k = int(np.searchsorted(grid, t, "right"))
+    seg = grid[max(k - 1, 0): k + limit + 1]
+    if seg.size >= 2:
+        n = max(1, int(np.ceil(np.diff(seg).max() / h * (1 - 1e-9))))
+        fine = (seg[:-1, None] + np.diff(seg)[:, None] * (np.arange(n) / n)[None, :]).ravel()
+        fine = np.append(fine, seg[-1])
+    else:
+        fine = seg
+    fine = fine[fine > t]
+    ramp = []
+    d, x = h0, t + h0
+    while d < h and (not fine.size or x < fine[0]) and x < b:
+        ramp.append(x)
+        d *= 2.0
+        x += d
+    pts = np.concatenate([[t], ramp, fine])[: limit + 1]
+    if pts[-1] >= b or pts.size < limit + 1 and k + limit + 1 >= grid.size:
+        pts = np.append(pts[pts < b], b)
+    return pts
 
 
 def _root(f, a, b, fa, tol_t):

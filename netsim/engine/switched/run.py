@@ -53,6 +53,8 @@ class SwitchedRun:
         self.events: list = []
         self.initial_modes: dict = {}
         self.changes: Counter = Counter()
+        self.xs = self.dxs = self.us = None   # the largest |x|, |ẋ|, |u| seen (rounding scales)
+        self.held = (None, ())      # (t, names): the elements held at the last instant
         self.budget = max(MAX_RATE * tr.stop, MIN_BUDGET)
         self.used = "exponential"
 
@@ -116,6 +118,8 @@ class SwitchedRun:
         cfg = self.configs.get(modes, 0.0)
         y = cfg.first()
         x0 = cfg.x_of(y, 0.0)
+        self.xs, self.dxs = np.abs(x0), np.zeros_like(x0)
+        self.us = np.abs(cfg.inputs.at(0.0, 0))
         cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False)
         self.initial_modes = {name: word(m) for name, m in modes.items()}
         return cfg, y, modes
@@ -124,9 +128,14 @@ class SwitchedRun:
     def _firing(self, cfg, y, t, held):
         """The first guard that is positive at (y, t), or zero and rising; None if none."""
         vals, rates, size, dsize = cfg.guard_now(y, t)
+        seen = abs(cfg.gs.Cg) @ self.xs + abs(cfg.gs.Dg) @ self.us
+        dseen = abs(cfg.gs.Cg) @ self.dxs
         for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
             if g.name in held:
                 continue
+            rows = list(g.rows)
+            s = max(s, float(seen[rows].max(initial=0.0)))
+            ds = max(ds, float(dseen[rows].max(initial=0.0)))
             tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
             if v > tol or (v > -tol and r > dtol):
                 return g.name, g.target
@@ -171,6 +180,7 @@ class SwitchedRun:
             names = sorted(n for n in modes if modes[n] != before[n]) or sorted(modes)
             raise SimulationError(f"the switched element(s) {', '.join(names)} keep switching at"
                                   f" t = {t:.9g} s: no mode admits the solution there")
+        self.held = (t, held)
         if record:
             for el in self.els:
                 a, b = word(before[el.name]), word(modes[el.name])
@@ -206,6 +216,12 @@ class SwitchedRun:
                 t, y, fire = self._advance(cfg, y, t, b, last)
                 if fire is None:
                     break
+                if self.held[0] == t and fire[0] in self.held[1]:
+                    raise SimulationError(
+                        f"{fire[0]} chatters at t = {t:.9g} s: held in its mode"
+                        f" {word(cfg.modes[fire[0]])}, it would leave it again at once",
+                        hint="no mode of it admits the solution there: a finite r_on or r_off,"
+                             " damping, or a smooth law (B1) in its place")
                 x = cfg.x_of(y, t)
                 cfg, y, modes = self._resolve(cfg, y, modes, t, x, trigger=fire)
             if last:
@@ -235,6 +251,7 @@ class SwitchedRun:
             drows = drows + P @ cfg.inputs.at(ks, k + 1)
         G = np.empty((len(cfg.gs.guards) + len(self.switches), ks.size))
         dG = np.empty_like(G)
+        self._seen(cfg, Y, dY, ks)
         for j, g in enumerate(cfg.gs.guards):
             sel = list(g.rows)
             pick = np.argmin(rows[sel], axis=0)
@@ -246,6 +263,22 @@ class SwitchedRun:
             G[off + j] = s * (el.waveform(ks) - 0.5)
             dG[off + j] = s * el.waveform(ks, 1)
         return G, dG
+
+    def _seen(self, cfg, Y, dY, ks):
+        """Keep the largest |x|, |ẋ| and |u| met (what a guard's rounding is measured
+        against, in any configuration: a sine source's sin(π) is 1e-16 of its amplitude)."""
+        X, dX = cfg.red.T @ Y, cfg.red.T @ dY
+        for k, W in enumerate(cfg.red.Wk):
+            if np.any(W):
+                X = X + W @ cfg.inputs.at(ks, k)
+                dX = dX + W @ cfg.inputs.at(ks, k + 1)
+        U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
+        xs, dxs = np.abs(X).max(axis=1), np.abs(dX).max(axis=1)
+        if self.xs is None:
+            self.xs, self.dxs, self.us = xs, dxs, U
+        else:
+            self.xs, self.dxs = np.maximum(self.xs, xs), np.maximum(self.dxs, dxs)
+            self.us = np.maximum(self.us, U)
 
     def _fire_of(self, cfg, j):
         """(element, target mode) of guard j (a state guard, then the time guards)."""
@@ -289,6 +322,8 @@ class SwitchedRun:
             G, dG = self._series(cfg, Y, ks)
             G[:, 0] = np.minimum(G[:, 0], 0.0)     # resolved at the start: none fires there
             ev = first_event(cfg, Y, ks, G, dG, self._funcs(cfg, Y, ks, m), XTOL * self.t_stop)
+            if ev is not None and float(ks[ev[1]]) + ev[0] >= self.t_stop:
+                ev = None                       # a change at stop itself changes no result
             if ev is not None:
                 tau, i, j = ev
                 te = float(ks[i]) + tau

@@ -1,0 +1,87 @@
+"""Coulomb friction (B2): a mass on a belt, stick–slip, against the analytic switching times.
+
+A mass m on a spring k to ground rides a belt moving at v_b; friction F_c (sliding),
+F_s ≥ F_c (breakaway) acts between them. From rest at x = 0 it slides (v_rel = −v_b) with
+the belt pulling it by F_c: x = (F_c/k)(1 − cos ωt), until v = v_b at sin ωt₁ = m·ω·v_b/F_c
+(the first branch of asin, with ω·t₁ < π/2 when the spring force k·x₁ stays below F_s at
+t₁); stuck, x grows at v_b until k·x = F_s (t₂); then it slides back about x_e = F_c/k:
+with u₀ = (F_s − F_c)/k and w₀ = v_b/ω, for ω·Δ = 2π − 2·atan2(u₀, w₀), until v = v_b
+again at x = 2·x_e − F_s/k, where the holding force k·x ≤ F_s keeps it stuck; stuck again
+for 2·(F_s − F_c)/(k·v_b) — the limit cycle. The reference is that closed form (written
+here). Tolerance: each switching time to 1e-9 of the limit cycle's period.
+"""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+import netsim
+from netsim.engine.transient import simulate_transient
+
+M, K, FC, FS, VB = 1.0, 100.0, 1.0, 1.5, 0.05
+
+NET = f"""\
+netsim: 1
+name: belt
+domain: translational
+elements:
+  M1: {{type: mass, nodes: [m], m: {M} kg}}
+  K1: {{type: spring, nodes: [m, ground], k: {K} N/m}}
+  F1: {{type: friction, nodes: [m, belt], coulomb: {FC} N, static: {FS} N}}
+  VB: {{type: velocity_source, nodes: [belt, ground], waveform: {VB} m/s}}
+probes: [v(m), x(m), f(F1)]
+analyses:
+  transient: {{stop: 4 s, step: 5 ms, rtol: 1e-9}}
+"""
+
+
+def analytic(t_stop):
+    """The switching times and the modes entered, from the closed form."""
+    w = math.sqrt(K / M)
+    t1 = math.asin(M * w * VB / FC) / w
+    x1 = FC / K * (1 - math.cos(w * t1))
+    out = [(t1, "stuck")]
+    t = t1 + (FS / K - x1) / VB
+    u0, w0 = (FS - FC) / K, VB / w
+    slip = (2 * math.pi - 2 * math.atan2(u0, w0)) / w
+    stick = 2 * (FS - FC) / (K * VB)
+    while t < t_stop:
+        out.append((t, "sliding"))
+        t += slip
+        if t < t_stop:
+            out.append((t, "stuck"))
+        t += stick
+    return out, slip + stick
+
+
+def test_stick_slip_on_a_belt(tmp_path):
+    path = tmp_path / "belt.yaml"
+    path.write_text(NET)
+    net = netsim.load(str(path))
+    tr = net.analyses["transient"]
+    res = simulate_transient(net, tr)
+    ref, period = analytic(tr.stop)
+    assert res.initial_modes == {"F1": "sliding"}
+    assert [e["to"] for e in res.events] == [m for _, m in ref]
+    worst = max(abs(e["t"] - t) for e, (t, _) in zip(res.events, ref))
+    assert worst <= 1e-9 * period, worst
+    # stuck: the mass moves with the belt, and the holding force stays within ±F_s
+    stuck = [(a["t"], b["t"]) for a, b in zip(res.events, res.events[1:]) if a["to"] == "stuck"]
+    for a, b in stuck:
+        sel = (res.t > a) & (res.t < b)
+        assert abs(res["v(m)"][sel] - VB).max() <= 1e-9 * VB
+        assert abs(res["f(F1)"][sel]).max() <= FS * (1 + 1e-9)
+
+
+def test_starts_stuck_at_zero_slip(tmp_path):
+    """At v_rel = 0 (the mass started at the belt's speed) it starts stuck, and breaks away
+    once k·x reaches F_s: at t = F_s/(k·v_b)."""
+    path = tmp_path / "belt0.yaml"
+    path.write_text(NET.replace("rtol: 1e-9}", f"rtol: 1e-9, initial: {{v(m): {VB} m/s}}}}"))
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    assert res.initial_modes == {"F1": "stuck"}
+    first = res.events[0]
+    assert (first["from"], first["to"]) == ("stuck", "sliding")
+    assert first["t"] == pytest.approx(FS / (K * VB), rel=1e-9)
