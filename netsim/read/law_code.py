@@ -339,6 +339,20 @@ def _var_code(var_unit: str) -> list:
     return [("z",)] if factor == 1.0 else [("z",), ("c", factor), ("*",)]
 
 
+def _dimension_hint(text: str, q, variable: str, var_unit: str, out_unit: str):
+    """What to write instead of a law of the wrong dimension, when it is plain: a
+    coefficient without its variable (``k1`` for ``k1*x``), or numbers without units."""
+    from .si import si_unit
+
+    if not q.dimensionality:
+        return "give the law's numbers their units, e.g. 1e-14 A*(exp(v/25.85 mV) - 1)"
+    per = (_u.Quantity(1.0, out_unit) / _u.Quantity(1.0, var_unit)).dimensionality
+    if q.dimensionality == per:
+        body = text if text.replace("_", "").isalnum() else f"({text})"
+        return f"{si_unit(q)} is a coefficient, the law gives {out_unit}: write {body}*{variable}"
+    return None
+
+
 def _finish(text: str, top: _Item, variable: str, var_unit: str, out_unit: str,
             name: str) -> LawCode:
     """The LawCode of a compiled law: its dimension checked, its value at rest finite."""
@@ -352,7 +366,8 @@ def _finish(text: str, top: _Item, variable: str, var_unit: str, out_unit: str,
     except _u.DimensionError:
         given = si_unit(top.q) or "a plain number"
         raise ExprError(f"the law gives {given}; {name} must give {out_unit} for {variable} "
-                        f"in {var_unit}", 0) from None
+                        f"in {var_unit}", 0, _dimension_hint(text, top.q, variable, var_unit,
+                                                             out_unit)) from None
     code = top.ops() + ([] if scale == 1.0 else [("c", scale), ("*",)])
     consts, shape = [], []
     for op in code:

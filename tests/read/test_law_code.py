@@ -36,7 +36,8 @@ ZP = np.linspace(1e-4, 0.05, 200)            # positive deflections only
 CASES = [
     ("k1*x + k3*x^3", "x", ("m", "N"), Z, lambda z: K1 * z + K3 * z ** 3,
      lambda z: K1 + 3 * K3 * z ** 2),
-    ("c2*v*abs(v)", "v", ("m/s", "N"), Z, lambda v: C2 * v * np.abs(v), lambda v: 2 * C2 * np.abs(v)),
+    ("c2*v*abs(v)", "v", ("m/s", "N"), Z, lambda v: C2 * v * np.abs(v),
+     lambda v: 2 * C2 * np.abs(v)),
     ("is*(exp(v/vt) - 1)", "v", ("V", "A"), np.linspace(-0.3, 0.7, 200),
      lambda v: IS * (np.exp(v / VT) - 1), lambda v: IS / VT * np.exp(v / VT)),
     ("f0*tanh(x/d0)", "x", ("m", "N"), Z, lambda z: F0 * np.tanh(z / D0),
@@ -61,7 +62,8 @@ CASES = [
     ("k1*d0*tan(x/(10*d0))", "x", ("m", "N"), Z, lambda z: K1 * D0 * np.tan(z / (10 * D0)),
      lambda z: K1 / 10 / np.cos(z / (10 * D0)) ** 2),
     ("k1*sqrt(x^2 + d0^2) - k1*d0", "x", ("m", "N"), Z,
-     lambda z: K1 * np.sqrt(z ** 2 + D0 ** 2) - K1 * D0, lambda z: K1 * z / np.sqrt(z ** 2 + D0 ** 2)),
+     lambda z: K1 * np.sqrt(z ** 2 + D0 ** 2) - K1 * D0,
+     lambda z: K1 * z / np.sqrt(z ** 2 + D0 ** 2)),
     ("k1*x/(1 + x/d0)", "x", ("m", "N"), ZP, lambda z: K1 * z / (1 + z / D0),
      lambda z: K1 / (1 + z / D0) ** 2),
     ("k1*d0^2*(x + d0)^-1", "x", ("m", "N"), Z,
@@ -75,7 +77,8 @@ CASES = [
     ("k1*x*sign(x) + f0*heaviside(x)", "x", ("m", "N"), Z,
      lambda z: K1 * z * np.sign(z) + F0 * (z >= 0), lambda z: K1 * np.sign(z)),
     ("min(k1*x, f0) + max(k1*x, -f0, k3*x^3)", "x", ("m", "N"), Z,
-     lambda z: np.minimum(K1 * z, F0) + np.maximum.reduce([K1 * z, np.full_like(z, -F0), K3 * z ** 3]),
+     lambda z: np.minimum(K1 * z, F0)
+     + np.maximum.reduce([K1 * z, np.full_like(z, -F0), K3 * z ** 3]),
      lambda z: np.where(F0 < K1 * z, 0.0, K1)
      + np.select([(K3 * z ** 3 > K1 * z) & (K3 * z ** 3 > -F0), K1 * z >= -F0],
                  [3 * K3 * z ** 2, K1], 0.0)),
@@ -193,7 +196,11 @@ def test_damper_law_slope():
 def test_wrong_dimension_names_both_units():
     with pytest.raises(ExprError) as exc:
         law("k1")
-    assert str(exc.value) == "the law gives N/m; a spring's law must give N for x in m"
+    assert exc.value.message == "the law gives N/m; a spring's law must give N for x in m"
+    assert exc.value.hint == "N/m is a coefficient, the law gives N: write k1*x"
+    with pytest.raises(ExprError) as exc:
+        law("k1 + k3*x^2")
+    assert exc.value.hint == "N/m is a coefficient, the law gives N: write (k1 + k3*x^2)*x"
     with pytest.raises(ExprError, match="the law gives a plain number; a spring's law must "
                                          "give N for x in m"):
         law("x/d0")
