@@ -86,6 +86,9 @@ def cmd_run(args) -> int:
         csv_path = res.to_csv(os.path.join(out_dir, f"{net.name}.csv"))
         entry = {"points": int(len(res.t)), "t_stop": float(an.stop), "probes": res.stats(),
                  "csv": csv_path, "method": res.method, "seconds": round(float(res.seconds), 4)}
+        if res.initial_modes:               # switched elements (B2): their modes and events
+            entry["initial_modes"] = res.initial_modes
+            entry["events"] = res.events
         report["analyses"]["transient"] = entry
         if args.plot is not None:
             png = args.plot or os.path.join(out_dir, f"{net.name}.png")
@@ -97,6 +100,9 @@ def cmd_run(args) -> int:
             print(f"{net.title}: transient 0 .. {an.stop:g} s, {len(res.t)} points"
                   f" ({res.method}, {res.seconds:.2f} s)")
             print(res.table())
+            if res.initial_modes:
+                counts = ", ".join(f"{name} {n}" for name, n in res.event_counts().items())
+                print(f"  events (mode changes after t = 0): {counts}")
             print(f"wrote {csv_path}" + (f" and {entry_png}" if entry_png else ""))
     if args.json:
         print(json.dumps(report, indent=2))

@@ -151,16 +151,19 @@ class Configs:
     def get(self, modes: dict, t: float) -> Config:
         key = tuple(modes[el.name] for el in self.els)
         hit = self.cache.get(key)
+        if isinstance(hit, SimulationError):
+            raise hit
         if hit is None:
             try:
                 hit = Config(self.net, self.probes, self.initial, modes, self.els, self.start_d)
             except SimulationError as exc:
                 if "states: netsim integrates" in str(exc):
                     raise
-                raise SimulationError(
+                self.cache[key] = err = SimulationError(
                     f"at t = {t:.9g} s, with the switched elements {describe(modes, self.net)},"
                     f" {exc}", hint="a finite r_off (a diode, a switch) or a path to ground"
                     " that does not pass through a switched element keeps every mode"
-                    " solvable") from None
+                    " solvable")
+                raise err from None
             self.cache[key] = hit
         return hit

@@ -118,18 +118,20 @@ class SwitchedRun:
         cfg = self.configs.get(modes, 0.0)
         y = cfg.first()
         x0 = cfg.x_of(y, 0.0)
-        self.xs, self.dxs = np.abs(x0), np.zeros_like(x0)
+        self.xs, self.dxs = self._by_class(cfg, np.abs(x0)), np.zeros_like(x0)
         self.us = np.abs(cfg.inputs.at(0.0, 0))
         cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False)
         self.initial_modes = {name: word(m) for name, m in modes.items()}
         return cfg, y, modes
 
     # ------------------------------------------------------------------ one instant
-    def _firing(self, cfg, y, t, held):
-        """The first guard that is positive at (y, t), or zero and rising; None if none."""
+    def _firing(self, cfg, y, t, held, zero=False) -> list:
+        """The guards that are positive at (y, t), or zero and rising: [(element, mode)]
+        (with `zero`: those that are zero and not rising)."""
         vals, rates, size, dsize = cfg.guard_now(y, t)
         seen = abs(cfg.gs.Cg) @ self.xs + abs(cfg.gs.Dg) @ self.us
         dseen = abs(cfg.gs.Cg) @ self.dxs
+        out = []
         for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
             if g.name in held:
                 continue
@@ -137,15 +139,26 @@ class SwitchedRun:
             s = max(s, float(seen[rows].max(initial=0.0)))
             ds = max(ds, float(dseen[rows].max(initial=0.0)))
             tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
-            if v > tol or (v > -tol and r > dtol):
-                return g.name, g.target
-        return None
+            fires = v > tol or (v > -tol and r > dtol)
+            if fires if not zero else (not fires and v > -tol):
+                out.append((g.name, g.target))
+        return out
+
+    def _held_mode(self, name, seen) -> str:
+        """The mode a chattering element is held in (`HOLD`; a stop on the side it met)."""
+        el = self.by_name[name]
+        kind = el.etype.kind
+        if kind == STOP:
+            return next((m for m in sorted(seen) if m != "free"), "free")
+        return internal(el, HOLD[kind]) if kind in HOLD else sorted(seen)[0]
 
     def _resolve(self, cfg, y, modes, t, x, trigger=None, forced=None, record=True):
         """Change modes at instant t until no guard fires; the restarts keep E·x of the
         unknowns `x` just before t. `trigger` (element, mode): the event located there;
         `forced` {element: mode}: the switches' changes at a breakpoint, applied first.
-        Returns (cfg, y, modes)."""
+        Of several guards that fire at once the first whose configuration is solvable is
+        taken (at a zero crossing of a bridge's source, turning one diode on before its
+        partner turns off would put the source in a loop). Returns (cfg, y, modes)."""
         before = dict(modes)
         modes = dict(modes)
         if forced:
@@ -156,25 +169,40 @@ class SwitchedRun:
             y = cfg.restart(x, t)
         seen = {name: {m} for name, m in modes.items()}
         held: set = set()
-        first = trigger
-        for _ in range(4 * len(self.els) + 4):
-            fire = first or self._firing(cfg, y, t, held)
-            first = None
-            if fire is None:
+        for step in range(4 * len(self.els) + 4):
+            cands = self._firing(cfg, y, t, held)
+            if step == 0 and trigger is not None:
+                cands = [trigger] + [c for c in cands if c != trigger]
+            if not cands:
                 break
-            name, target = fire
-            if target in seen[name]:             # back to a mode it left at this instant
-                el = self.by_name[name]
-                modes[name] = internal(el, HOLD.get(el.etype.kind, modes[name]))
-                if el.etype.kind == STOP and modes[name] not in seen[name]:
-                    modes[name] = next(iter(m for m in seen[name] if m != "free"), modes[name])
-                held.add(name)
+            error = None
+            # each firing guard alone, then with one guard that is at zero (and not rising)
+            # changing with it: two diodes of a bridge that trade places at a zero crossing
+            zeros = self._firing(cfg, y, t, held, zero=True)
+            tries = [[c] for c in cands] + [[c, z] for c in cands for z in zeros if z[0] != c[0]]
+            for changes in tries:
+                new, holds = dict(modes), []
+                for name, target in changes:
+                    hold = target in seen[name]      # back to a mode it left at this instant
+                    new[name] = self._held_mode(name, seen[name]) if hold else target
+                    holds.append(hold)
+                try:
+                    nxt = self.configs.get(new, t)
+                except SimulationError as exc:
+                    error = error or exc
+                    continue
+                break
             else:
-                modes[name] = target
-                seen[name].add(target)
-            if record:
-                self._count(name, t)
-            cfg = self.configs.get(modes, t)
+                raise error
+            modes = new
+            for (name, target), hold in zip(changes, holds):
+                if hold:
+                    held.add(name)
+                else:
+                    seen[name].add(target)
+                if record:
+                    self._count(name, t)
+            cfg = nxt
             y = cfg.first() if not record and t == 0.0 else cfg.restart(x, t)
         else:
             names = sorted(n for n in modes if modes[n] != before[n]) or sorted(modes)
@@ -233,8 +261,9 @@ class SwitchedRun:
             cfg, y, modes = self._resolve(cfg, y, modes, b, x, forced=forced)
         self.events.sort(key=lambda e: e["t"])
         self.last_modes = modes
-        n = len(self.configs.cache)
-        floor = max((c.expo.floor or 0.0) for c in self.configs.cache.values())
+        built = [c for c in self.configs.cache.values() if not isinstance(c, Exception)]
+        n = len(built)
+        floor = max((c.expo.floor or 0.0) for c in built)
         self.used = (f"exponential, switched: {n} mode configuration{'s' * (n != 1)},"
                      f" {len(self.events)} event{'s' * (len(self.events) != 1)} located")
         if floor:
@@ -260,8 +289,9 @@ class SwitchedRun:
         off = len(cfg.gs.guards)
         for j, el in enumerate(self.switches):
             s = 1.0 if cfg.modes[el.name] == "open" else -1.0
-            G[off + j] = s * (el.waveform(ks) - 0.5)
-            dG[off + j] = s * el.waveform(ks, 1)
+            # left limits: the stretch ends at a breakpoint, where the change is applied
+            G[off + j] = s * (el.waveform(ks, 0, True) - 0.5)
+            dG[off + j] = s * el.waveform(ks, 1, True)
         return G, dG
 
     def _seen(self, cfg, Y, dY, ks):
@@ -273,12 +303,26 @@ class SwitchedRun:
                 X = X + W @ cfg.inputs.at(ks, k)
                 dX = dX + W @ cfg.inputs.at(ks, k + 1)
         U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
-        xs, dxs = np.abs(X).max(axis=1), np.abs(dX).max(axis=1)
+        xs, dxs = self._by_class(cfg, np.abs(X).max(axis=1)), self._by_class(cfg, np.abs(dX).max(axis=1))
         if self.xs is None:
             self.xs, self.dxs, self.us = xs, dxs, U
         else:
             self.xs, self.dxs = np.maximum(self.xs, xs), np.maximum(self.dxs, dxs)
             self.us = np.maximum(self.us, U)
+
+    def _by_class(self, cfg, v):
+        """Per unknown, the largest of `v` over its class: the across variables, the through
+        variables, the other own unknowns and the integrals (a diode that never conducted
+        measures its current's rounding against the network's currents)."""
+        if getattr(self, "_classes", None) is None:
+            cls = [0 if nm.startswith("v(") else 2 if "#" in nm or nm.startswith("x(") else 1
+                   for nm in cfg.system.names]
+            self._classes = [np.array([c == k for c in cls]) for k in range(3)]
+        out = np.empty_like(v)
+        for mask in self._classes:
+            if mask.any():
+                out[mask] = v[mask].max()
+        return out
 
     def _fire_of(self, cfg, j):
         """(element, target mode) of guard j (a state guard, then the time guards)."""
@@ -298,7 +342,7 @@ class SwitchedRun:
             if j >= off:
                 el = self.switches[j - off]
                 s = 1.0 if cfg.modes[el.name] == "open" else -1.0
-                return lambda tau: s * (el.waveform(t0 + tau) - 0.5)
+                return lambda tau: s * (el.waveform(t0 + tau, 0, True) - 0.5)
             rows = list(cfg.gs.guards[j].rows)
             return lambda tau: float(cfg.guard_rows(cfg.evaluate(y0, t0, tau, m)[:, None],
                                                     [t0 + tau])[rows, 0].min())
