@@ -183,6 +183,12 @@ def simulate_transient(net, tr, probes=None, progress=None):
 
     t0 = _time.perf_counter()
     refuse_many_segments(net, tr.stop)
+    from .switched import has_switched
+
+    if has_switched(net):                   # switched elements (B2): exact per mode, events located
+        from .switched.run import simulate_switched
+
+        return simulate_switched(net, tr, probes, progress)
     prep = prepare(net, probes, tr.initial, reduce=False)
     system = prep.system
     grid = tr.grid()
