@@ -85,3 +85,30 @@ def test_starts_stuck_at_zero_slip(tmp_path):
     first = res.events[0]
     assert (first["from"], first["to"]) == ("stuck", "sliding")
     assert first["t"] == pytest.approx(FS / (K * VB), rel=1e-9)
+
+
+def test_initial_state_given(tmp_path):
+    """`initial: state(F1): stuck` on a mass that moves relative to the belt: the contract's
+    word wins at t = 0 (the mass is taken to the belt's speed, a constraint: its momentum
+    is not kept), and it breaks away when k·x reaches F_s, at t = F_s/(k·v_b)."""
+    path = tmp_path / "belt1.yaml"
+    path.write_text(NET.replace("rtol: 1e-9}", "rtol: 1e-9, initial: {state(F1): stuck}}"))
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    assert res.initial_modes == {"F1": "stuck"}
+    assert res["v(m)"][0] == pytest.approx(VB, rel=1e-12)
+    assert (res.events[0]["from"], res.events[0]["to"]) == ("stuck", "sliding")
+    assert res.events[0]["t"] == pytest.approx(FS / (K * VB), rel=1e-9)
+
+
+def test_stuck_across_a_velocity_source_is_named(tmp_path):
+    """A friction directly across the belt's velocity source: stuck, it closes a loop of
+    across sources; the message names the elements, the mode and the time (exit 3)."""
+    from conftest import run
+
+    text = NET.replace("F1: {type: friction, nodes: [m, belt]", "F1: {type: friction, nodes: [belt, ground]")
+    path = tmp_path / "loop.yaml"
+    path.write_text(text.replace("rtol: 1e-9}", "rtol: 1e-9, initial: {state(F1): stuck}}"))
+    status, out, err = run(["run", path, "--out", tmp_path])
+    assert status == 3, (out, err)
+    assert "at t = 0 s" in err and "F1 stuck" in err and "VB" in err

@@ -139,6 +139,23 @@ def describe(modes, net) -> str:
     return ", ".join(f"{name} {word(m)}" for name, m in modes.items())
 
 
+def dependent_rows(E, G, s=0.7373):
+    """Combinations of the equations that cancel in the pencil s·E + G (rows over the
+    equations): the left singular vectors of its negligible singular values, after
+    balancing (reduce.ruiz_scaling). Names the culprits of a singular mode whatever step
+    of the reduction found it."""
+    import scipy.linalg as la
+
+    from ..reduce import RANK_TOL, ruiz_scaling
+
+    E, G = E.toarray(), G.toarray()
+    dr, dc = ruiz_scaling(E, G)
+    M = (s * E + G) * dr[:, None] * dc[None, :]
+    U, sv, _ = la.svd(M)
+    small = sv <= RANK_TOL * max(sv.max(initial=0.0), 1e-300)
+    return (U[:, small] * dr[:, None]).T
+
+
 class Configs:
     """The configurations of one run, each built once (`get`); a singular one is a
     SimulationError that names the elements' modes and the time."""
@@ -147,6 +164,18 @@ class Configs:
         self.net, self.probes, self.initial, self.start_d = net, probes, initial, start_d
         self.els = [el for el in net.elements.values() if KINDS[el.etype.kind].modes]
         self.cache: dict = {}
+
+    def _named(self, exc, modes) -> str:
+        """The reduction's message, naming the equations that cancel where it did not."""
+        from ..assemble import assemble
+        from ..reduce import _singular_message
+
+        text = str(exc)
+        if ":" in text:
+            return text
+        s = assemble(self.net, self.probes, self.initial, modes)
+        rows = dependent_rows(s.E, s.G)
+        return _singular_message(rows, s.names) if rows.size else text
 
     def get(self, modes: dict, t: float) -> Config:
         key = tuple(modes[el.name] for el in self.els)
@@ -161,9 +190,10 @@ class Configs:
                     raise
                 self.cache[key] = err = SimulationError(
                     f"at t = {t:.9g} s, with the switched elements {describe(modes, self.net)},"
-                    f" {exc}", hint="a finite r_off (a diode, a switch) or a path to ground"
-                    " that does not pass through a switched element keeps every mode"
-                    " solvable")
+                    f" {self._named(exc, modes)}", hint="in these modes a stuck friction, a conducting ideal diode or a closed"
+                    " switch is an across source, a free stop, a blocking diode or an open"
+                    " switch an open circuit: a finite r_on or r_off, or an element in series"
+                    " or to ground, keeps every mode solvable")
                 raise err from None
             self.cache[key] = hit
         return hit

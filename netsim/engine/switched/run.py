@@ -120,7 +120,7 @@ class SwitchedRun:
         x0 = cfg.x_of(y, 0.0)
         self.xs, self.dxs = self._by_class(cfg, np.abs(x0)), np.zeros_like(x0)
         self.us = np.abs(cfg.inputs.at(0.0, 0))
-        cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False)
+        cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False, keep=tuple(given))
         self.initial_modes = {name: word(m) for name, m in modes.items()}
         return cfg, y, modes
 
@@ -152,10 +152,11 @@ class SwitchedRun:
             return next((m for m in sorted(seen) if m != "free"), "free")
         return internal(el, HOLD[kind]) if kind in HOLD else sorted(seen)[0]
 
-    def _resolve(self, cfg, y, modes, t, x, trigger=None, forced=None, record=True):
+    def _resolve(self, cfg, y, modes, t, x, trigger=None, forced=None, record=True, keep=()):
         """Change modes at instant t until no guard fires; the restarts keep E·x of the
         unknowns `x` just before t. `trigger` (element, mode): the event located there;
         `forced` {element: mode}: the switches' changes at a breakpoint, applied first.
+        `keep`: elements whose mode stays (those `initial: state(E)` gives, at t = 0).
         Of several guards that fire at once the first whose configuration is solvable is
         taken (at a zero crossing of a bridge's source, turning one diode on before its
         partner turns off would put the source in a loop). Returns (cfg, y, modes)."""
@@ -168,7 +169,7 @@ class SwitchedRun:
             cfg = self.configs.get(modes, t)
             y = cfg.restart(x, t)
         seen = {name: {m} for name, m in modes.items()}
-        held: set = set()
+        held: set = set(keep)
         for step in range(4 * len(self.els) + 4):
             cands = self._firing(cfg, y, t, held)
             if step == 0 and trigger is not None:
@@ -208,7 +209,7 @@ class SwitchedRun:
             names = sorted(n for n in modes if modes[n] != before[n]) or sorted(modes)
             raise SimulationError(f"the switched element(s) {', '.join(names)} keep switching at"
                                   f" t = {t:.9g} s: no mode admits the solution there")
-        self.held = (t, held)
+        self.held = (t, held - set(keep))
         if record:
             for el in self.els:
                 a, b = word(before[el.name]), word(modes[el.name])
