@@ -11,6 +11,15 @@ pairs through every operation (forward-mode automatic differentiation): the deri
 exact, never a finite difference, and the text is never handed to `eval`. `LawBatch`
 evaluates many laws at once, one vectorised pass per shape.
 
+A law is *structurally linear* (`LawCode.linear_slope`) when its code is c·z + d by the
+rules of sums, products and quotients by constants (``k1*x``, ``(k1 + k2)*x``, ``x/2*b``)
+with g(0) = 0 exactly; a term with a zero coefficient still counts (``k1*x + 0*x^3`` is not
+linear: the structure decides, not the values), and a function of z never is linear.
+
+The code is postfix, one tuple per operation: ``("z",)`` pushes the variable, ``("c", i)``
+the constant ``consts[i]``, ``("neg",)`` negates, ``("+",) ("-",) ("*",) ("/",) ("^",)``
+combine the two on top, ``("f", name, n)`` applies a function of the grammar to the top n.
+
 Outside a function's domain during a run (the log of a negative deflection) a law gives
 nan, never an exception: the engine decides what a nan means.
 """

@@ -222,3 +222,15 @@ def test_cli_run_reports_the_same_error_in_a_subprocess(tmp_path):
     assert p.returncode == 2 and "Traceback" not in p.stderr
     assert p.stderr.startswith(f"{path}:7:52: error: element K1 force: the law gives N/m")
     assert not list(tmp_path.glob("*.csv"))
+
+
+def test_set_overrides_reach_the_law():
+    text = HEAD + "domain: translational\n" + PARAMS + (
+        "elements:\n  K1: {type: spring, nodes: [a, b], force: k1*x + k3*x^3}\n"
+        "  K2: {type: spring, nodes: [a, b], force: k1*x}\n")
+    net = netsim.loads(text, file="laws.yaml", overrides={"k1": "800 N/m", "k3": "1 N/mm^3"})
+    assert net.elements["K1"].law.consts == pytest.approx((800.0, 1e9, 3.0), rel=1e-15)
+    assert net.elements["K2"].value == 800.0
+    plain = netsim.loads(text, file="laws.yaml")
+    assert plain.elements["K1"].law.shape == net.elements["K1"].law.shape   # one batch
+    assert plain.elements["K1"].law.consts == (400.0, 2e6, 3.0)
