@@ -22,6 +22,11 @@ from .guards import GuardSet
 from .stamp import word
 
 
+# the most states a configuration may have: engine/transient.MAX_EXPO_STATES, the exponential
+# integrator's own bound (not imported: transient imports this package; a test keeps them equal)
+MAX_STATES = 150
+
+
 class _Expo(Exponential):
     """The exponential integrator, remembering how many substeps per knot interval its last
     accepted pass took (`last_m`): an event is located with as many."""
@@ -41,16 +46,15 @@ class Config:
         from ..integrators.ode import Integrator
         from ..reduce import reduce_system
         from ..signals import ProbeMap
-        from ..transient import MAX_EXPO_STATES
 
         self.modes = dict(modes)
         s = self.system = assemble(net, probes, initial, self.modes)
         start_d(s)
         self.red = red = reduce_system(s.E, s.G, s.B, s.names)
-        if red.A.shape[0] > MAX_EXPO_STATES:
+        if red.A.shape[0] > MAX_STATES:
             raise SimulationError(
                 f"this network with switched elements has {red.A.shape[0]} states: netsim"
-                f" integrates switched networks exactly only up to {MAX_EXPO_STATES}",
+                f" integrates switched networks exactly only up to {MAX_STATES}",
                 hint="fewer states, or replace the switched elements by smooth laws (B1)")
         self.probes = ProbeMap(s, red)
         self.ode = Integrator(s, red, "auto", None, self.probes)
@@ -190,10 +194,9 @@ class Configs:
                     raise
                 self.cache[key] = err = SimulationError(
                     f"at t = {t:.9g} s, with the switched elements {describe(modes, self.net)},"
-                    f" {self._named(exc, modes)}", hint="in these modes a stuck friction, a conducting ideal diode or a closed"
-                    " switch is an across source, a free stop, a blocking diode or an open"
-                    " switch an open circuit: a finite r_on or r_off, or an element in series"
-                    " or to ground, keeps every mode solvable")
+                    f" {self._named(exc, modes)}", hint="in its modes a switched element may fix an across difference or cut a"
+                    " path: a finite r_on or r_off, or an element in series or to ground,"
+                    " keeps every mode solvable")
                 raise err from None
             self.cache[key] = hit
         return hit

@@ -30,12 +30,12 @@ from ...model.kinds import DIODE, FRICTION, KINDS, STOP, SWITCH
 from ..signals import Inputs
 from .locate import XTOL, first_event, knots, spacing
 from .modes import Configs
+from .sample import TOL, Sampler
 from .stamp import internal, values, word
 
 MAX_RATE = 1e5          # mode changes per second of simulated time a run may need
 MIN_BUDGET = 100        # ... but at least this many in a run (a 1 ms run may switch 100 times)
 CHUNK = 256             # detection knots marched at a time
-TOL = 1e-9              # a guard within TOL of its terms' size is zero (rounding)
 HOLD = {FRICTION: "stuck", STOP: "contact", DIODE: "on"}   # the held mode of a chattering element
 
 
@@ -53,7 +53,7 @@ class SwitchedRun:
         self.events: list = []
         self.initial_modes: dict = {}
         self.changes: Counter = Counter()
-        self.xs = self.dxs = self.us = None   # the largest |x|, |ẋ|, |u| seen (rounding scales)
+        self.sampler = Sampler(self.switches)
         self.held = (None, ())      # (t, names): the elements held at the last instant
         self.budget = max(MAX_RATE * tr.stop, MIN_BUDGET)
         self.used = "exponential"
@@ -118,32 +118,12 @@ class SwitchedRun:
         cfg = self.configs.get(modes, 0.0)
         y = cfg.first()
         x0 = cfg.x_of(y, 0.0)
-        self.xs, self.dxs = self._by_class(cfg, np.abs(x0)), np.zeros_like(x0)
-        self.us = np.abs(cfg.inputs.at(0.0, 0))
+        self.sampler.start(cfg, x0)
         cfg, y, modes = self._resolve(cfg, y, modes, 0.0, x0, record=False, keep=tuple(given))
         self.initial_modes = {name: word(m) for name, m in modes.items()}
         return cfg, y, modes
 
     # ------------------------------------------------------------------ one instant
-    def _firing(self, cfg, y, t, held, zero=False) -> list:
-        """The guards that are positive at (y, t), or zero and rising: [(element, mode)]
-        (with `zero`: those that are zero and not rising)."""
-        vals, rates, size, dsize = cfg.guard_now(y, t)
-        seen = abs(cfg.gs.Cg) @ self.xs + abs(cfg.gs.Dg) @ self.us
-        dseen = abs(cfg.gs.Cg) @ self.dxs
-        out = []
-        for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
-            if g.name in held:
-                continue
-            rows = list(g.rows)
-            s = max(s, float(seen[rows].max(initial=0.0)))
-            ds = max(ds, float(dseen[rows].max(initial=0.0)))
-            tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
-            fires = v > tol or (v > -tol and r > dtol)
-            if fires if not zero else (not fires and v > -tol):
-                out.append((g.name, g.target))
-        return out
-
     def _held_mode(self, name, seen) -> str:
         """The mode a chattering element is held in (`HOLD`; a stop on the side it met)."""
         el = self.by_name[name]
@@ -171,7 +151,7 @@ class SwitchedRun:
         seen = {name: {m} for name, m in modes.items()}
         held: set = set(keep)
         for step in range(4 * len(self.els) + 4):
-            cands = self._firing(cfg, y, t, held)
+            cands = self.sampler.firing(cfg, y, t, held)
             if step == 0 and trigger is not None:
                 cands = [trigger] + [c for c in cands if c != trigger]
             if not cands:
@@ -179,7 +159,7 @@ class SwitchedRun:
             error = None
             # each firing guard alone, then with one guard that is at zero (and not rising)
             # changing with it: two diodes of a bridge that trade places at a zero crossing
-            zeros = self._firing(cfg, y, t, held, zero=True)
+            zeros = self.sampler.firing(cfg, y, t, held, zero=True)
             tries = [[c] for c in cands] + [[c, z] for c in cands for z in zeros if z[0] != c[0]]
             for changes in tries:
                 new, holds = dict(modes), []
@@ -224,8 +204,8 @@ class SwitchedRun:
             worst, n = self.changes.most_common(1)[0]
             raise SimulationError(
                 f"{worst} chatters: {n} mode changes by t = {t:.6g} s, and the run may have at"
-                f" most {MAX_RATE:.0e} per second of simulated time ({int(self.budget)} for"
-                f" stop = {self.tr.stop:g} s)",
+                f" most {MAX_RATE:.0e} per second of simulated time ({int(self.budget)} in a run"
+                f" of {self.tr.stop:g} s)",
                 hint="a switched element that keeps switching: damping (b), a finite r_off or"
                      " r_on, or a smooth law (B1) in its place")
 
@@ -271,84 +251,6 @@ class SwitchedRun:
             self.used += f" (at the rounding floor, about {floor:.1g} of the peaks)"
         return self.out
 
-    def _series(self, cfg, Y, ks):
-        """Guard values and rates at the knots (guards × knots), the switches' time guards
-        after the state guards."""
-        rows = cfg.guard_rows(Y, ks)
-        dY = cfg.red.A @ Y + cfg.expo.forcing(ks)
-        drows = cfg.gmap.Py @ dY
-        for k, P in cfg.gmap.Pk:
-            drows = drows + P @ cfg.inputs.at(ks, k + 1)
-        G = np.empty((len(cfg.gs.guards) + len(self.switches), ks.size))
-        dG = np.empty_like(G)
-        self._seen(cfg, Y, dY, ks)
-        for j, g in enumerate(cfg.gs.guards):
-            sel = list(g.rows)
-            pick = np.argmin(rows[sel], axis=0)
-            G[j] = rows[sel].min(axis=0)
-            dG[j] = drows[sel][pick, np.arange(ks.size)]
-        off = len(cfg.gs.guards)
-        for j, el in enumerate(self.switches):
-            s = 1.0 if cfg.modes[el.name] == "open" else -1.0
-            # left limits: the stretch ends at a breakpoint, where the change is applied
-            G[off + j] = s * (el.waveform(ks, 0, True) - 0.5)
-            dG[off + j] = s * el.waveform(ks, 1, True)
-        return G, dG
-
-    def _seen(self, cfg, Y, dY, ks):
-        """Keep the largest |x|, |ẋ| and |u| met (what a guard's rounding is measured
-        against, in any configuration: a sine source's sin(π) is 1e-16 of its amplitude)."""
-        X, dX = cfg.red.T @ Y, cfg.red.T @ dY
-        for k, W in enumerate(cfg.red.Wk):
-            if np.any(W):
-                X = X + W @ cfg.inputs.at(ks, k)
-                dX = dX + W @ cfg.inputs.at(ks, k + 1)
-        U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
-        xs, dxs = self._by_class(cfg, np.abs(X).max(axis=1)), self._by_class(cfg, np.abs(dX).max(axis=1))
-        if self.xs is None:
-            self.xs, self.dxs, self.us = xs, dxs, U
-        else:
-            self.xs, self.dxs = np.maximum(self.xs, xs), np.maximum(self.dxs, dxs)
-            self.us = np.maximum(self.us, U)
-
-    def _by_class(self, cfg, v):
-        """Per unknown, the largest of `v` over its class: the across variables, the through
-        variables, the other own unknowns and the integrals (a diode that never conducted
-        measures its current's rounding against the network's currents)."""
-        if getattr(self, "_classes", None) is None:
-            cls = [0 if nm.startswith("v(") else 2 if "#" in nm or nm.startswith("x(") else 1
-                   for nm in cfg.system.names]
-            self._classes = [np.array([c == k for c in cls]) for k in range(3)]
-        out = np.empty_like(v)
-        for mask in self._classes:
-            if mask.any():
-                out[mask] = v[mask].max()
-        return out
-
-    def _fire_of(self, cfg, j):
-        """(element, target mode) of guard j (a state guard, then the time guards)."""
-        off = len(cfg.gs.guards)
-        if j < off:
-            g = cfg.gs.guards[j]
-            return g.name, g.target
-        el = self.switches[j - off]
-        return el.name, "closed" if cfg.modes[el.name] == "open" else "open"
-
-    def _funcs(self, cfg, Y, ks, m):
-        """funcs(j, i): guard j's value τ after knot i, on the exact solution."""
-        off = len(cfg.gs.guards)
-
-        def funcs(j, i):
-            t0, y0 = float(ks[i]), Y[:, i]
-            if j >= off:
-                el = self.switches[j - off]
-                s = 1.0 if cfg.modes[el.name] == "open" else -1.0
-                return lambda tau: s * (el.waveform(t0 + tau, 0, True) - 0.5)
-            rows = list(cfg.gs.guards[j].rows)
-            return lambda tau: float(cfg.guard_rows(cfg.evaluate(y0, t0, tau, m)[:, None],
-                                                    [t0 + tau])[rows, 0].min())
-        return funcs
-
     def _advance(self, cfg, y, t, b, last):
         """Integrate from t towards the breakpoint b in `cfg`, recording the output times
         before the first event; (t, y, fire) at that event, or (b, y(b), None)."""
@@ -364,16 +266,17 @@ class SwitchedRun:
                 return b, y, None
             Y = cfg.expo._segment(y, ks, self.rtol, self.atol)
             m = cfg.expo.last_m
-            G, dG = self._series(cfg, Y, ks)
+            G, dG = self.sampler.series(cfg, Y, ks)
             G[:, 0] = np.minimum(G[:, 0], 0.0)     # resolved at the start: none fires there
-            ev = first_event(cfg, Y, ks, G, dG, self._funcs(cfg, Y, ks, m), XTOL * self.t_stop)
+            funcs = self.sampler.funcs(cfg, Y, ks, m)
+            ev = first_event(cfg, Y, ks, G, dG, funcs, XTOL * self.t_stop)
             if ev is not None and float(ks[ev[1]]) + ev[0] >= self.t_stop:
                 ev = None                       # a change at stop itself changes no result
             if ev is not None:
                 tau, i, j = ev
                 te = float(ks[i]) + tau
                 self._record(cfg, Y, ks, t, te, False)
-                return te, cfg.evaluate(Y[:, i], float(ks[i]), tau, m), self._fire_of(cfg, j)
+                return te, cfg.evaluate(Y[:, i], float(ks[i]), tau, m), self.sampler.fire_of(cfg, j)
             end = float(ks[-1])
             self._record(cfg, Y, ks, t, end, last and end >= b)
             t, y = end, Y[:, -1]

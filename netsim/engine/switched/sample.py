@@ -1,0 +1,127 @@
+"""The guards sampled: their values and rates at the detection knots, the guards that
+fire at one instant, and the rounding scales a guard's zero is judged against.
+
+A guard is zero (rounding) within TOL of the largest values its terms have had in the run
+(`Sampler.seen`), per class of unknowns (across variables, through variables, the other
+own unknowns and integrals): a sine source's sin(π) is 1e-16 of its amplitude, and a
+diode that never conducted measures its current against the network's currents. The
+switches' time guards (their waveform − 0.5, by left limits: the stretch ends at a
+breakpoint, where a jump is applied) follow the state guards.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+TOL = 1e-9              # a guard within TOL of its terms' size is zero (rounding)
+
+
+class Sampler:
+    """The guard sampling of one run (`switches`: its switch elements, in order)."""
+
+    def __init__(self, switches):
+        self.switches = list(switches)
+        self.xs = self.dxs = self.us = None   # the largest |x|, |ẋ|, |u| seen, by class
+        self._classes = None
+
+    def start(self, cfg, x0):
+        """The scales at t = 0: the start's own values."""
+        self.xs, self.dxs = self.by_class(cfg, np.abs(x0)), np.zeros_like(x0)
+        self.us = np.abs(cfg.inputs.at(0.0, 0))
+
+    def firing(self, cfg, y, t, held, zero=False) -> list:
+        """The guards that are positive at (y, t), or zero and rising: [(element, mode)]
+        (with `zero`: those that are zero and not rising)."""
+        vals, rates, size, dsize = cfg.guard_now(y, t)
+        seen = abs(cfg.gs.Cg) @ self.xs + abs(cfg.gs.Dg) @ self.us
+        dseen = abs(cfg.gs.Cg) @ self.dxs
+        out = []
+        for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
+            if g.name in held:
+                continue
+            rows = list(g.rows)
+            s = max(s, float(seen[rows].max(initial=0.0)))
+            ds = max(ds, float(dseen[rows].max(initial=0.0)))
+            tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
+            fires = v > tol or (v > -tol and r > dtol)
+            if fires if not zero else (not fires and v > -tol):
+                out.append((g.name, g.target))
+        return out
+
+    def series(self, cfg, Y, ks):
+        """Guard values and rates at the knots (guards × knots), the switches' time guards
+        after the state guards."""
+        rows = cfg.guard_rows(Y, ks)
+        dY = cfg.red.A @ Y + cfg.expo.forcing(ks)
+        drows = cfg.gmap.Py @ dY
+        for k, P in cfg.gmap.Pk:
+            drows = drows + P @ cfg.inputs.at(ks, k + 1)
+        G = np.empty((len(cfg.gs.guards) + len(self.switches), ks.size))
+        dG = np.empty_like(G)
+        self.seen(cfg, Y, dY, ks)
+        for j, g in enumerate(cfg.gs.guards):
+            sel = list(g.rows)
+            pick = np.argmin(rows[sel], axis=0)
+            G[j] = rows[sel].min(axis=0)
+            dG[j] = drows[sel][pick, np.arange(ks.size)]
+        off = len(cfg.gs.guards)
+        for j, el in enumerate(self.switches):
+            s = 1.0 if cfg.modes[el.name] == "open" else -1.0
+            # left limits: the stretch ends at a breakpoint, where the change is applied
+            G[off + j] = s * (el.waveform(ks, 0, True) - 0.5)
+            dG[off + j] = s * el.waveform(ks, 1, True)
+        return G, dG
+
+    def seen(self, cfg, Y, dY, ks):
+        """Keep the largest |x|, |ẋ| and |u| met (what a guard's rounding is measured
+        against, in any configuration: a sine source's sin(π) is 1e-16 of its amplitude)."""
+        X, dX = cfg.red.T @ Y, cfg.red.T @ dY
+        for k, W in enumerate(cfg.red.Wk):
+            if np.any(W):
+                X = X + W @ cfg.inputs.at(ks, k)
+                dX = dX + W @ cfg.inputs.at(ks, k + 1)
+        U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
+        xs, dxs = self.by_class(cfg, np.abs(X).max(axis=1)), self.by_class(cfg, np.abs(dX).max(axis=1))
+        if self.xs is None:
+            self.xs, self.dxs, self.us = xs, dxs, U
+        else:
+            self.xs, self.dxs = np.maximum(self.xs, xs), np.maximum(self.dxs, dxs)
+            self.us = np.maximum(self.us, U)
+
+    def by_class(self, cfg, v):
+        """Per unknown, the largest of `v` over its class: the across variables, the through
+        variables, the other own unknowns and the integrals (a diode that never conducted
+        measures its current's rounding against the network's currents)."""
+        if getattr(self, "_classes", None) is None:
+            cls = [0 if nm.startswith("v(") else 2 if "#" in nm or nm.startswith("x(") else 1
+                   for nm in cfg.system.names]
+            self._classes = [np.array([c == k for c in cls]) for k in range(3)]
+        out = np.empty_like(v)
+        for mask in self._classes:
+            if mask.any():
+                out[mask] = v[mask].max()
+        return out
+
+    def fire_of(self, cfg, j):
+        """(element, target mode) of guard j (a state guard, then the time guards)."""
+        off = len(cfg.gs.guards)
+        if j < off:
+            g = cfg.gs.guards[j]
+            return g.name, g.target
+        el = self.switches[j - off]
+        return el.name, "closed" if cfg.modes[el.name] == "open" else "open"
+
+    def funcs(self, cfg, Y, ks, m):
+        """funcs(j, i): guard j's value τ after knot i, on the exact solution."""
+        off = len(cfg.gs.guards)
+
+        def funcs(j, i):
+            t0, y0 = float(ks[i]), Y[:, i]
+            if j >= off:
+                el = self.switches[j - off]
+                s = 1.0 if cfg.modes[el.name] == "open" else -1.0
+                return lambda tau: s * (el.waveform(t0 + tau, 0, True) - 0.5)
+            rows = list(cfg.gs.guards[j].rows)
+            return lambda tau: float(cfg.guard_rows(cfg.evaluate(y0, t0, tau, m)[:, None],
+                                                    [t0 + tau])[rows, 0].min())
+        return funcs
+
