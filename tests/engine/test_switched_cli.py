@@ -48,7 +48,8 @@ netsim: 1
 name: bridge
 domain: electrical
 elements:
-  VS: {type: voltage_source, nodes: [a, ground], waveform: {shape: sine, amplitude: 10 V, frequency: 50 Hz}}
+  VS: {type: voltage_source, nodes: [a, ground],
+       waveform: {shape: sine, amplitude: 10 V, frequency: 50 Hz}}
   D1: {type: diode, nodes: [a, p]}
   D2: {type: diode, nodes: [ground, p]}
   D3: {type: diode, nodes: [n, a]}

@@ -29,7 +29,8 @@ netsim: 1
 name: rect
 domain: electrical
 elements:
-  VS: {{type: voltage_source, nodes: [a, ground], waveform: {{shape: sine, amplitude: {V} V, frequency: {F} Hz}}}}
+  VS: {{type: voltage_source, nodes: [a, ground],
+        waveform: {{shape: sine, amplitude: {V} V, frequency: {F} Hz}}}}
   D1: {{type: diode, nodes: [a, o], vf: {vf} V}}
   RL: {{type: resistor, nodes: [o, ground], R: {R} ohm}}
 {cap}probes: [v(o), f(D1)]

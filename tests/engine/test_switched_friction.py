@@ -106,7 +106,8 @@ def test_stuck_across_a_velocity_source_is_named(tmp_path):
     across sources; the message names the elements, the mode and the time (exit 3)."""
     from conftest import run
 
-    text = NET.replace("F1: {type: friction, nodes: [m, belt]", "F1: {type: friction, nodes: [belt, ground]")
+    text = NET.replace("F1: {type: friction, nodes: [m, belt]",
+                       "F1: {type: friction, nodes: [belt, ground]")
     path = tmp_path / "loop.yaml"
     path.write_text(text.replace("rtol: 1e-9}", "rtol: 1e-9, initial: {state(F1): stuck}}"))
     status, out, err = run(["run", path, "--out", tmp_path])

@@ -194,9 +194,10 @@ class Configs:
                     raise
                 self.cache[key] = err = SimulationError(
                     f"at t = {t:.9g} s, with the switched elements {describe(modes, self.net)},"
-                    f" {self._named(exc, modes)}", hint="in its modes a switched element may fix an across difference or cut a"
-                    " path: a finite r_on or r_off, or an element in series or to ground,"
-                    " keeps every mode solvable")
+                    f" {self._named(exc, modes)}",
+                    hint="in its modes a switched element may fix an across difference or cut"
+                         " a path: a finite r_on or r_off, or an element in series or to"
+                         " ground, keeps every mode solvable")
                 raise err from None
             self.cache[key] = hit
         return hit

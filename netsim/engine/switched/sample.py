@@ -80,7 +80,8 @@ class Sampler:
                 X = X + W @ cfg.inputs.at(ks, k)
                 dX = dX + W @ cfg.inputs.at(ks, k + 1)
         U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
-        xs, dxs = self.by_class(cfg, np.abs(X).max(axis=1)), self.by_class(cfg, np.abs(dX).max(axis=1))
+        xs = self.by_class(cfg, np.abs(X).max(axis=1))
+        dxs = self.by_class(cfg, np.abs(dX).max(axis=1))
         if self.xs is None:
             self.xs, self.dxs, self.us = xs, dxs, U
         else:
