@@ -113,3 +113,42 @@ def test_stuck_across_a_velocity_source_is_named(tmp_path):
     status, out, err = run(["run", path, "--out", tmp_path])
     assert status == 3, (out, err)
     assert "at t = 0 s" in err and "F1 stuck" in err and "VB" in err
+
+
+PUSH = """\
+netsim: 1
+name: push
+domain: translational
+elements:
+  M1: {{type: mass, nodes: [m], m: 2 kg}}
+  F1: {{type: friction, nodes: [m, ground], coulomb: 3 N, static: 4 N}}
+  P1: {{type: force_source, nodes: [ground, m], waveform: {f0} N}}
+probes: [v(m), f(F1)]
+analyses:
+  transient: {{stop: 2 s, step: 10 ms, rtol: 1e-10, initial: {{v(m): 1 m/s}}}}
+"""
+
+
+@pytest.mark.parametrize("f0", [-2.0, -5.0])
+def test_sliding_ends_stuck_or_reverses(tmp_path, f0):
+    """A mass sliding at 1 m/s against a constant force f0 (< 0): it decelerates at
+    (F_c − f0)/m to rest at t₀ = m·v0/(F_c − f0); there the holding force −f0 is within
+    F_s = 4 N (f0 = −2 N: it sticks, v = 0 after) or not (f0 = −5 N: it slides on the other
+    way at (f0 + F_c)/m, with no stuck mode in between: no event, the word stays sliding).
+    Reference: that closed form; v(m) to 1e-9 of v0, t₀ to 1e-9."""
+    path = tmp_path / "push.yaml"
+    path.write_text(PUSH.format(f0=f0))
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    m, fc, v0 = 2.0, 3.0, 1.0
+    t0 = m * v0 / (fc - f0)
+    t = res.t
+    after = 0.0 if abs(f0) <= 4.0 else (f0 + fc) / m
+    ref = (v0 + (f0 - fc) / m * t) * (t < t0) + after * (t - t0) * (t >= t0)
+    assert abs(res["v(m)"] - ref).max() <= 1e-9 * v0
+    if abs(f0) <= 4.0:
+        assert res.events == [{"t": pytest.approx(t0, rel=1e-9), "element": "F1",
+                               "from": "sliding", "to": "stuck"}]
+        assert res["f(F1)"][t > t0] == pytest.approx(f0, rel=1e-12)   # its through holds f0
+    else:
+        assert res.events == []

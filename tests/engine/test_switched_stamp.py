@@ -9,7 +9,6 @@ exponential integrator's (engine/transient.MAX_EXPO_STATES).
 """
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 import netsim

@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 
 import netsim
 from netsim.engine.transient import simulate_transient
