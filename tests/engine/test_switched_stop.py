@@ -102,3 +102,18 @@ def test_lower_stop_and_initial_displacement(tmp_path):
     assert [e["to"] for e in res.events] == ["free"]
     assert res.events[0]["t"] == pytest.approx(math.pi / (2 * w), rel=1e-9)
     assert res["v(m)"][-1] == pytest.approx(-0.001 * w, rel=1e-9)
+
+
+def test_events_before_the_output_starts(tmp_path):
+    """`start` trims the output only: the contact at t_c = 10 ms, before start = 50 ms, is
+    found on the detection grid all the same (the closed form's times, 1e-9)."""
+    path = tmp_path / "late.yaml"
+    path.write_text(NET.format(m=M, k=K, b=0.0, side=f"upper: {GAP} m", stop=STOP, v0=V0)
+                    .replace("step: 0.5 ms,", "step: 0.5 ms, start: 50 ms,"))
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    assert res.t[0] == 0.05
+    tc = GAP / V0
+    assert [e["t"] for e in res.events] == pytest.approx(
+        [tc, tc + math.pi * math.sqrt(M / K)], rel=1e-9)
+    assert res["v(m)"][-1] == pytest.approx(-V0, rel=1e-9)

@@ -62,6 +62,11 @@ def knots(t, b, h, h0, grid, limit):
     (re)start at t the ramp t + h0, t + 3·h0, t + 7·h0, ... (spacings doubling from h0) up
     to the first of those points."""
     k = int(np.searchsorted(grid, t, "right"))
+    if k == 0 and grid.size and grid[0] > t:     # before the output starts (`start` > 0)
+        g0 = min(float(grid[0]), b)
+        m = max(1, int(np.ceil((g0 - t) / h * (1 - 1e-9))))
+        pts = t + (g0 - t) * np.arange(0, min(m, limit) + 1) / m
+        return pts
     seg = grid[max(k - 1, 0): k + limit + 1]
     if seg.size >= 2:
         n = max(1, int(np.ceil(np.diff(seg).max() / h * (1 - 1e-9))))

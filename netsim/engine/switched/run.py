@@ -43,8 +43,8 @@ class SwitchedRun:
     """One transient of a switched network; `run` gives the probe values on the grid and
     leaves `events`, `initial_modes` and `used` (the method's description)."""
 
-    def __init__(self, net, tr, probes=None):
-        self.net, self.tr = net, tr
+    def __init__(self, net, tr, probes=None, progress=None):
+        self.net, self.tr, self.progress = net, tr, progress
         self.initial = list(tr.initial)
         self.configs = Configs(net, probes, self.initial, self._start_d)
         self.els = self.configs.els
@@ -278,6 +278,8 @@ class SwitchedRun:
                 self._record(cfg, Y, ks, t, te, False)
                 return te, cfg.evaluate(Y[:, i], float(ks[i]), tau, m), self.sampler.fire_of(cfg, j)
             end = float(ks[-1])
+            if self.progress:
+                self.progress(end)
             self._record(cfg, Y, ks, t, end, last and end >= b)
             t, y = end, Y[:, -1]
             if t >= b:
@@ -311,7 +313,7 @@ def simulate_switched(net, tr, probes=None, progress=None):
         raise InputError(f"method {tr.method} cannot integrate switched elements (B2): netsim"
                          " integrates each mode exactly and locates the events itself",
                          tr.pos or net.where(), "use method auto")
-    run = SwitchedRun(net, tr, probes)
+    run = SwitchedRun(net, tr, probes, progress)
     grid = tr.grid()
     waves = [w for w in (getattr(el, "waveform", None) for el in net.elements.values()) if w]
     at = Inputs(waves).snap(grid, tr.stop) if waves else np.asarray(grid, float)
