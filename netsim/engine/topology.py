@@ -49,8 +49,10 @@ def check(net):
     controlled sources or couplings, by its matrices: `_pencil_check`)."""
     _across_loops(net)
     _graph_check(net)
-    if _has_constraints(net):
-        _pencil_check(net)
+    switched = any(KINDS[el.etype.kind].modes for el in net.elements.values())
+    if _has_constraints(net) and not switched:
+        _pencil_check(net)      # (a switched network's modes are checked one by one as each
+                                # is built, naming the modes and the time: engine.switched)
 
 
 def _has_constraints(net) -> bool:

@@ -103,3 +103,20 @@ def test_smoothing_capacitor(tmp_path):
     assert [e["to"] for e in res.events] == [m for _, m in events]
     assert max(abs(e["t"] - t) for e, (t, _) in zip(res.events, events)) <= 1e-9 * STOP
     assert np.max(np.abs(res["v(o)"] - v(res.t))) <= 1e-9 * V
+
+
+def test_behind_a_transformer(tmp_path):
+    """A coupler and a switched element together (the pencil of the default modes is not
+    what decides: each mode is checked as it is built): an ideal transformer v(a) = n·v(s),
+    n = 0.5, then the half-wave rectifier: v(o) = max(0, V·sin(ωt)/n), to 1e-9 of its peak."""
+    text = NET.format(V=V, F=F, R=R, vf=0.0, cap="", stop=STOP)
+    text = text.replace("  D1: {type: diode, nodes: [a, o], vf: 0.0 V}",
+                        "  T1: {type: transformer, nodes: [a, ground, s, ground], n: 0.5}\n"
+                        "  D1: {type: diode, nodes: [s, o]}")
+    path = tmp_path / "xfmr.yaml"
+    path.write_text(text)
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    ref = np.maximum(0.0, 2 * V * np.sin(W * res.t))
+    assert np.max(np.abs(res["v(o)"] - ref)) <= 1e-9 * 2 * V
+    assert [e["to"] for e in res.events][:3] == ["off", "on", "off"]

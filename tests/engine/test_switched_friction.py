@@ -152,3 +152,28 @@ def test_sliding_ends_stuck_or_reverses(tmp_path, f0):
         assert res["f(F1)"][t > t0] == pytest.approx(f0, rel=1e-12)   # its through holds f0
     else:
         assert res.events == []
+
+
+def test_behind_a_lever_starts_sliding(tmp_path):
+    """A friction on the far end of a lever driven at 0.1 m/s: stuck, it would fight the
+    source through the lever (that mode is singular, and so would the whole network be to
+    the pencil check of the default modes); it starts sliding, as v_rel = 0.1/n ≠ 0 says:
+    v(b) = 0.05 m/s, its force F_c = 1 N (exact: 1e-12)."""
+    path = tmp_path / "lever.yaml"
+    path.write_text("""\
+netsim: 1
+name: lever
+domain: translational
+elements:
+  VB: {type: velocity_source, nodes: [a, ground], waveform: 0.1 m/s}
+  L1: {type: lever, nodes: [a, ground, b, ground], n: 2}
+  F1: {type: friction, nodes: [b, ground], coulomb: 1 N}
+probes: [v(b), f(F1)]
+analyses:
+  transient: {stop: 10 ms, step: 1 ms}
+""")
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    assert res.initial_modes == {"F1": "sliding"} and res.events == []
+    assert res["v(b)"] == pytest.approx(0.05, rel=1e-12)
+    assert res["f(F1)"] == pytest.approx(1.0, rel=1e-12)

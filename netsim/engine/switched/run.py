@@ -308,7 +308,10 @@ def simulate_switched(net, tr, probes=None, progress=None):
     from ...errors import InputError
     from ...model.results import TransientResult
 
+    from ..topology import check
+
     t0 = _time.perf_counter()
+    check(net)                  # floating nodes, loops of across sources, cut-sets: named
     if tr.method != "auto":
         raise InputError(f"method {tr.method} cannot integrate switched elements (B2): netsim"
                          " integrates each mode exactly and locates the events itself",
