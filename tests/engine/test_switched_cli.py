@@ -120,3 +120,13 @@ def test_bridge_with_a_floating_node(tmp_path):
 def test_check_accepts_switched(tmp_path):
     status, out, err = run(["check", write(tmp_path, STOP_NET, "bump")])
     assert status == 0, err
+
+
+def test_other_methods_refused(tmp_path):
+    """Only `auto` integrates switched elements (exactly per mode, events located): another
+    method is an input error at the analysis (exit 2, FILE:LINE:COL)."""
+    text = STOP_NET.replace("step: 1 ms,", "step: 1 ms, method: radau5,")
+    status, out, err = run(["run", write(tmp_path, text, "m"), "--out", tmp_path])
+    assert status == 2, (out, err)
+    assert "m.yaml:" in err and "method radau5 cannot integrate switched elements" in err
+    assert "use method auto" in err
