@@ -117,3 +117,33 @@ def test_events_before_the_output_starts(tmp_path):
     assert [e["t"] for e in res.events] == pytest.approx(
         [tc, tc + math.pi * math.sqrt(M / K)], rel=1e-9)
     assert res["v(m)"][-1] == pytest.approx(-V0, rel=1e-9)
+
+
+def test_given_contact_at_the_boundary(tmp_path):
+    """`initial: state(S1): contact` at d = lower exactly (not fixed by the initial values):
+    the side d is nearer, held while a 10 N force presses the mass into it. The damped step
+    response x = lower − (F/k)·(1 − e^{−σt}(cos ω_d t + σ/ω_d·sin ω_d t)) (closed form,
+    σ = b/2m) to 1e-9 of F/k, and no event (the force never pulls)."""
+    path = tmp_path / "press.yaml"
+    path.write_text("""\
+netsim: 1
+name: press
+domain: translational
+elements:
+  M1: {type: mass, nodes: [m], m: 1 kg}
+  S1: {type: stop, nodes: [m, ground], k: 1e4 N/m, b: 20 N*s/m, lower: -1 mm, upper: 1 mm}
+  P1: {type: force_source, nodes: [m, ground], waveform: 10 N}
+probes: [x(m)]
+analyses:
+  transient: {stop: 0.5 s, step: 1 ms, rtol: 1e-10,
+              initial: {x(m): -1 mm, state(S1): contact}}
+""")
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    assert res.initial_modes == {"S1": "contact"} and res.events == []
+    k, b, f, lo = 1e4, 20.0, 10.0, -1e-3
+    s = b / 2
+    wd = math.sqrt(k - s * s)
+    t = res.t
+    ref = lo - f / k * (1 - np.exp(-s * t) * (np.cos(wd * t) + s / wd * np.sin(wd * t)))
+    assert np.max(np.abs(res["x(m)"] - ref)) <= 1e-9 * f / k

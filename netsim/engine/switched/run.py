@@ -103,6 +103,10 @@ class SwitchedRun:
                 modes[el.name] = internal(el, given[el.name])
                 if modes[el.name] == "sliding+" and kind == FRICTION:
                     modes[el.name] = "sliding-" if across(el) < 0 else "sliding+"
+                if given[el.name] == "contact" and kind == STOP and all(
+                        np.isfinite([v["lower"], v["upper"]])):      # the side d is nearer
+                    d = x[index[f"f({el.name}#1)"]]
+                    modes[el.name] = "contact-" if 2 * d < v["lower"] + v["upper"] else "contact+"
             elif kind == STOP:
                 d = x[index[f"f({el.name}#1)"]]
                 modes[el.name] = ("contact+" if d > v["upper"] else
