@@ -299,7 +299,8 @@ def assemble(net, probes=None, initial=(), modes=None) -> System:
             if pr.ref.targets[0] in integ:
                 x0[integ[pr.ref.targets[0]]] = value
     for el in net.elements.values():  # initial displacements pre-load the through stores
-        if KINDS[el.kind].state == THROUGH_STORE and any(nd in xinit for nd in el.nodes):
+        if KINDS[el.kind].state == THROUGH_STORE and el.p is not None \
+                and any(nd in xinit for nd in el.nodes):
             x0[var[el.name]] = (xinit.get(el.nodes[0], 0.0) - xinit.get(el.nodes[1], 0.0)) / el.p
     for pr, value, _ in initial:
         if pr.ref.letter == "v" and len(pr.ref.targets) == 1:
@@ -312,7 +313,7 @@ def assemble(net, probes=None, initial=(), modes=None) -> System:
     touched = (net.elements.values() if pairs else   # else only x(E) integrals need fixing
                [net.elements[name] for name, _ in e_integ])
     for el in touched:
-        if KINDS[el.kind].state != ACROSS_STORE:
+        if KINDS[el.kind].state != ACROSS_STORE or el.p is None:   # (a charge law: laws.start)
             continue
         a_, b_ = ni(el.nodes[0]), ni(el.nodes[1])
         now = (x0[a_] if a_ is not None else 0.0) - (x0[b_] if b_ is not None else 0.0)

@@ -146,6 +146,8 @@ def choose(net, prep, method, t_stop) -> tuple:
 def integrator(net, prep, method, t_stop, progress=None):
     """The integrator object `choose` names, ready to `run(grid, t_stop, rtol, atol)`; its
     `used` says the method for the result."""
+    if prep.system.laws is not None:        # laws (B1): Newton on the sparse stages
+        return _law_stepper(net, prep, method, t_stop, progress)
     kind, scheme = choose(net, prep, method, t_stop)
     if kind == "sparse":
         from .integrators.sparse import Stepper
@@ -159,6 +161,25 @@ def integrator(net, prep, method, t_stop, progress=None):
 
         return Exponential(ode)
     return ode
+
+
+def _law_stepper(net, prep, method, t_stop, progress):
+    """The integrator of a network with laws: Radau IIA with simplified Newton on the sparse
+    descriptor system (integrators.newton), for index-1 networks; `auto` and radau5 take it,
+    the other methods are refused."""
+    from .integrators.newton import LawStepper
+    from .topology import index_one
+
+    if method not in ("auto", "radau5"):
+        raise InputError(f"method {method} cannot integrate a network with laws (extension B1)",
+                         net.where(), "use method auto")
+    if not index_one(net) or Inputs(prep.system.inputs).has_impulses(t_stop):
+        raise InputError("netsim integrates a network with laws only where it is index 1: here"
+                         " an across source meets an A-kind element, a through source a T-kind"
+                         " one, couplers tie stores together, or a displacement step drives it",
+                         net.where(), "put a through store or a dissipator between the"
+                                      " source and the store, or smooth the step")
+    return LawStepper(prep.system, progress)
 
 
 def simulate_transient(net, tr, probes=None, progress=None):

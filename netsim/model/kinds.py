@@ -243,7 +243,7 @@ KINDS[LAW_T] = Kind(LAW_T, "laws", "through = g(x), x = ∫(across) from rest",
                     rows=(Entry("E", "d", "d", "1"), Entry("G", "d", "p0", "-1"),
                           Entry("G", "d", "n0", "1"), Entry("G", "j0", "j0", "1")),
                     law_row="j0", law_arg=(Term(X, "d", "1"),), law_of="x", law_gives="through",
-                    analog=(("mobility", LAW_T),))
+                    state=THROUGH_STORE, analog=(("mobility", LAW_T),))
 KINDS[LAW_D] = Kind(LAW_D, "laws", "through = h(across)",
                     through=((Term(X, "j0", "1"),),), unknowns=("j0",),
                     rows=(Entry("G", "j0", "j0", "1"),),
@@ -253,7 +253,7 @@ KINDS[LAW_A] = Kind(LAW_A, "laws", "∫through = c(across): through = d/dt c(acr
                     through=((Term(DX, "j0", "1"),),), unknowns=("j0",),
                     rows=(Entry("G", "j0", "j0", "1"),),
                     law_row="j0", law_arg=_across("1"), law_of="v", law_gives="integral",
-                    analog=(("mobility", LAW_A),))
+                    state=ACROSS_STORE, analog=(("mobility", LAW_A),))
 LAWS = {A: LAW_A, T: LAW_T, D: LAW_D}      # the law kind of a passive kind
 
 # switched kinds: one own unknown j0, the through variable (a stop's also d, its deflection

@@ -86,16 +86,17 @@ class LawBatch:
         return len(self.codes)
 
     def eval(self, z):
-        """(g, dg): arrays of len(codes), law i evaluated at z[i] (SI)."""
+        """(g, dg): arrays of z's shape, law i evaluated at z[..., i] (SI): one value per law,
+        or several rows of them (a Radau step's three stages at once)."""
         z = np.asarray(z, dtype=float)
-        if z.shape != (len(self.codes),):
+        if z.ndim == 0 or z.shape[-1] != len(self.codes):
             raise ValueError(f"LawBatch.eval needs {len(self.codes)} values, given {z.shape}")
         if len(self.groups) == 1 and self.groups[0][1] is None:
             shape, _, consts = self.groups[0]
             return run(shape, consts, z)
         g, dg = np.empty_like(z), np.empty_like(z)
         for shape, idx, consts in self.groups:
-            g[idx], dg[idx] = run(shape, consts, z[idx])
+            g[..., idx], dg[..., idx] = run(shape, consts, z[..., idx])
         return g, dg
 
 

@@ -22,6 +22,8 @@ COMPONENTS = Path(__file__).resolve().parents[2] / "components"
 # a string that is a unit's text but means something else, kept on purpose
 # (by file name, so that a file moving between engine's folders keeps its exemption)
 NOT_UNITS = {("fpenv.py", "m"): "ctypes.util.find_library('m'): the C math library"}
+# type names that are also words of the base contract, which the engine's messages use
+NOT_TYPES = {"stop": "the transient's end time (`stop:`), older than the stop element of B2"}
 
 
 def _library():
@@ -61,7 +63,7 @@ def test_library_is_read():
 
 def test_engine_names_no_element_type_and_no_unit():
     names, units = _library()
-    word = re.compile(r"\b(" + "|".join(map(re.escape, sorted(names))) + r")\b")
+    word = re.compile(r"\b(" + "|".join(map(re.escape, sorted(names - set(NOT_TYPES)))) + r")\b")
     found = []
     for path in sorted(ENGINE.rglob("*.py")):
         rel = path.relative_to(ENGINE).as_posix()

@@ -163,7 +163,7 @@ def test_every_line_on_stderr_is_one_line(tmp_path):
     status, stderr = cli("check", path)
     assert status == 2
     assert stderr.splitlines() == [f"{path}:5:39: error: element R1: 'resistor' has no key"
-                                   " 'x\\ny\\rz' (keys: R, domain, nodes, type)"]
+                                   " 'x\\ny\\rz' (keys: R, current, domain, nodes, type)"]
 
 
 def test_escape_and_excerpt():

@@ -33,11 +33,14 @@ SCHEMES = {"radau": "radau5", "trapezoid": "trapezoid"}   # scheme -> its module
 class Stepper:
     """Integrates one assembled (index-1) system; `run(grid, t_stop, rtol, atol)` → probes."""
 
-    def __init__(self, system, progress=None, scheme="radau"):
+    def __init__(self, system, progress=None, scheme="radau", pattern=None):
         self.s = system
         # the unknowns in reverse Cuthill–McKee order once and for all, so that banded
-        # solves need no gather and scatter of every right-hand side
-        perm, self.band = rcm_ordering(system.E.tocsr(), system.G.tocsr())
+        # solves need no gather and scatter of every right-hand side (`pattern`: entries the
+        # matrices will have beyond G's, a law's derivative)
+        G = system.G.tocsr()
+        perm, self.band = rcm_ordering(system.E.tocsr(), G if pattern is None else abs(G) + pattern)
+        self.perm = perm
         self.E = system.E.tocsr()[perm][:, perm].tocsr()
         self.G = system.G.tocsr()[perm][:, perm].tocsr()
         self.B = system.B.tocsr()[perm]
