@@ -66,7 +66,7 @@ def states(net) -> dict:
     sym = {d: dom.through["symbol"] for d, dom in domains().items()}
     ut = UnionFind()
     for el in els:
-        if el.kind in (kinds.A, kinds.D, kinds.ACROSS_SOURCE):
+        if el.kind in _PATHS:        # (a law damper or capacitor is a path as the linear one)
             _join(ut, el)
     through, fixed_t = [], []
     for el in els:
@@ -87,7 +87,97 @@ def states(net) -> dict:
     graph = {"across": across, "through": through, "integrals": integrals,
              "fixed_across": fixed_a, "fixed_through": fixed_t,
              "order": len(across) + len(through), "method": "graph", "failed": None}
+    if any(kinds.KINDS[el.kind].modes for el in els):
+        return mode_states(net, graph)
     return exact_states(net, graph) if has_couplers(net) else graph
+
+
+# the kinds that join a through store's nodes by another path than through stores (so that
+# its through variable is not fixed by a cut-set)
+_PATHS = (kinds.A, kinds.D, kinds.ACROSS_SOURCE, kinds.LAW_A, kinds.LAW_D)
+
+
+def mode_states(net, graph: dict) -> dict:
+    """The states of a network with switched elements (B2), which depend on their modes: a
+    stop's deflection is a state in every mode, a stuck friction or a conducting ideal diode
+    fixes an across difference. Counted exactly in the modes the run starts in (given by
+    `initial: state(E)`, else from the initial values, as the run finds them), by the
+    engine's reduction of that configuration; each store is then a state when its row of the
+    reduction's map on the states raises the rank (as in `exact_states`).
+
+    Returns
+    -------
+    dict
+        As `states`, with ``method`` ``"modes"``, ``modes`` {element: mode} of the start,
+        ``deflections`` (label, stop name) and ``fixed_deflections``; when the
+        configuration cannot be built (a singular start, which `netsim check` reports, or
+        laws beside switched elements) ``method`` is ``"graph"``, ``failed`` says why, and
+        the graph rules' count, which ignores the switched elements, is kept.
+    """
+    import numpy as np
+
+    from ..errors import InputError, SimulationError
+
+    stops = [el for el in net.elements.values() if el.kind == kinds.STOP]
+    try:
+        cfg, modes = _start(net)
+    except (SimulationError, InputError) as exc:
+        return dict(graph, method="graph", failed=str(exc).splitlines()[0], per_mode=True,
+                    modes={}, deflections=[], fixed_deflections=[])
+    red, index = cfg.red, {nm: i for i, nm in enumerate(cfg.system.names)}
+    order = red.A.shape[0]
+    stores = [("across", lab, name) for lab, name in graph["across"] + graph["fixed_across"]]
+    stores += [("through", lab, name) for lab, name in graph["through"] + graph["fixed_through"]]
+    rank = {name: i for i, name in enumerate(net.elements)}
+    stores.sort(key=lambda s: rank[s[2]])
+    stores += [("deflections", f"d({el.name})", el.name) for el in stops]
+    # the integrals for x probes are states of the reduction too, counted apart (last)
+    stores += [("integrals", nm, nm) for nm in index if nm.startswith("x(")]
+    T = np.asarray(red.T, float)
+    W = [np.asarray(w, float) for w in red.Wk]
+
+    def row(M, side, lab, name):
+        if side == "integrals":
+            return M[index[name]]
+        el = net.elements[name]
+        if side == "across":
+            a, b = el.nodes[:2]
+            return sum(sg * M[index[f"v({n})"]] for n, sg in ((a, 1), (b, -1)) if n != "ground")
+        own = f"f({name}#1)" if side == "deflections" or el.kind == kinds.LAW_T else f"f({name})"
+        return M[index[own]]
+
+    Py = np.array([row(T, *s) for s in stores]).reshape(len(stores), order)
+    Pk = [(k, np.array([row(w, *s) for s in stores]).reshape(len(stores), -1))
+          for k, w in enumerate(W)]
+    rows = _on_states(type("PM", (), {"Py": Py, "Pk": Pk}), order)
+    out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
+               method="modes", failed=None, per_mode=True, modes=modes, deflections=[],
+               fixed_deflections=[], integrals=[], fixed_integrals=[])
+    basis = np.zeros((0, order))
+    for (side, lab, name), r in zip(stores, rows):
+        rest = r - basis.T @ (basis @ r)
+        new = np.linalg.norm(rest) > TOL and len(basis) < order
+        if new:
+            basis = np.vstack([basis, rest / np.linalg.norm(rest)])
+        out[side if new else f"fixed_{side}"].append((lab, name))
+    out["order"] -= len(out["integrals"])
+    out["integrals"] = graph["integrals"]
+    del out["fixed_integrals"]
+    return out
+
+
+def _start(net):
+    """The configuration a switched network's transient starts in and its modes (contract
+    words): the engine's own start (`netsim.engine.switched.run.SwitchedRun`), for the
+    netlist's transient, or from rest without one."""
+    from types import SimpleNamespace
+
+    from ..engine.switched.run import SwitchedRun
+
+    tr = net.analyses.get("transient") or SimpleNamespace(initial=[], modes={}, stop=1.0)
+    run = SwitchedRun(net, tr)
+    cfg, _, _ = run._start()
+    return cfg, dict(run.initial_modes)
 
 
 def has_couplers(net) -> bool:

@@ -8,6 +8,7 @@ a network of 10⁵ elements is summarised, not listed. Light: no numpy, pint or 
 from __future__ import annotations
 
 from ..model.kinds import KINDS
+from .check_nonlinear import element_dict, mode_effects, value_text
 from .si import fmt
 
 LIST_MAX = 40   # names listed per line of `netsim check`; longer lists end "... (N more)"
@@ -65,6 +66,9 @@ def _connection(el) -> str:
 def _value_text(el, net) -> str:
     """What `check` lists as an element's value: its parameter, a source's waveform, a
     controlled source's gain and control, a coupling's k and M."""
+    nonlinear = value_text(el, net)
+    if nonlinear is not None:
+        return nonlinear
     if el.control is not None:
         return f"gain {gain_text(el)} \u00d7 {el.control.ref.text}"
     if el.coupled:
@@ -152,13 +156,23 @@ def text(rep) -> str:
     L += _elements_lines(net)
     st = rep.states
     ni = len(st["integrals"])
-    L.append(f"states: order {st['order']}" + (f", plus {ni} integral{'s' if ni != 1 else ''} for"
-                                              " x probes" if ni else "") + _how(st) + ":")
+    plus = f", plus {ni} integral{'s' if ni != 1 else ''} for x probes" if ni else ""
+    L.append(f"states: order {st['order']}" + (_modes_how(st, plus) if st.get("per_mode") else
+                                               plus + _how(st)) + ":")
     L.append(f"  across (A-kind):  {len(st['across'])}  " + _some(s for s, _ in st["across"]))
     L.append(f"  through (T-kind): {len(st['through'])}  " + _some(s for s, _ in st["through"]))
+    if st.get("deflections") or st.get("fixed_deflections"):
+        L.append(f"  deflections:      {len(st['deflections'])}  "
+                 + _some(s for s, _ in st["deflections"]))
     if ni:
         L.append(f"  integrals:        {ni}  " + _some(st["integrals"]))
-    if st["method"] == "reduction":
+    if st["method"] == "modes":
+        fixed = st["fixed_across"] + st["fixed_through"] + st["fixed_deflections"]
+        if fixed:
+            L.append("  not states in these modes (fixed by the sources, the switched elements'"
+                     " modes and the other stores): " + _some(n for _, n in fixed))
+        L += [f"  per mode: {e}" for e in mode_effects(net)]
+    elif st["method"] == "reduction":
         if st["fixed_across"] or st["fixed_through"]:
             L.append("  not states (fixed by the other stores and the sources, through couplers,"
                      " controlled sources or couplings): "
@@ -174,6 +188,18 @@ def text(rep) -> str:
     if net.parameters:
         L.append(f"parameters ({len(net.parameters)}): " + _some(net.parameters))
     return "\n".join(L)
+
+
+def _modes_how(st, plus: str) -> str:
+    """How the order of a network with switched elements was found: in the modes its run
+    starts in, by the exact reduction (or, when that configuration could not be built, by
+    the graph rules, which do not see switched elements)."""
+    if st["method"] == "modes":
+        modes = ", ".join(f"{n} {m}" for n, m in st["modes"].items())
+        return (f" in the modes the run starts in ({modes}){plus}; it changes with the modes"
+                " (the exact reduction of that configuration)")
+    return (f"{plus} by the graph rules, which do not see the switched elements: the order is"
+            f" per mode, and the start's configuration could not be reduced: {st['failed']}")
 
 
 def _how(st) -> str:
@@ -218,6 +244,7 @@ def _element_dict(e, net) -> dict:
                    gain_unit=unit_ratio(e.etype.unit, e.control.unit))
     if e.coupled:
         out.update(couples=list(e.coupled), k=e.value, M=mutual_m(e, net))
+    out.update(element_dict(e, net))
     return out
 
 
@@ -229,6 +256,11 @@ def _states_dict(st) -> dict:
     if st.get("method") == "reduction" or st.get("failed"):
         out.update(method=st["method"], failed=st["failed"],
                    not_states=[n for _, n in st["fixed_across"] + st["fixed_through"]])
+    if st.get("per_mode"):
+        out.update(method=st["method"], failed=st["failed"], per_mode=True,
+                   modes=st["modes"], deflections=[s for s, _ in st["deflections"]],
+                   not_states=[n for _, n in st["fixed_across"] + st["fixed_through"]
+                               + st["fixed_deflections"]])
     return out
 
 
