@@ -41,8 +41,7 @@ def _frequencies(waves):
 
 def spacing(cfg, step, t_stop, extra_waves=()) -> tuple:
     """(h, h0): the detection spacing of a configuration and its first knot after a start."""
-    A = cfg.red.A
-    lam = np.linalg.eigvals(A) if A.size else np.zeros(0)
+    lam = cfg.eigenvalues()
     h = min(step, t_stop / 8.0)
     im = np.abs(lam.imag).max(initial=0.0)
     if im > 0:

@@ -101,6 +101,57 @@ class Config:
                 dy = dy + B @ self.inputs.at(t, k)
         return dy
 
+    # ---- what the run and the sampler ask of any configuration (LawConfig answers too)
+    def eigenvalues(self) -> np.ndarray:
+        """The eigenvalues of A: the rates the configuration can ring and decay at."""
+        A = self.red.A
+        return np.linalg.eigvals(A) if A.size else np.zeros(0)
+
+    def segment(self, y, ks, rtol, atol) -> np.ndarray:
+        """The states at the knots ks (ks[0] the time of y), as the exponential march gives
+        them; `last_m` its substeps per knot interval."""
+        Y = self.expo._segment(y, ks, rtol, atol)
+        self.last_m = self.expo.last_m
+        return Y
+
+    def rates(self, Y, ks) -> np.ndarray:
+        """ẏ at the states Y and times ks."""
+        return self.red.A @ Y + self.expo.forcing(ks)
+
+    def guard_rates(self, dY, ks) -> np.ndarray:
+        """The guard rows' rates for the state rates dY at the times ks."""
+        drows = self.gmap.Py @ dY
+        for k, P in self.gmap.Pk:
+            drows = drows + P @ self.inputs.at(ks, k + 1)
+        return drows
+
+    def unknowns(self, Y, dY, ks):
+        """(X, Ẋ): the assembled unknowns and their rates at the states Y, dY."""
+        X, dX = self.red.T @ Y, self.red.T @ dY
+        for k, W in enumerate(self.red.Wk):
+            if np.any(W):
+                X = X + W @ self.inputs.at(ks, k)
+                dX = dX + W @ self.inputs.at(ks, k + 1)
+        return X, dX
+
+    def jump(self, y, t) -> np.ndarray:
+        """The state just after the sources' breakpoint t (their jumps applied exactly)."""
+        return self.ode.across_jump(y, t)
+
+    @property
+    def n_probes(self) -> int:
+        return self.probes.Py.shape[0]
+
+    def probe_values(self, Y, times) -> np.ndarray:
+        return self.probes.values(Y, times, self.inputs)
+
+    @property
+    def floor(self) -> float:
+        """The rounding floor the exponential march reached (0: none), of the peaks."""
+        return self.expo.floor or 0.0
+
+    label = "exponential"
+
     # ---- guards
     def guard_rows(self, Y, times) -> np.ndarray:
         """The guard rows' values at states Y (r × m) at `times` (m,)."""

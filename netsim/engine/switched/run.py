@@ -219,7 +219,7 @@ class SwitchedRun:
         self.grid = np.asarray(grid, float)
         self.rtol, self.atol, self.t_stop = rtol, atol, t_stop
         cfg, y, modes = self._start()
-        self.out = np.full((cfg.probes.Py.shape[0], self.grid.size), np.nan)
+        self.out = np.full((cfg.n_probes, self.grid.size), np.nan)
         waves = list(cfg.system.inputs) + [el.waveform for el in self.switches]
         ends = Inputs(waves).iter_breakpoints(t_stop) if waves else iter(())
         t = 0.0
@@ -239,7 +239,7 @@ class SwitchedRun:
                 cfg, y, modes = self._resolve(cfg, y, modes, t, x, trigger=fire)
             if last:
                 break
-            y = cfg.ode.across_jump(y, b)
+            y = cfg.jump(y, b)
             x = cfg.x_of(y, b)
             forced = {el.name: self._switch_mode(el, b) for el in self.switches
                       if self._switch_mode(el, b) != modes[el.name]}
@@ -248,8 +248,8 @@ class SwitchedRun:
         self.last_modes = modes
         built = [c for c in self.configs.cache.values() if not isinstance(c, Exception)]
         n = len(built)
-        floor = max((c.expo.floor or 0.0) for c in built)
-        self.used = (f"exponential, switched: {n} mode configuration{'s' * (n != 1)},"
+        floor = max(c.floor for c in built)
+        self.used = (f"{built[0].label if built else 'exponential'}, switched: {n} mode configuration{'s' * (n != 1)},"
                      f" {len(self.events)} event{'s' * (len(self.events) != 1)} located")
         if floor:
             self.used += f" (at the rounding floor, about {floor:.1g} of the peaks)"
@@ -268,8 +268,8 @@ class SwitchedRun:
             if ks.size < 2:
                 self._record(cfg, y[:, None], ks, t, b, last)
                 return b, y, None
-            Y = cfg.expo._segment(y, ks, self.rtol, self.atol)
-            m = cfg.expo.last_m
+            Y = cfg.segment(y, ks, self.rtol, self.atol)
+            m = cfg.last_m
             G, dG = self.sampler.series(cfg, Y, ks)
             G[:, 0] = np.minimum(G[:, 0], 0.0)     # resolved at the start: none fires there
             funcs = self.sampler.funcs(cfg, Y, ks, m)
@@ -301,7 +301,7 @@ class SwitchedRun:
         pos = np.minimum(pos, ks.size - 1)
         if not np.all(ks[pos] == te):
             raise SimulationError("internal: an output time is not a detection knot")
-        self.out[:, lo:hi] = cfg.probes.values(Y[:, pos], te, cfg.inputs)
+        self.out[:, lo:hi] = cfg.probe_values(Y[:, pos], te)
 
 
 def simulate_switched(net, tr, probes=None, progress=None):

@@ -51,10 +51,8 @@ class Sampler:
         """Guard values and rates at the knots (guards × knots), the switches' time guards
         after the state guards."""
         rows = cfg.guard_rows(Y, ks)
-        dY = cfg.red.A @ Y + cfg.expo.forcing(ks)
-        drows = cfg.gmap.Py @ dY
-        for k, P in cfg.gmap.Pk:
-            drows = drows + P @ cfg.inputs.at(ks, k + 1)
+        dY = cfg.rates(Y, ks)
+        drows = cfg.guard_rates(dY, ks)
         G = np.empty((len(cfg.gs.guards) + len(self.switches), ks.size))
         dG = np.empty_like(G)
         self.seen(cfg, Y, dY, ks)
@@ -74,11 +72,7 @@ class Sampler:
     def seen(self, cfg, Y, dY, ks):
         """Keep the largest |x|, |ẋ| and |u| met (what a guard's rounding is measured
         against, in any configuration: a sine source's sin(π) is 1e-16 of its amplitude)."""
-        X, dX = cfg.red.T @ Y, cfg.red.T @ dY
-        for k, W in enumerate(cfg.red.Wk):
-            if np.any(W):
-                X = X + W @ cfg.inputs.at(ks, k)
-                dX = dX + W @ cfg.inputs.at(ks, k + 1)
+        X, dX = cfg.unknowns(Y, dY, ks)
         U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
         xs = self.by_class(cfg, np.abs(X).max(axis=1))
         dxs = self.by_class(cfg, np.abs(dX).max(axis=1))
