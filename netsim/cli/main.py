@@ -70,6 +70,15 @@ def cmd_run(args) -> int:
         print(note.line(), file=sys.stderr)
     report = {"netlist": net.name, "analyses": {}}
     for kind, an in net.analyses.items():
+        if kind == "operating_point":       # B3: the static equilibrium
+            from ..analysis.operating_point import operating_point
+
+            op = operating_point(net)
+            report["analyses"][kind] = op.as_dict()
+            if not args.json:
+                print(f"{net.title}: operating point (sources at t = 0, every derivative zero)")
+                print(op.table())
+            continue
         if kind != "transient":   # ac, transfer_function, modes
             from .freq import run_analysis
 

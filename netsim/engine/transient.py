@@ -212,6 +212,10 @@ def simulate_transient(net, tr, probes=None, progress=None):
         return simulate_switched(net, tr, probes, progress)
     prep = prepare(net, probes, tr.initial, reduce=False)
     system = prep.system
+    if getattr(tr, "equilibrium", False):   # B3: start from the operating point
+        from .static import start_at_equilibrium
+
+        start_at_equilibrium(net, system, tr.initial)
     grid = tr.grid()
     # a sample within ulps of a breakpoint is evaluated just after it (right-continuity),
     # while its time keeps its exact decimal value

@@ -11,7 +11,7 @@ from .probes import GROUND, ProbeRef, parse_probe
 from ..read.spelling import suggest
 from ..read.values import Values
 
-ANALYSES = ("transient", "ac", "transfer_function", "modes")
+ANALYSES = ("transient", "ac", "transfer_function", "modes", "operating_point")
 TRANSIENT_KEYS = ("stop", "step", "start", "rtol", "atol", "method", "initial")
 EQUILIBRIUM = "equilibrium"     # `initial: equilibrium`: start from the operating point (B3)
 METHODS = ("auto", "dop853", "radau", "bdf", "lsoda", "radau5", "trapezoid")
@@ -299,6 +299,10 @@ def parse_analyses(net) -> dict:
         if not isinstance(spec, dict):
             raise InputError(f"analysis {k}: expected a mapping of its fields", raw.where(k))
         pos = raw.where(k)
+        if k == "operating_point" and spec:
+            first = next(iter(spec))
+            raise InputError(f"analysis operating_point: unknown field '{first}' (it takes none)",
+                             spec.where_key(first), "write operating_point: {}")
         out[k] = _transient(net, spec, pos) if k == "transient" else Other(k, spec, pos)
     return out
 

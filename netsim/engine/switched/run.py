@@ -62,6 +62,12 @@ class SwitchedRun:
     def _start_d(self, system):
         """A stop's deflection d starts at x0(p) − x0(n) where `initial` gives the nodes'
         displacements (its row ḋ = v(p) − v(n); E·x keeps it)."""
+        if getattr(self.tr, "equilibrium", False):      # B3: start from the operating point
+            from ..static import start_at_equilibrium
+
+            self._eq = start_at_equilibrium(self.net, system, self.initial,
+                                            getattr(self, "_eq", None))
+            return
         xinit = {pr.ref.targets[0]: value for pr, value, _ in self.initial
                  if pr.ref.letter == "x" and not pr.ref.element}
         if not xinit:
@@ -218,6 +224,7 @@ class SwitchedRun:
         """Probe values on `grid` (sorted, snapped onto the breakpoints)."""
         self.grid = np.asarray(grid, float)
         self.rtol, self.atol, self.t_stop = rtol, atol, t_stop
+        self.configs.shared.update(t_stop=t_stop, step=self.tr.step, rtol=rtol, atol=atol)
         cfg, y, modes = self._start()
         self.out = np.full((cfg.n_probes, self.grid.size), np.nan)
         waves = list(cfg.system.inputs) + [el.waveform for el in self.switches]

@@ -1,0 +1,310 @@
+"""The static equations of a network (extension B3): its equilibrium, with the nodes' integrals.
+
+Equilibrium: every source held at its value at t = 0 and every derivative zero, so the
+assembled system E·ẋ + G·x − S·g(L·x) = B·u (`netsim.engine.assemble`) loses its E·ẋ:
+A-kind elements carry no through (masses and capacitors are open), T-kind rows say that
+their across difference is zero (springs and inductors are shorted). That alone leaves a
+spring's force undetermined wherever springs share a load (parallel springs), and it says
+nothing of displacements. So the static equations add, for the nodes that through stores
+connect (springs, inductors, spring laws, stops, and the nodes that displacement sources
+and couplers tie to them: the *X nodes*), the node integrals X (displacement, flux
+linkage) as unknowns, and one row per stored integral:
+
+- a T-kind element's stored quantity (its row of E times x: p·j, with mutual terms for
+  coupled inductors) equals X(p) − X(n): the rest state has every deflection zero (no
+  pre-stress), so parallel springs share a load by stiffness;
+- a spring law's or a stop's deflection unknown d equals X(p) − X(n) (its law or its
+  mode's row then gives the force);
+- a displacement source fixes X(p) − X(n) to its waveform at t = 0 (its velocity is held
+  at 0); a velocity source at 0 fixes it to 0; a transformer's across row holds for X too.
+
+Whatever else (KCL with D-kind through = across/p, laws h(across), sources) is the
+assembled G·x rows. The equations may have more rows than unknowns (loops of springs);
+they are solved by least squares on the equilibrated matrix, with the laws' exact slopes
+(damped Newton, then source stepping when plain Newton fails). A residual that least
+squares cannot remove is no equilibrium: the left null vector says where (a free body
+under a net force; a velocity source across springs). Directions the equations leave
+free (a free body under zero net force: its position and velocity) take the smallest
+solution: a free body stays at its rest place, at rest (`Static.free` names them).
+
+Switched elements start in their most constrained mode (a stop in contact on the bound
+nearer rest, a friction stuck, a diode off, a switch by its waveform at 0) and are
+flipped until their modes are consistent (`solve_static`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..model.kinds import (ACROSS_SOURCE, DIODE, FRICTION, KINDS, LAW_T, STOP, SWITCH, T,
+                           THROUGH_STORE, TRANSFORMER)
+from ..model.probes import GROUND
+
+MAX_DENSE = 3000        # unknowns the dense least-squares solve takes
+NEWTON_ITER = 60        # damped Newton iterations at one source level
+TOL = 1e-13             # converged: the equilibrated residual below this (relative)
+
+
+@dataclass
+class Static:
+    """An equilibrium: the assembled system's unknowns `x` (names `system.names`), the X
+    nodes' integrals `X` ({node: SI}), the switched elements' internal `modes`, and `free`
+    (node probes whose value the equations left free and the smallest solution chose)."""
+
+    net: object
+    system: object
+    x: np.ndarray
+    X: dict
+    modes: dict
+    free: list = field(default_factory=list)
+    law_args: dict = field(default_factory=dict)
+    law_slopes: dict = field(default_factory=dict)
+
+
+def inputs_at_rest(system) -> tuple:
+    """(u0, held): each input's value at t = 0 with its waveform held there (a displacement
+    source's velocity input is 0), and {column: waveform value} of the inputs that are a
+    waveform's first derivative (their held integral: a displacement)."""
+    from ..model.waveforms import Derived
+
+    u0, held = np.zeros(len(system.inputs)), {}
+    for k, w in enumerate(system.inputs):
+        if isinstance(w, Derived) and w.derivative:
+            if w.derivative == 1:
+                held[k] = w.gain * float(w.base(0.0))
+            continue
+        u0[k] = float(w(0.0))
+    return u0, held
+
+
+def _x_nodes(net) -> list:
+    """The nodes whose integral is an unknown: those of through stores, spring laws and
+    stops, and, closed over, of the across sources and transformers that touch them."""
+    stores = (T, LAW_T, STOP)
+    nodes = {n for el in net.elements.values() if el.kind in stores for n in el.nodes}
+    ties = [el for el in net.elements.values() if el.kind in (ACROSS_SOURCE, TRANSFORMER)]
+    grow = True
+    while grow:
+        grow = False
+        for el in ties:
+            if any(n in nodes for n in el.nodes) and not set(el.nodes) <= nodes:
+                nodes |= set(el.nodes)
+                grow = True
+    nodes.discard(GROUND)
+    return [n for n in net.nodes if n in nodes]
+
+
+class Equations:
+    """The static equations of one assembled system: F(z) = A·z − S·g(L·x) − λ·b, z = (x, X)."""
+
+    def __init__(self, net, system):
+        self.net, self.s = net, system
+        n = system.n
+        self.xn = _x_nodes(net)
+        xi = {node: n + k for k, node in enumerate(self.xn)}
+        self.xi = xi
+        m = n + len(self.xn)
+        u0, held = inputs_at_rest(system)
+        G, E = system.G.toarray(), system.E.toarray()
+        rows, rhs, self.what = [np.hstack([G, np.zeros((n, m - n))])], [system.B @ u0], []
+        self.what = list(system.names)          # what each row is about (for messages)
+        index = {nm: i for i, nm in enumerate(system.names)}
+        node_ix = {nd: i for i, nd in enumerate(net.nodes)}
+
+        def integrated(r, value, label):
+            """Row r of G over the nodes, its across columns read as X (and = value)."""
+            row = np.zeros(m)
+            for nd, i in node_ix.items():
+                if G[r, i] != 0.0:
+                    if nd not in xi:
+                        return
+                    row[xi[nd]] = G[r, i]
+            rows.append(row[None, :])
+            rhs.append(np.array([value]))
+            self.what.append(label)
+
+        for el in net.elements.values():
+            kind = el.kind
+            if kind in (T, LAW_T, STOP):
+                r = index[f"f({el.name})"] if KINDS[kind].state == THROUGH_STORE and kind == T \
+                    else index[f"f({el.name}#1)"]
+                row = np.zeros(m)
+                row[:n] = E[r]
+                for nd, sgn in zip(el.nodes, (-1.0, 1.0)):
+                    if nd != GROUND:
+                        row[xi[nd]] += sgn
+                rows.append(row[None, :])
+                rhs.append(np.zeros(1))
+                self.what.append(f"deflection of {el.name}")
+            elif kind in (ACROSS_SOURCE, TRANSFORMER) and any(nd in xi for nd in el.nodes):
+                r = index[f"f({el.name})"]
+                if kind == TRANSFORMER:
+                    integrated(r, 0.0, f"displacements across {el.name}")
+                    continue
+                cols = np.flatnonzero(system.B[r].toarray().ravel())
+                k = int(cols[0]) if cols.size else None
+                if k in held:
+                    integrated(r, system.B[r, k] * held[k], f"displacement of {el.name}")
+                elif k is not None and u0[k] == 0.0:
+                    integrated(r, 0.0, f"displacement of {el.name}")
+        self.A = np.vstack(rows)
+        self.b = np.concatenate(rhs)
+        self.n, self.m = n, m
+        scale = np.max(np.abs(self.A), axis=1)
+        self.rs = 1.0 / np.where(scale > 0, scale, 1.0)            # row equilibration
+        laws = system.laws
+        self.laws = laws
+        if laws is not None:
+            self.rs[laws.rows] = 1.0 / np.maximum(scale[laws.rows], 1.0)
+
+    def residual(self, z, lam=1.0):
+        """F(z) and its Jacobian (dense), the laws at x = z[:n]."""
+        F = self.A @ z - lam * self.b
+        J = self.A
+        if self.laws is not None:
+            x = z[: self.n]
+            _, g, dg = self.laws.values(x)
+            F = F.copy()
+            F[self.laws.rows] -= g
+            J = self.A.copy()
+            J[: self.n, : self.n] -= self.laws.jacobian(dg).toarray()
+        return F, J
+
+    def step(self, F, J):
+        """The least-squares Newton step and (U_null, rank) of the equilibrated Jacobian."""
+        Js = self.rs[:, None] * J
+        cs = np.max(np.abs(Js), axis=0)
+        cs = 1.0 / np.where(cs > 0, cs, 1.0)
+        U, sv, Vt = np.linalg.svd(Js * cs[None, :], full_matrices=True)
+        tol = (sv[0] if sv.size else 1.0) * max(Js.shape) * 1e-13
+        rank = int(np.sum(sv > tol))
+        rhs = U[:, :rank].T @ (self.rs * F)
+        dz = -cs * (Vt[:rank].T @ (rhs / sv[:rank]))
+        return dz, U[:, rank:], rank
+
+
+def _norm(eqs, F) -> float:
+    scale = max(np.max(np.abs(eqs.rs * eqs.b)) if eqs.b.size else 0.0, 1.0)
+    return float(np.max(np.abs(eqs.rs * F)) / scale) if F.size else 0.0
+
+
+def _newton(eqs, z, lam):
+    """Damped Newton at source level lam from z: (z, converged, F)."""
+    F, J = eqs.residual(z, lam)
+    r = _norm(eqs, F)
+    for _ in range(NEWTON_ITER):
+        dz, null, rank = eqs.step(F, J)
+        if eqs.laws is None:                      # linear: the step is exact (and refined once)
+            z = z + dz
+            F, J = eqs.residual(z, lam)
+            dz, _, _ = eqs.step(F, J)
+            z = z + dz
+            F, _ = eqs.residual(z, lam)
+            return z, True, F
+        t = 1.0
+        while t > 1e-6:
+            zt = z + t * dz
+            Ft, Jt = eqs.residual(zt, lam)
+            rt = _norm(eqs, Ft)
+            if np.isfinite(rt) and (rt < r or rt <= TOL):
+                break
+            t *= 0.5
+        else:
+            return z, False, F
+        moved = np.max(np.abs(t * dz) / np.maximum(np.abs(zt), 1e-300)) if zt.size else 0.0
+        z, F, J, r = zt, Ft, Jt, rt
+        if r <= TOL or (moved <= 1e-15 and t == 1.0):
+            return z, True, F
+    return z, r <= 1e-9, F
+
+
+def _solve_levels(eqs):
+    """Newton at full sources; when it fails, source stepping (sources scaled 0 → 1)."""
+    z0 = np.zeros(eqs.m)
+    z, ok, F = _newton(eqs, z0, 1.0)
+    if ok:
+        return z, F
+    lam, dlam, z = 0.0, 0.1, z0
+    z, ok, F = _newton(eqs, z, 0.0)
+    while ok and lam < 1.0 and dlam > 1e-6:
+        nxt = min(1.0, lam + dlam)
+        zt, ok_t, Ft = _newton(eqs, z, nxt)
+        if ok_t:
+            lam, z, F = nxt, zt, Ft
+            dlam *= 1.5
+        else:
+            dlam *= 0.25
+    if not ok or lam < 1.0:
+        worst = []
+        if eqs.laws is not None:
+            res = np.abs(eqs.rs * F)[eqs.laws.rows]
+            worst = [eqs.laws.names[k] for k in np.argsort(-res)[:5]]
+        raise SimulationError("the operating point: Newton did not converge (with damping and"
+                              " source stepping); the laws of " + ", ".join(worst or ["?"]) +
+                              " kept it from converging",
+                              hint="check that the laws have an equilibrium under the sources"
+                                   " (a softening spring may give way under the load)")
+    return z, F
+
+
+
+def start_state(st, system, initial=()) -> tuple:
+    """(x0, e0) of an assembled `system` (a transient's: its own probes and integrals) at the
+    equilibrium `st`, then the `initial` values [(Probe, value, pos)] applied on top: v(n),
+    f(E), x(E) set, x(n) set with the springs and stops on n deflected to match."""
+    from ..errors import InputError
+
+    here = {nm: i for i, nm in enumerate(st.system.names)}
+    x0 = np.zeros(system.n)
+    X = dict(st.X)
+    given = {}
+    for pr, value, pos in initial:
+        ref = pr.ref
+        if ref.letter == "x" and not ref.element:
+            X[ref.targets[0]] = value
+        elif ref.letter == "v" and len(ref.targets) == 2:
+            raise InputError(f"initial {ref.text}: a difference cannot be set on top of the"
+                             " equilibrium", pos, "set v of each node instead")
+        else:
+            given[ref.text] = (ref, value)
+    for i, nm in enumerate(system.names):
+        if nm in here:
+            x0[i] = st.x[here[nm]]
+        elif nm.startswith("x(") and nm[2:-1] in X:
+            x0[i] = X[nm[2:-1]]
+    index = {nm: i for i, nm in enumerate(system.names)}
+    moved = {pr.ref.targets[0] for pr, _, _ in initial if pr.ref.letter == "x" and not pr.ref.element}
+    for el in st.net.elements.values():
+        if moved & set(el.nodes) and el.kind in (T, LAW_T, STOP):
+            d = X.get(el.nodes[0], 0.0) - X.get(el.nodes[1], 0.0)
+            if el.kind == T:
+                x0[index[f"f({el.name})"]] = d / el.p
+            else:
+                x0[index[f"f({el.name}#1)"]] = d
+    for ref, value in given.values():
+        if ref.element:
+            x0[index[f"x({ref.targets[0]}{'' if ref.port is None else '#%d' % ref.port})"]] = value
+        elif ref.letter == "v":
+            x0[index[f"v({ref.targets[0]})"]] = value
+        else:
+            x0[index[f"f({ref.targets[0]})"]] = value
+    return x0, system.E @ x0
+
+
+
+def start_at_equilibrium(net, system, initial=(), st=None):
+    """Set the start (x0, e0) of an assembled transient `system` in place to the network's
+    equilibrium `st` (solved here when not given: `static_modes.solve_static`), with the
+    `initial` values applied on top: `transient: {initial: equilibrium}` (B3). Returns `st`
+    (a switched run assembles one system per mode configuration and solves once)."""
+    if st is None:
+        from .static_modes import solve_static
+
+        st = solve_static(net)
+    x0, e0 = start_state(st, system, initial)
+    system.x0[:] = x0
+    system.e0 = e0
+    return st

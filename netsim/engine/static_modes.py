@@ -1,0 +1,205 @@
+"""The equilibrium's modes and its failures (B3): switched elements solved, checked and flipped.
+
+`netsim.engine.static` writes and solves the static equations of one configuration of
+modes; this module finds the configuration. Switched elements start in their most
+constrained mode (a stop in contact on the bound nearer rest, a friction stuck, a diode
+off as SPICE starts, a switch by its waveform at t = 0); after each solve the modes that
+the solution contradicts are flipped (a stop in contact that would pull is free, a free
+stop past its bound is in contact, a stuck friction whose holding force exceeds its
+breakaway slides, a sliding one whose relative velocity does not agree sticks, a diode
+off with v > vf is on, one on with a negative current off), bounded and never revisiting a
+configuration. A configuration without a solution whose free group touches a free stop or
+a blocking diode closes it; else it is no equilibrium, said from the left null vector.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import SimulationError
+from ..model.kinds import DIODE, FRICTION, KINDS, STOP, SWITCH
+from .static import MAX_DENSE, Equations, Static, _norm, _solve_levels
+
+
+def _free_group(eqs, null, F):
+    """The left null direction that carries the residual: (weights per row, net residual)."""
+    w = null @ (null.T @ (eqs.rs * F))
+    if not np.any(w):
+        return w, 0.0
+    w = w / np.max(np.abs(w))
+    return w, float(w @ (eqs.rs * F))
+
+
+def _inconsistent(net, eqs, w, system):
+    """The SimulationError of equations least squares cannot satisfy, said from the rows
+    that the left null vector `w` weighs (KCL rows: a free body under a net force; others:
+    a constant across difference over through stores)."""
+    big = np.flatnonzero(np.abs(w) > 1e-6)
+    nodes = [eqs.what[r][2:-1] for r in big if r < len(net.nodes)]
+    if nodes and all(r < len(net.nodes) for r in big):
+        rows = big
+        force = -float(np.sum(w[rows] * eqs.b[rows]) / np.max(np.abs(w[rows])))
+        bodies = [el.name for el in net.elements.values()
+                  if KINDS[el.kind].state == "across" and any(nd in nodes for nd in el.nodes)]
+        from ..model.library import domains
+
+        unit = domains()[net.node_domain[nodes[0]]].probe_unit("f", False)
+        who = ", ".join(bodies) if bodies else "node " + ", ".join(nodes)
+        return SimulationError(f"no unique equilibrium: {who} is free under a net force of"
+                               f" {force:.6g} {unit} (nothing holds "
+                               f"{'it' if len(nodes) == 1 else 'them'}: no spring, stop or"
+                               " source to ground)",
+                               hint="add a spring or a support, or balance the sources")
+    names = [eqs.what[r] for r in big]
+    return SimulationError("no equilibrium: the sources hold a constant nonzero across difference"
+                           " over through stores, whose stored quantity then grows without end"
+                           f" (rows: {', '.join(names[:6])})",
+                           hint="a constant velocity across springs (or a DC voltage across an"
+                                " inductor) has no operating point; hold the source at 0")
+
+
+def solve_mode(net, modes):
+    """The static solution in one mode configuration: (eqs, z, residual norm, w, F)."""
+    from .assemble import assemble
+
+    system = assemble(net, [], (), modes or None)
+    eqs = Equations(net, system)
+    if eqs.m > MAX_DENSE:
+        raise SimulationError(f"the operating point of {eqs.m} unknowns: netsim solves the"
+                              f" static equations densely, up to {MAX_DENSE}")
+    z, F = _solve_levels(eqs)
+    _, J = eqs.residual(z)
+    _, null, _ = eqs.step(F, J)
+    w, _ = _free_group(eqs, null, F)
+    return eqs, z, _norm(eqs, F), w, null
+
+
+def _first_modes(net) -> dict:
+    """The most constrained start: a stop in contact on the bound nearer rest, a friction
+    stuck, a diode off (as SPICE starts), a switch by its waveform at t = 0."""
+    from .switched.stamp import values
+
+    out = {}
+    for el in net.elements.values():
+        k = el.kind
+        if k == STOP:
+            v = values(el)
+            out[el.name] = "contact+" if abs(v["upper"]) <= abs(v["lower"]) else "contact-"
+        elif k == FRICTION:
+            out[el.name] = "stuck"
+        elif k == DIODE:
+            out[el.name] = "off"
+        elif k == SWITCH:
+            out[el.name] = "closed" if float(el.waveform(0.0)) > 0.5 else "open"
+    return out
+
+
+def _flips(net, eqs, z, modes) -> dict:
+    """The modes the solution z contradicts, with the mode each should take instead."""
+    from .switched.stamp import values
+
+    s = eqs.s
+    index = {nm: i for i, nm in enumerate(s.names)}
+
+    def val(name):
+        return z[index[name]] if name in index else 0.0
+
+    out = {}
+    for name, mode in modes.items():
+        el = net.elements[name]
+        v, j = values(el), val(f"f({name})")
+        dv = val(f"v({el.nodes[0]})") - val(f"v({el.nodes[1]})")
+        if el.kind == STOP:
+            d = val(f"f({name}#1)")
+            span = max(1.0, abs(d)) * 1e-12
+            if mode == "free" and d > v["upper"] + span:
+                out[name] = "contact+"
+            elif mode == "free" and d < v["lower"] - span:
+                out[name] = "contact-"
+            elif mode == "contact+" and j < -span * v["k"]:
+                out[name] = "free"
+            elif mode == "contact-" and j > span * v["k"]:
+                out[name] = "free"
+        elif el.kind == FRICTION:
+            if mode == "stuck" and abs(j) > v["static"] * (1 + 1e-12):
+                out[name] = "sliding+" if j > 0 else "sliding-"
+            elif mode.startswith("sliding") and dv * (1 if mode == "sliding+" else -1) <= 0:
+                out[name] = "stuck"
+        elif el.kind == DIODE:
+            if mode == "off" and dv > v["vf"] * (1 + 1e-12) + 1e-15:
+                out[name] = "on"
+            elif mode == "on" and j < -1e-15 * max(1.0, abs(j)):
+                out[name] = "off"
+    return out
+
+
+def _release(net, eqs, w, modes) -> dict:
+    """An inconsistent configuration whose free group an open switched element touches: the
+    free stops there in contact (on the side the net force drives them), blocking diodes on."""
+    group = {eqs.what[r][2:-1] for r in np.flatnonzero(np.abs(w) > 1e-6) if r < len(net.nodes)}
+    out = {}
+    for name, mode in modes.items():
+        el = net.elements[name]
+        if not group & set(el.nodes):
+            continue
+        if el.kind == STOP and mode == "free":
+            from .switched.stamp import values
+
+            v = values(el)
+            out[name] = "contact+" if math.isfinite(v["upper"]) else "contact-"
+        elif el.kind == DIODE and mode == "off":
+            out[name] = "on"
+    return out
+
+
+def solve_static(net) -> Static:
+    """The network's equilibrium (the static equations of this module's docstring), the
+    switched elements' modes found by solving, checking and flipping (bounded, no cycle)."""
+    modes = _first_modes(net)
+    seen = set()
+    for _ in range(4 * len(modes) + 4):
+        key = tuple(sorted(modes.items()))
+        if key in seen:
+            break
+        seen.add(key)
+        eqs, z, r, w, null = solve_mode(net, modes)
+        if r > 1e-9:
+            change = _release(net, eqs, w, modes)
+            if not change:
+                sliding = [n for n, m in modes.items() if m.startswith("sliding")]
+                if sliding:
+                    raise SimulationError(f"no equilibrium: {', '.join(sliding)} would slide"
+                                          " forever (its holding force exceeds its breakaway"
+                                          " force and nothing else balances it)")
+                raise _inconsistent(net, eqs, w, eqs.s)
+            modes.update(change)
+            continue
+        change = _flips(net, eqs, z, modes)
+        if not change:
+            return _result(net, eqs, z, modes, null)
+        modes.update(change)
+    raise SimulationError("the operating point: no consistent set of modes for "
+                          + ", ".join(modes) + " (solve, check and flip cycled)")
+
+
+def _result(net, eqs, z, modes, null) -> Static:
+    """The Static of a solved configuration; the right null space names the free values."""
+    s = eqs.s
+    _, J = eqs.residual(z)
+    Js = eqs.rs[:, None] * J
+    sv = np.linalg.svd(Js, compute_uv=False)
+    free = []
+    if sv.size and np.sum(sv > sv[0] * max(Js.shape) * 1e-13) < eqs.m:
+        _, sv2, Vt = np.linalg.svd(Js)
+        rank = int(np.sum(sv2 > sv2[0] * max(Js.shape) * 1e-13))
+        nul = np.max(np.abs(Vt[rank:]), axis=0)
+        names = list(s.names) + [f"x({nd})" for nd in eqs.xn]
+        free = [names[i] for i in np.flatnonzero(nul > 1e-8)]
+    X = {nd: float(z[eqs.n + k]) for k, nd in enumerate(eqs.xn)}
+    out = Static(net, s, z[: eqs.n].copy(), X, dict(modes), free)
+    if s.laws is not None:
+        args, _, dg = s.laws.values(out.x)
+        out.law_args = dict(zip(s.laws.names, map(float, args)))
+        out.law_slopes = dict(zip(s.laws.names, map(float, dg)))
+    return out
