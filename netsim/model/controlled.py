@@ -44,12 +44,37 @@ def key_error(et, key: str, spec, what: str):
     if key in ("control", "gain") and et.kind in CONTROLLED and et.derivative:
         return InputError(f"{what}: a {et.name} is driven through its waveform's derivative"
                           " and cannot be controlled", spec.where(key), _instead(et))
+    if not et.law and key in _law_keys(et.domain):
+        art = "an" if et.name[:1] in "aeiou" else "a"
+        return InputError(f"{what}: {art} {et.name} has no law (extension B1); laws are for "
+                          + _law_types(et.domain), spec.where_key(key),
+                          f"{art} {et.name} takes " + (f"its parameter '{et.param}'" if et.param else
+                                                   ", ".join(n for n, _ in et.params) or
+                                                   "a waveform"))
     if key == "waveform" and et.control:
         return InputError(f"{what}: a {et.name} is a controlled source and takes no"
                           " waveform; its value is gain × its control probe",
                           spec.where_key(key), f"write control: {_example(et)}, gain: VALUE,"
                           " or use an independent source for a waveform")
     return None
+
+
+def _law_keys(domain: str) -> set:
+    """The law keys of the types of `domain` (the library's data: a spring's ``force``)."""
+    from .library import domains
+
+    return {t.law for t in domains()[domain].types.values() if t.law}
+
+
+def _law_types(domain: str) -> str:
+    """The types of `domain` that take a law, with their key and variable, from the
+    library: ``the translational spring (force: a law of x), damper (force: a law of v)``."""
+    from .kinds import KINDS
+    from .library import domains
+
+    have = [t for t in domains()[domain].types.values() if t.law]
+    return f"the {domain} " + ", ".join(f"{t.name} ({t.law}: a law of {KINDS[t.kind].law_of})"
+                                         for t in have)
 
 
 def _instead(et) -> str:

@@ -307,8 +307,16 @@ def _element(ename, spec, elems: LMap, vals: Values, port_map: dict, prefix: str
         switched_element(el, spec, vals, what, base_dir)
     elif et.param:
         if et.param not in spec:
-            raise InputError(f"{what}: missing parameter '{et.param}' ({et.unit or 'a number'})",
-                             spec.pos)
+            unit = et.unit or "a number"
+            if et.law:                      # (extension B1: a law may stand for it)
+                from .laws import law_units
+
+                var, var_unit, out_unit = law_units(et)
+                raise InputError(f"{what}: missing parameter '{et.param}' ({unit}) or a law"
+                                 f" '{et.law}: ...'", spec.pos,
+                                 f"write {et.param}: a value in {unit}, or {et.law}: an"
+                                 f" expression of {var} (in {var_unit}) giving {out_unit}")
+            raise InputError(f"{what}: missing parameter '{et.param}' ({unit})", spec.pos)
         el.value = _param(vals, spec, et, what)
     elif "control" in spec or "gain" in spec or et.control:
         from .controlled import controlled
