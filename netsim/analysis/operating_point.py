@@ -83,9 +83,9 @@ def _symbol(dom, var: str, letter: str) -> str:
 
 
 def _snapped(values: dict) -> dict:
-    """The values with rounding noise set to 0: those below 1e-14 of the largest (and of 1e-9
+    """The values with rounding noise set to 0: those below 1e-14 of the largest (and of 1e-6
     in SI), what the least-squares solve leaves of an exact zero (a velocity at rest)."""
-    tiny = 1e-14 * max([abs(v) for v in values.values()] + [1e-9])
+    tiny = 1e-14 * max([abs(v) for v in values.values()] + [1e-6])
     return {k: (0.0 if abs(v) <= tiny else v) for k, v in values.items()}
 
 

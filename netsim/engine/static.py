@@ -217,8 +217,22 @@ def _newton(eqs, z, lam):
         moved = np.max(np.abs(t * dz) / np.maximum(np.abs(zt), 1e-300)) if zt.size else 0.0
         z, F, J, r = zt, Ft, Jt, rt
         if r <= TOL or (moved <= 1e-15 and t == 1.0):
-            return z, True, F
+            return _polish(eqs, z, F, J, lam)
     return z, r <= 1e-9, F
+
+
+def _polish(eqs, z, F, J, lam, steps=2):
+    """Converged z taken two more full Newton steps while they lower the residual (an exact
+    zero, a velocity at rest, then comes out as rounding noise, not as Newton's tolerance)."""
+    r = _norm(eqs, F)
+    for _ in range(steps):
+        dz, _, _ = eqs.step(F, J)
+        Ft, Jt = eqs.residual(z + dz, lam)
+        rt = _norm(eqs, Ft)
+        if not rt < r:
+            break
+        z, F, J, r = z + dz, Ft, Jt, rt
+    return z, True, F
 
 
 def _solve_levels(eqs):

@@ -38,15 +38,16 @@ def _inconsistent(net, eqs, w, system):
     big = np.flatnonzero(np.abs(w) > 1e-6)
     nodes = [eqs.what[r][2:-1] for r in big if r < len(net.nodes)]
     if nodes and all(r < len(net.nodes) for r in big):
-        rows = big
-        force = -float(np.sum(w[rows] * eqs.b[rows]) / np.max(np.abs(w[rows])))
+        w = w * np.sign(w[big[np.argmax(np.abs(w[big]))]])
+        force = float(np.sum(w[big] * eqs.b[big]))     # b of a KCL row: the through entering
         bodies = [el.name for el in net.elements.values()
                   if KINDS[el.kind].state == "across" and any(nd in nodes for nd in el.nodes)]
         from ..model.library import domains
 
         unit = domains()[net.node_domain[nodes[0]]].probe_unit("f", False)
         who = ", ".join(bodies) if bodies else "node " + ", ".join(nodes)
-        return SimulationError(f"no unique equilibrium: {who} is free under a net force of"
+        verb = "is" if len(bodies) == 1 or (not bodies and len(nodes) == 1) else "are"
+        return SimulationError(f"no unique equilibrium: {who} {verb} free under a net force of"
                                f" {force:.6g} {unit} (nothing holds "
                                f"{'it' if len(nodes) == 1 else 'them'}: no spring, stop or"
                                " source to ground)",
