@@ -24,6 +24,7 @@ from ..model.probes import GROUND
 from .tables import (converted_waveform, derived_row, element_name, factor_text, number_text, rows, scale_texts,
                      sides, unit_text)
 from .tables import value_of as _qtext
+from .law_dual import base_kind, is_law, law_field, law_row, parameter_text, refuse
 from .yamltext import flow, node_text, parameter_lines
 
 @dataclass
@@ -34,6 +35,7 @@ class DualElement:
     type: str
     nodes: tuple
     value: str | None = None        # text of the parameter value
+    law: tuple | None = None        # (law key, law text): the analog of a law (extension B4)
     waveform: object = None         # YAML-ready waveform (text or dict)
     origin: str = ""
 
@@ -58,7 +60,7 @@ class Dual:
 def _value(el, dual_type: str, rule: str, S: float, mech_is_source: bool) -> str:
     """The dual element's value: divide (x / S, or x * S back) or invert (S / x)."""
     et, dt = el.etype, element_types()[dual_type]
-    x = _qtext(el, el.raw[et.param], et.unit)
+    x = parameter_text(el, _qtext)
     if rule == "invert":
         inner = re.fullmatch(r"\(([^()]*) [^()]*\) / \((.*)\)", x)   # S / (S / X) is X
         if inner and float(inner.group(1)) == S:
@@ -111,6 +113,7 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
     """
     from .multi import build_multi, needs_multi
 
+    refuse(net, analogy)
     if isinstance(scale, dict) and (to is not None or not needs_multi(net, scale, domains)):
         scale = float(scale.get(to, scale.get("*", 1.0)))
     if to is None and needs_multi(net, scale, domains):
@@ -140,6 +143,8 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
     taken: set = set()
     for el in net.elements.values():
         new_type, row = table[el.etype.name] if el.etype.name in table else (None, None)
+        if new_type is None and el.law is not None:     # a word model's law (a Shockley diode)
+            new_type, row = law_row(table, el)
         if new_type is None:
             raise InputError(f"element {el.name}: {el.etype.name} has no {analogy} analog", el.pos)
         back = derived_row(analogy, el.etype.name) if not to_elec and _is_displacement(el) else None
@@ -149,7 +154,9 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
         name = element_name(el.name, new_type, taken)
         nodes = ends[el.name]
         de = DualElement(name, new_type, nodes, origin=f"{el.name} ({el.etype.name})")
-        if el.etype.param:
+        if is_law(el) and analogy == "mobility":
+            de.law = law_field(el, new_type, scale, to_elec)
+        elif el.etype.param:
             de.value = _value(el, new_type, row["value"], scale, to_elec)
         else:
             de.waveform = _waveform(el, row, analogy, scale, to_elec)
@@ -172,11 +179,12 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
 def _check_analog(el, new_type: str, analogy: str):
     """The analogy table (data) must map a type to one of its kind's analog kind (the kind
     table's): else the library is inconsistent, an InputError naming both types."""
-    want = KINDS[el.kind].analog_of(analogy)
+    kind = base_kind(el)                        # a law's analog is of its passive kind's analog
+    want = KINDS[kind].analog_of(analogy)
     got = element_types()[new_type].kind
     if got != want:
-        raise InputError(f"element {el.name}: the {analogy} table maps {el.etype.name} ({el.kind})"
-                         f" to {new_type} ({got}), but the analog of a {el.kind} kind is {want}",
+        raise InputError(f"element {el.name}: the {analogy} table maps {el.etype.name} ({kind})"
+                         f" to {new_type} ({got}), but the analog of a {kind} kind is {want}",
                          el.pos, "correct components/analogies.yaml")
 
 
@@ -268,7 +276,9 @@ def write(d: Dual, out_path: str | None) -> str:
     for de in d.elements:
         et = ptypes[de.type]
         fields = [f"type: {de.type}", f"nodes: [{', '.join(node_text(n) for n in de.nodes)}]"]
-        if de.value is not None:
+        if de.law is not None:
+            fields.append(f"{de.law[0]}: {json.dumps(de.law[1], ensure_ascii=False)}")
+        elif de.value is not None:
             fields.append(f"{et.param}: {json.dumps(de.value)}")
         else:
             wave = de.waveform

@@ -21,6 +21,7 @@ from .coupler_dual import PortMap, relation
 from .multi_probes import branches as _branches, pair_all, waveform
 from .tables import domain_rows, element_name, number_text, sides, units_text, value_text
 from .tables import value_of as _qtext
+from .law_dual import base_kind, is_law, law_field, law_row, parameter_text
 
 ELECTRICAL = "electrical"
 
@@ -175,22 +176,28 @@ def _one_port(d, el, taken):
     """A passive element or a source of a converted domain: its row's electrical type."""
     dom = el.etype.domain
     rows = domain_rows(d.analogy, dom)
-    if el.etype.name not in rows:
+    new_type, row = rows.get(el.etype.name) or (   # a word model's law: its law's row
+        law_row(rows, el) if el.law is not None else (None, None))
+    if new_type is None:
         raise InputError(f"element {el.name}: {el.etype.name} has no {d.analogy} analog", el.pos,
                          "components/analogies.yaml lists the types of each domain's rows")
-    new_type, row = rows[el.etype.name]
     nt = element_types()[new_type]
     name = element_name(el.name, new_type, taken)
     ae = AnalogElement(name, new_type, tuple(d.ends[el.name]), origin=f"{el.name} ({el.etype.name})")
     S = d.scales[dom]
-    if el.etype.param:
-        want = KINDS[el.kind].analog_of(d.analogy)
+    if el.etype.param or is_law(el):
+        kind = base_kind(el)
+        want = KINDS[kind].analog_of(d.analogy)
         if nt.kind != want:
             raise InputError(f"element {el.name}: the {d.analogy} table maps {el.etype.name}"
-                             f" ({el.kind}) to {new_type} ({nt.kind}), but the analog of a"
-                             f" {el.kind} kind is {want}", el.pos, "correct components/analogies.yaml")
-        x = _qtext(el, el.raw[el.etype.param], el.etype.unit)
-        ae.fields[nt.param] = value_text(row["value"], x, S, el.etype.unit, nt.unit)
+                             f" ({kind}) to {new_type} ({nt.kind}), but the analog of a"
+                             f" {kind} kind is {want}", el.pos, "correct components/analogies.yaml")
+        if is_law(el) and d.analogy == "mobility":
+            key, text = law_field(el, new_type, S, True)
+            ae.fields[key] = text
+        else:
+            x = parameter_text(el, _qtext)
+            ae.fields[nt.param] = value_text(row["value"], x, S, el.etype.unit, nt.unit)
     elif el.control is not None:
         _controlled(d, ae, el, nt.unit, 1.0 / S if row["signal"] == "through" else 1.0)
     else:
