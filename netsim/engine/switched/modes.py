@@ -219,6 +219,10 @@ class Configs:
         self.net, self.probes, self.initial, self.start_d = net, probes, initial, start_d
         self.els = [el for el in net.elements.values() if KINDS[el.etype.kind].modes]
         self.cache: dict = {}
+        # with laws too, each configuration is marched by Newton (law_config.LawConfig);
+        # `shared`: the run's settings (t_stop, step, rtol, atol) and its scales
+        self.laws = any(KINDS[el.etype.kind].law_row for el in net.elements.values())
+        self.shared: dict = {}
 
     def _named(self, exc, modes) -> str:
         """The reduction's message, naming the equations that cancel where it did not."""
@@ -239,7 +243,13 @@ class Configs:
             raise hit
         if hit is None:
             try:
-                hit = Config(self.net, self.probes, self.initial, modes, self.els, self.start_d)
+                if self.laws:
+                    from .law_config import LawConfig
+
+                    hit = LawConfig(self.net, self.probes, self.initial, modes, self.els,
+                                    self.start_d, self.shared)
+                else:
+                    hit = Config(self.net, self.probes, self.initial, modes, self.els, self.start_d)
             except SimulationError as exc:
                 if "states: netsim integrates" in str(exc):
                     raise

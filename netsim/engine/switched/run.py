@@ -63,7 +63,7 @@ class SwitchedRun:
         """A stop's deflection d starts at x0(p) − x0(n) where `initial` gives the nodes'
         displacements (its row ḋ = v(p) − v(n); E·x keeps it)."""
         if getattr(self.tr, "equilibrium", False):      # B3: start from the operating point
-            from ..static import start_at_equilibrium
+            from ..static_modes import start_at_equilibrium
 
             self._eq = start_at_equilibrium(self.net, system, self.initial,
                                             getattr(self, "_eq", None))
