@@ -308,17 +308,3 @@ def start_state(st, system, initial=()) -> tuple:
     return x0, system.E @ x0
 
 
-
-def start_at_equilibrium(net, system, initial=(), st=None):
-    """Set the start (x0, e0) of an assembled transient `system` in place to the network's
-    equilibrium `st` (solved here when not given: `static_modes.solve_static`), with the
-    `initial` values applied on top: `transient: {initial: equilibrium}` (B3). Returns `st`
-    (a switched run assembles one system per mode configuration and solves once)."""
-    if st is None:
-        from .static_modes import solve_static
-
-        st = solve_static(net)
-    x0, e0 = start_state(st, system, initial)
-    system.x0[:] = x0
-    system.e0 = e0
-    return st

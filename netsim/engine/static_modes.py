@@ -19,7 +19,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..model.kinds import DIODE, FRICTION, KINDS, STOP, SWITCH
-from .static import MAX_DENSE, Equations, Static, _norm, _solve_levels
+from .static import MAX_DENSE, Equations, Static, _norm, _solve_levels, start_state
 
 
 def _free_group(eqs, null, F):
@@ -204,3 +204,16 @@ def _result(net, eqs, z, modes, null) -> Static:
         out.law_args = dict(zip(s.laws.names, map(float, args)))
         out.law_slopes = dict(zip(s.laws.names, map(float, dg)))
     return out
+
+
+def start_at_equilibrium(net, system, initial=(), st=None):
+    """Set the start (x0, e0) of an assembled transient `system` in place to the network's
+    equilibrium `st` (solved here when not given: `static_modes.solve_static`), with the
+    `initial` values applied on top: `transient: {initial: equilibrium}` (B3). Returns `st`
+    (a switched run assembles one system per mode configuration and solves once)."""
+    if st is None:
+        st = solve_static(net)
+    x0, e0 = start_state(st, system, initial)
+    system.x0[:] = x0
+    system.e0 = e0
+    return st

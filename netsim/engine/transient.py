@@ -213,7 +213,7 @@ def simulate_transient(net, tr, probes=None, progress=None):
     prep = prepare(net, probes, tr.initial, reduce=False)
     system = prep.system
     if getattr(tr, "equilibrium", False):   # B3: start from the operating point
-        from .static import start_at_equilibrium
+        from .static_modes import start_at_equilibrium
 
         start_at_equilibrium(net, system, tr.initial)
     grid = tr.grid()
