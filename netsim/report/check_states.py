@@ -110,20 +110,30 @@ def mode_states(net, graph: dict) -> dict:
     dict
         As `states`, with ``method`` ``"modes"``, ``modes`` {element: mode} of the start,
         ``deflections`` (label, stop name) and ``fixed_deflections``; when the
-        configuration cannot be built (a singular start, which `netsim check` reports, or
-        laws beside switched elements) ``method`` is ``"graph"``, ``failed`` says why, and
-        the graph rules' count, which ignores the switched elements, is kept.
+        configuration cannot be built ``method`` is ``"graph"``, ``failed`` says why,
+        ``order`` is None (the graph rules do not see switched elements: their count would
+        be wrong), the stores are listed as the graph rules take them, and a singular
+        start (the run fails there too) is the `SimulationError` ``error``, which `netsim
+        check` reports as the topology's.
     """
     import numpy as np
 
     from ..errors import InputError, SimulationError
 
     stops = [el for el in net.elements.values() if el.kind == kinds.STOP]
+    laws = [el.name for el in net.elements.values() if el.kind in kinds.LAWS.values()]
+    if laws:                    # integrated whole, mode by mode: no reduction to count on
+        return dict(graph, method="graph", per_mode=True, modes={}, deflections=[],
+                    fixed_deflections=[], order=None,
+                    failed=f"with laws ({', '.join(laws[:3])}{', ...' if len(laws) > 3 else ''})"
+                           " beside switched elements the run integrates the whole equations,"
+                           " not a reduction")
     try:
         cfg, modes = _start(net)
-    except (SimulationError, InputError) as exc:
-        return dict(graph, method="graph", failed=str(exc).splitlines()[0], per_mode=True,
-                    modes={}, deflections=[], fixed_deflections=[])
+    except (SimulationError, InputError) as exc:      # (the run fails there too)
+        out = dict(graph, method="graph", failed=str(exc).splitlines()[0], per_mode=True,
+                   modes={}, deflections=[], fixed_deflections=[], order=None)
+        return dict(out, error=exc) if isinstance(exc, SimulationError) else out
     red, index = cfg.red, {nm: i for i, nm in enumerate(cfg.system.names)}
     order = red.A.shape[0]
     stores = [("across", lab, name) for lab, name in graph["across"] + graph["fixed_across"]]

@@ -157,8 +157,12 @@ def text(rep) -> str:
     st = rep.states
     ni = len(st["integrals"])
     plus = f", plus {ni} integral{'s' if ni != 1 else ''} for x probes" if ni else ""
-    L.append(f"states: order {st['order']}" + (_modes_how(st, plus) if st.get("per_mode") else
-                                               plus + _how(st)) + ":")
+    if st["order"] is None:         # a switched network whose start could not be reduced
+        L.append(f"states: per mode, not counted{plus}: the configuration the run starts in"
+                 f" could not be reduced ({st['failed']}); the stores:")
+    else:
+        L.append(f"states: order {st['order']}" + (_modes_how(st, plus) if st.get("per_mode")
+                                                   else plus + _how(st)) + ":")
     L.append(f"  across (A-kind):  {len(st['across'])}  " + _some(s for s, _ in st["across"]))
     L.append(f"  through (T-kind): {len(st['through'])}  " + _some(s for s, _ in st["through"]))
     if st.get("deflections") or st.get("fixed_deflections"):
@@ -166,9 +170,9 @@ def text(rep) -> str:
                  + _some(s for s, _ in st["deflections"]))
     if ni:
         L.append(f"  integrals:        {ni}  " + _some(st["integrals"]))
-    if st["method"] == "modes":
+    if st.get("per_mode"):
         fixed = st["fixed_across"] + st["fixed_through"] + st["fixed_deflections"]
-        if fixed:
+        if fixed and st["order"] is not None:
             L.append("  not states in these modes (fixed by the sources, the switched elements'"
                      " modes and the other stores): " + _some(n for _, n in fixed))
         L += [f"  per mode: {e}" for e in mode_effects(net)]
@@ -192,14 +196,10 @@ def text(rep) -> str:
 
 def _modes_how(st, plus: str) -> str:
     """How the order of a network with switched elements was found: in the modes its run
-    starts in, by the exact reduction (or, when that configuration could not be built, by
-    the graph rules, which do not see switched elements)."""
-    if st["method"] == "modes":
-        modes = ", ".join(f"{n} {m}" for n, m in st["modes"].items())
-        return (f" in the modes the run starts in ({modes}){plus}; it changes with the modes"
-                " (the exact reduction of that configuration)")
-    return (f"{plus} by the graph rules, which do not see the switched elements: the order is"
-            f" per mode, and the start's configuration could not be reduced: {st['failed']}")
+    starts in, by the exact reduction of that configuration."""
+    modes = ", ".join(f"{n} {m}" for n, m in st["modes"].items())
+    return (f" in the modes the run starts in ({modes}){plus}; it changes with the modes"
+            " (the exact reduction of that configuration)")
 
 
 def _how(st) -> str:
