@@ -227,3 +227,34 @@ def test_equilibrium_start_stays_put_and_takes_values_on_top():
     assert res.values[res.probes.index("v(body)"), 0] == pytest.approx(0.1, rel=1e-12)
     assert res.values[col, 0] == pytest.approx(body, rel=1e-12)
     assert abs(res.values[col, -1] - body) < 1e-3  # it swings about the sag and settles
+
+
+def test_equilibrium_start_of_a_switched_network_stays_in_contact():
+    from netsim.engine.transient import simulate_transient
+
+    net = net_of("  M: {type: mass, nodes: [a], m: 2 kg}\n"
+                 "  K: {type: spring, nodes: [a, ground], k: 1000 N/m}\n"
+                 "  B: {type: damper, nodes: [a, ground], b: 5 N*s/m}\n"
+                 "  S: {type: stop, nodes: [a, ground], k: 1e5 N/m, lower: -10 mm}\n"
+                 "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: -19.62 N}}",
+                 extra="  transient: {stop: 1 s, step: 1 ms, initial: equilibrium}\nprobes: [x(a), f(S)]\n")
+    res = simulate_transient(net, net.analyses["transient"])
+    d = (-19.62 - 1e5 * 0.01) / (1000 + 1e5)       # the contact balance of the stop test
+    assert res.initial_modes == {"S": "contact"} and res.events == []
+    assert res.values[0, 0] == pytest.approx(d, rel=1e-14)         # the start: exact
+    # then the exact per-mode integration's rounding only (the stiff stop: 1.6e-12 in 1 s)
+    assert np.max(np.abs(res.values[0] - d)) <= 1e-11 * abs(d)
+    assert np.max(np.abs(res.values[1] - 1e5 * (d + 0.01))) <= 1e-10 * 1e5 * abs(d + 0.01)
+
+
+def test_friction_that_cannot_hold_the_load_slides_forever():
+    net = net_of("  M: {type: mass, nodes: [a], m: 1 kg}\n"
+                 "  Fr: {type: friction, nodes: [a, ground], coulomb: 2 N}\n"
+                 "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 5 N}}")
+    with pytest.raises(SimulationError, match="Fr would slide forever"):
+        operating_point(net)
+    net = net_of("  M: {type: mass, nodes: [a], m: 1 kg}\n"
+                 "  Fr: {type: friction, nodes: [a, ground], coulomb: 2 N, static: 6 N}\n"
+                 "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 5 N}}")
+    op = operating_point(net)
+    assert op.modes == {"Fr": "stuck"} and op.through["f(Fr)"] == pytest.approx(5.0, rel=1e-12)
