@@ -136,21 +136,38 @@ def law_field(el, dual_type: str, S: float, to_elec: bool) -> tuple:
         expr = parse(text, set(el.env) | set(consts) | {var})
     except ExprError as exc:
         raise InputError(f"element {el.name}: {exc.message}", law_pos(el)) from None
-    alpha = f"1 {units_text([var_src], [var_dst])}"
-    subs = []
+    ratio, back = units_text([var_src], [var_dst]), units_text([var_dst], [var_src])
+    subs = []                                   # (start, end, new text)
     for ins in expr._code:
         if ins[0] != _LOAD:
             continue
         name, at = ins[1], ins[2]
-        if name == var:
-            subs.append((at, name, f"({var} * {alpha})" if units_text([var_src], [var_dst]) else var))
+        if name == var and ratio:
+            undo = f" * 1 {back})"              # (x * 1/α) written by a dual the other way
+            if text[at - 1:at] == "(" and text.startswith(undo, at + len(name)):
+                subs.append((at - 1, at + len(name) + len(undo), var))
+            else:
+                subs.append((at, at + len(name), f"({var} * 1 {ratio})"))
         elif name in consts:
-            subs.append((at, name, f"({quantity_text(consts[name])})"))
+            subs.append((at, at + len(name), f"({quantity_text(consts[name])})"))
     out = text
-    for at, name, new in sorted(subs, reverse=True):
-        out = out[:at] + new + out[at + len(name):]
-    if to_elec:
-        law = f"({out}) / ({number_text(S)} {units_text([out_src], [out_dst])})"
+    for start, end, new in sorted(subs, reverse=True):
+        out = out[:start] + new + out[end:]
+    units = units_text([out_src], [out_dst]) if to_elec else units_text([out_dst], [out_src])
+    factor = f"({number_text(S)} {units})"
+    undo = f") {'*' if to_elec else '/'} {factor}"  # g·σ written by a dual the other way
+    if out.startswith("(") and out.endswith(undo) and _balanced(out[1:-len(undo)]):
+        law = out[1:-len(undo)]
     else:
-        law = f"({out}) * ({number_text(S)} {units_text([out_dst], [out_src])})"
+        law = f"({out}) {'/' if to_elec else '*'} {factor}"
     return dt.law, law
+
+
+def _balanced(text: str) -> bool:
+    """Whether every parenthesis of `text` is closed within it, none before it is opened."""
+    depth = 0
+    for ch in text:
+        depth += (ch == "(") - (ch == ")")
+        if depth < 0:
+            return False
+    return depth == 0

@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
+import textwrap
 
 import numpy as np
 import pytest
 
 import netsim
 from netsim.cli.main import main
-from netsim.model.kinds import LAW_D, LAW_T
+from netsim.model import library
+from netsim.model.kinds import LAW_A, LAW_D, LAW_T
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netlists")
 
@@ -45,7 +48,8 @@ def _where(name, key, element):
 
 
 @pytest.mark.parametrize("scale", ["1", "100"])
-@pytest.mark.parametrize("name", ["duffing", "quad_damper", "shockley_rc", "linear_law", "dcm_law"])
+@pytest.mark.parametrize("name", ["duffing", "quad_damper", "shockley_rc", "linear_law", "dcm_law",
+                                  "hydraulic_laws"])
 def test_cli_dual_of_laws_then_compare(name, scale, tmp_path, capsys):
     """The mobility dual of a network with laws runs and equals the source's probes scaled
     by S, every pair within the default tolerance (1e-6 of the source probe's RMS)."""
@@ -108,10 +112,12 @@ def test_dual_law_units_are_checked(tmp_path, capsys):
 
 
 def test_round_trip_mechanical_electrical_mechanical(tmp_path, capsys):
-    """mech -> elec -> mech at S = 100 gives a spring law equal to the original at a few
-    points (1e-12), and the second dual compares with the first within tolerance."""
+    """mech -> elec -> mech at S = 100 gives the original law text back (the scale and the
+    variable's unit ratio undone), equal to the original at a few points (1e-12), and the
+    second dual compares with the first within tolerance."""
     elec = _dual("duffing", tmp_path, "--scale", "100", out="e.yaml")
     back = _dual(elec, tmp_path, "--scale", "100", out="m.yaml")
+    assert 'force: "k1*x + k3*x^3"' in open(back).read()
     el = netsim.load(back).elements["K"]
     assert el.etype.name == "spring" and el.kind == LAW_T
     x = np.array([-0.03, 0.0, 0.01, 0.04])
@@ -169,3 +175,73 @@ def test_capacitor_law_has_no_mechanical_analog(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.startswith(f"{net}:5:53: error: element C1: its law has no analog: its analog,"
                           " a mass, has no law")
+
+
+def test_hydraulic_capacitance_law_becomes_charge_law(tmp_path):
+    """A fluid capacitance's volume law V = c1 p + c3 p^3 becomes a capacitor's charge law
+    q = (c1 u + c3 u^3)/S (an A-kind law, through netsim.analogies.multi), S = 1e6 m^3/(A·s)."""
+    S = 1e6
+    dual = netsim.load(_dual("hydraulic_laws", tmp_path, "--scale", "1e6"))
+    el = dual.elements["C_C"]
+    assert el.etype.name == "capacitor" and el.kind == LAW_A
+    u = np.array([-3e5, -1e4, 0.0, 5e4, 2e5])
+    c1, c3 = 1e-9, 1e-20                                   # hydraulic_laws.yaml's numbers
+    np.testing.assert_allclose(el.law(u)[0], (c1 * u + c3 * u ** 3) / S, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(el.law(u)[1], (c1 + 3 * c3 * u ** 2) / S, rtol=1e-12, atol=0)
+
+
+MOUNT = """\
+    # A hardening mount: a cubic spring law beside a damper law, between two ports.
+    part: hard_mount
+    domain: translational
+    ports: [top, bottom]
+    parameters:
+      k1: null
+      k3: 1e6 N/m^3
+      c2: 5 N*s^2/m^2
+    elements:
+      K: {type: spring, nodes: [top, bottom], force: k1*x + k3*x^3}
+      B: {type: damper, nodes: [top, bottom], force: c2*v*abs(v) + 1 N*s/m*v}
+"""
+
+MOUNTED = """\
+netsim: 1
+name: mounted
+parameters: {k1: 300 N/m}
+elements:
+  F:  {type: force_source, nodes: [body, ground], waveform: {shape: sine, amplitude: 15 N, frequency: 3 Hz}}
+  M:  {type: mass, nodes: [body], m: 1 kg}
+  S:  {type: part, part: hard_mount, ports: {top: body, bottom: ground}, k1: 500 N/m}
+probes: [v(body), x(body), f(S.K), f(S.B)]
+analyses:
+  transient: {stop: 1 s, step: 1 ms}
+"""
+
+
+@pytest.fixture
+def mount_library(tmp_path, monkeypatch):
+    """components/ copied with a part of laws added, NETSIM_COMPONENTS pointed at the copy."""
+    folder = tmp_path / "components"
+    shutil.copytree(library.components_dir(), folder)
+    (folder / "parts" / "hard_mount.yaml").write_text(textwrap.dedent(MOUNT))
+    monkeypatch.setenv("NETSIM_COMPONENTS", str(folder))
+    library.clear_caches()
+    yield folder
+    monkeypatch.delenv("NETSIM_COMPONENTS")
+    library.clear_caches()
+
+
+def test_laws_inside_a_part_have_their_constants_written_in(mount_library, tmp_path, capsys):
+    """A part's law reads the part's parameters (k1 = 500 N/m on the instance, not the
+    netlist's 300): the dual writes them in as quantities; i = (500 λ + 1e6 λ^3)/S, and the
+    dual compares within tolerance."""
+    src = tmp_path / "mounted.yaml"
+    src.write_text(MOUNTED)
+    out = _dual(str(src), tmp_path, "--scale", "100")
+    el = netsim.load(out).elements["L_S_K"]
+    lam = np.array([-0.05, 0.0, 0.02])
+    np.testing.assert_allclose(el.law(lam)[0], (500.0 * lam + 1e6 * lam ** 3) / 100.0,
+                               rtol=1e-12, atol=0)
+    capsys.readouterr()
+    assert main(["compare", str(src), out]) == 0
+    assert "every pair within tolerance" in capsys.readouterr().out
