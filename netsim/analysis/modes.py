@@ -40,6 +40,14 @@ def snapped_eigenvalues(A):
     return on_axis(lam, A), raw, norm
 
 
+def pencil_scale(system) -> float:
+    """A frequency scale of a descriptor system itself, ‖G‖∞/‖E‖∞ (1/s; 1 when either is 0):
+    against it a reduced A that is all rounding (‖A‖ below ZERO_TOL of it: a mass held by
+    two across sources, whose spring's force is a state of rate 1e-30) is told from 0."""
+    e, g = (float(np.asarray(abs(M).sum(axis=1)).max(initial=0.0)) for M in (system.E, system.G))
+    return g / e if e > 0 and g > 0 else 1.0
+
+
 def on_axis(lam, A=None):
     """`lam` with Re λ = 0 where |Re λ| is rounding: ≤ AXIS_TOL·|λ|, or, given the matrix A
     they are eigenvalues of, ≤ n·eps·‖A‖_F·κ(λ) (capped at AXIS_CAP·|λ|)."""
@@ -133,7 +141,13 @@ def modes(net) -> list:
     from ..engine.signals import prepare
 
     p = prepare(net, [])
-    return group_modes(snapped_eigenvalues(moving_part(p.red.A, motion_rows(net, p)))[0])
+    A, C = p.red.A, motion_rows(net, p)
+    if A.size and np.abs(A).sum(axis=1).max() <= ZERO_TOL * pencil_scale(p.system):
+        # all rounding: every state static or rigid, and it moves where C is more than
+        # rounding of the states' map (a mass held by across sources does not)
+        A = np.zeros_like(A)
+        C = np.where(np.abs(C) <= ZERO_TOL * np.abs(p.red.T).max(initial=0.0), 0.0, C)
+    return group_modes(snapped_eigenvalues(moving_part(A, C))[0])
 
 
 def motion_rows(net, prep):

@@ -94,11 +94,12 @@ def poly_str(expr, s) -> str:
 class _Converter:
     """Element values -> sympy expressions of the netlist's parameter symbols."""
 
-    def __init__(self, net, s):
+    def __init__(self, net, s, slopes=None):
         self.net, self.s = net, s
         self.symbols: dict = {}
         self.values: dict = {}
         self.own: dict = {}            # coupler element -> the symbol of its numeric constant
+        self.slopes = dict(slopes or {})   # linearised law element -> (symbol text, slope)
 
     def symbol(self, name):
         if name not in self.symbols:
@@ -112,6 +113,8 @@ class _Converter:
         """The element's parameter value (a controlled source's gain) as an expression:
         numeric if it cannot be followed, except a coupler's constant, which is then a symbol
         of its own (`coupler_symbol`)."""
+        if el.name in self.slopes:
+            return self.slope(el)
         chain = el.name.split(".")[:-1]
         key = "gain" if el.control is not None else el.etype.param
         try:
@@ -124,6 +127,17 @@ class _Converter:
                 return expr if expr.free_symbols or not KINDS[el.kind].coupler else \
                     self.coupler_symbol(el)
         return self.coupler_symbol(el) if KINDS[el.kind].coupler else _number(el.value)
+
+    def slope(self, el):
+        """A linearised law element's parameter from its slope's symbol (``dF_K1/dx``, B3),
+        the slope's value at the point in the substitution list: a spring's k is the slope,
+        a resistor's R its inverse, a capacitor's C the slope (as `netsim.analysis.linearise`
+        sets the value)."""
+        text, value = self.slopes[el.name]
+        sym = sp.Symbol(text, **_assumptions(value))
+        self.values[sym] = float(value)
+        p = sym if KINDS[el.kind].law_gives == "integral" else 1 / sym
+        return 1 / p if el.etype.reciprocal else p
 
     def coupler_symbol(self, el):
         """A coupler constant written as a number: a symbol named after the type's parameter
@@ -227,10 +241,12 @@ def _number(v):
 
 
 def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = "drive",
-                               pos: Pos | None = None) -> SymbolicTF:
+                               pos: Pos | None = None, slopes: dict | None = None) -> SymbolicTF:
     """G(s) from a source to a probe, with the netlist's parameters as symbols.
 
-    Parameters are as for `netsim.analysis.freq.transfer_function`.
+    Parameters are as for `netsim.analysis.freq.transfer_function`; `slopes` (a linearised
+    network's, `netsim.analysis.linearise.Linearisation.symbols`) maps a law element to its
+    slope's symbol text and value: G(s) is written in ``dF_K1/dx`` there.
     """
     from .drive import drive_label as _drive_label, output_probe as _resolve, pick_source
 
@@ -240,7 +256,7 @@ def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = 
     while name in net.parameters:   # a parameter may be called s: the Laplace variable steps aside
         name += "_"
     s = sp.Symbol(name)
-    conv = _Converter(net, s)
+    conv = _Converter(net, s, slopes)
     nodes = {n: i for i, n in enumerate(net.nodes)}
     st = Stamper(net, conv, nodes, src, s)
     st.stamp()

@@ -38,7 +38,7 @@ import numpy as np
 
 from ..errors import InputError, Pos, SimulationError
 from .drive import drive_label, output_probe, pick_source, ratio_unit
-from .modes import CANCEL_TOL, ZERO_TOL, on_axis, snapped_eigenvalues
+from .modes import CANCEL_TOL, ZERO_TOL, on_axis, pencil_scale, snapped_eigenvalues
 from .responses import Resolvent
 
 TRIM = 1e4 * np.finfo(float).eps   # rounding allowance per coefficient, relative
@@ -296,16 +296,19 @@ def _rational(system, red, pm, j):
     direct solves over the band of all poles and zeros; the closer one is kept.
     """
     lam, raw, norm = snapped_eigenvalues(red.A)
+    if lam.size and norm <= ZERO_TOL * pencil_scale(system):
+        lam, norm = np.zeros_like(lam), 0.0     # A is rounding of 0 (a mass held by two
+                                                # across sources): every pole at 0
     den = np.real(np.poly(lam)) if lam.size else np.ones(1)
     direct = _Direct(system, j)
     nzp = np.abs(lam[lam != 0])
-    w = float(np.exp(np.mean(np.log(nzp)))) if nzp.size else (norm or 1.0)
+    w = float(np.exp(np.mean(np.log(nzp)))) if nzp.size else (norm or pencil_scale(system))
     pts = w * np.array([0.53, 1.7, 3.1]) * np.exp(1j * np.array([1.0, 1.3, 0.7]))
     g, size = zip(*(direct(s) for s in pts))
     if all(abs(gi) <= 1e-13 * si for gi, si in zip(g, size)):
         return np.zeros(1), np.ones(1), np.zeros(0, complex), np.zeros(0, complex), 0.0
     cands = []
-    zeros = _inverse_poles(system, j, max(np.abs(lam).max(initial=0.0), norm))
+    zeros = _inverse_poles(system, j, max(np.abs(lam).max(initial=0.0), norm) or w)
     if zeros is not None:
         ks = [gi * np.prod(s - lam) / np.prod(s - zeros) for gi, s in zip(g, pts)]
         k = np.mean(ks)

@@ -19,6 +19,8 @@ from ..model.freq_spec import (AC_KEYS, INPUT_AS, TF_KEYS, ac_outputs, check_fie
 from ..report.freq_text import mode_summary, modes_table, tf_report
 from .common import CLI, add_out, add_set, overrides
 
+AT = ("operating_point", "rest")    # netsim.analysis.linearise.AT_CHOICES (not imported here)
+
 
 def register(sub) -> None:
     """Add ``netsim tf`` to an argparse subparsers object."""
@@ -31,6 +33,10 @@ def register(sub) -> None:
                    help="drive (default): the input is what the source imposes (a"
                    " displacement_source's velocity); waveform: the source's own waveform quantity"
                    " (its displacement); in a netlist: input_as: waveform (tf and ac)")
+    t.add_argument("--at", choices=AT, default=None,
+                   help="a network with laws or switched elements is linearised: at its"
+                   " operating point (default) or at rest (each law's slope at 0, each switched"
+                   " element in its rest mode); a linear network ignores it")
     t.add_argument("--symbolic", action="store_true",
                    help="also give G(s) in the netlist's parameter names (sympy)")
     t.add_argument("--json", action="store_true",
@@ -61,22 +67,25 @@ def cmd_tf(args) -> int:
     if out is None and spec.get("output") is not None:
         out, pos = spec["output"], where(spec, "output", an.pos)
     how = args.input_as or input_as(spec, "transfer_function", an.pos if an else CLI)
-    tf = transfer_function(net, inp, out, input_as=how, pos=pos)
-    sym = _symbolic(net, tf, how) if args.symbolic else None
-    ss = _statespace(net, tf, how, pos) if getattr(args, "ss", False) else None
+    lin, work, inp, out = linear_network(net, getattr(args, "at", None), inp, out, pos)
+    tf = transfer_function(work, inp, out, input_as=how, pos=pos)
+    sym = _symbolic(work, tf, how, lin) if args.symbolic else None
+    ss = _statespace(work, tf, how, pos) if getattr(args, "ss", False) else None
     png = None
     if args.plot is not None:
         png = args.plot or os.path.join(args.out, f"{net.name}_tf.png")
-        plot_tf(tf, net, png)
+        plot_tf(tf, work, png)
     if args.json:
-        d = tf.to_dict()
+        d = tf.to_dict() if lin is None else {**lin.to_dict(), **tf.to_dict()}
         if sym is not None:
             d["symbolic"] = {"num": str(sym[0].num), "den": str(sym[0].den), "check": sym[1]}
         if ss is not None:
             d.update(ss.to_dict())
         print(json.dumps(d, indent=2))
     else:
-        print(tf_report(net, tf, sym))
+        if lin is not None:
+            print(lin.line())
+        print(tf_report(work, tf, sym))
         if ss is not None:
             print(_ss_text(ss))
         if png:
@@ -106,11 +115,35 @@ def _ss_text(ss) -> str:
     return "\n".join(lines)
 
 
-def _symbolic(net, tf, input_as):
+def _symbolic(net, tf, input_as, lin=None):
     from ..analysis.symbolic import symbolic_transfer_function
 
-    st = symbolic_transfer_function(net, tf.input, tf.output, input_as=input_as)
+    st = symbolic_transfer_function(net, tf.input, tf.output, input_as=input_as,
+                                    slopes=lin.symbols() if lin is not None else None)
     return st, st.check(tf)
+
+
+def linear_network(net, at, inp, out, pos):
+    """What a frequency analysis of `net` works on: (its linearisation or None, the network
+    to analyse, the input source's name, the output).
+
+    A linear network is analysed as it is (`at` ignored, `inp` and `out` unchanged). One with
+    laws or switched elements is linearised at the operating point or at rest
+    (`netsim.analysis.linearise`); its input is then resolved on the netlist's own network
+    (so the sources of 0 that stand for open or shorted elements are never the default
+    input), and an output probe that the linearisation would split is refused.
+    """
+    from ..analysis.linearise import linearise_for
+
+    lin = linearise_for(net, at, pos)
+    if lin is None:
+        return None, net, inp, out
+    from ..analysis.drive import output_probe, pick_source
+
+    src, _j = pick_source(net, inp, pos)
+    probe = output_probe(lin.net, out, pos, src)
+    lin.check_probe(probe, pos if out is not None else None)
+    return lin, lin.net, src.name, probe
 
 
 # ------------------------------------------------------------------ plots
@@ -147,7 +180,7 @@ def _png(net, out_dir, plot, suffix) -> str:
     return f"{stem}_{suffix}{ext or '.png'}"
 
 
-def run_analysis(net, kind, analysis, out_dir, plot, as_json):
+def run_analysis(net, kind, analysis, out_dir, plot, as_json, at=None):
     """Run one frequency-domain analysis of a netlist for `netsim run`.
 
     Parameters
@@ -163,6 +196,10 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json):
         when the netlist plots more than one).
     as_json : bool
         The caller prints JSON (the text is made either way).
+    at : {"operating_point", "rest"}, optional
+        Where a network with laws or switched elements is linearised (default: its
+        operating point); the JSON entry then says ``"linearised_at"``, the text's first
+        line the point.
 
     Returns
     -------
@@ -170,24 +207,51 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json):
         (a JSON-ready dict, the text for the terminal).
     """
     spec, pos = analysis.spec or {}, analysis.pos
+    if kind not in ("transfer_function", "modes", "ac"):
+        raise InputError(f"analysis '{kind}' is not a frequency-domain analysis", pos)
+    d, text = _run_one(net, kind, spec, pos, out_dir, plot, at)
+    return d, text
+
+
+def _run_one(net, kind, spec, pos, out_dir, plot, at):
+    """`run_analysis` of one checked kind: linearised where the network needs it."""
+    from ..analysis.linearise import linearise_for
+
     if kind == "transfer_function":
         check_fields(spec, TF_KEYS, kind)
         inp = source_name(spec, "input", kind) if spec.get("input") is not None else None
-        at = where(spec, "output" if "output" in spec else "input", pos)
+        here = where(spec, "output" if "output" in spec else "input", pos)
         from ..analysis.transfer import transfer_function
 
-        tf = transfer_function(net, inp, spec.get("output"), input_as=input_as(spec, kind, pos),
-                               pos=at)
-        text = tf_report(net, tf)
+        lin, work, inp, out = linear_network(net, at, inp, spec.get("output"), here)
+        tf = transfer_function(work, inp, out, input_as=input_as(spec, kind, pos), pos=here)
+        text = tf_report(work, tf)
         if plot is not None:
-            text += f"\nwrote {plot_tf(tf, net, _png(net, out_dir, plot, 'tf'))}"
-        return tf.to_dict(), text
+            text += f"\nwrote {plot_tf(tf, work, _png(net, out_dir, plot, 'tf'))}"
+        return _said(lin, tf.to_dict(), text)
     if kind == "modes":
         check_fields(spec, (), kind)
-        return _modes(net)
-    if kind == "ac":
+        lin = linearise_for(net, at, pos)
+        return _said(lin, *_modes(lin.net if lin is not None else net))
+    check_fields(spec, AC_KEYS, "ac")
+    lin = linearise_for(net, at, pos)
+    inp = source_name(spec, "input", "ac") if spec.get("input") is not None else None
+    if lin is None:
         return _ac(net, spec, pos, out_dir, plot)
-    raise InputError(f"analysis '{kind}' is not a frequency-domain analysis", pos)
+    from ..analysis.drive import pick_source
+
+    inp = pick_source(net, inp, where(spec, "input", pos))[0].name
+    for p in ac_outputs(lin.net, spec, pos):
+        lin.check_probe(p)
+    return _said(lin, *_ac(lin.net, spec, pos, out_dir, plot, inp))
+
+
+def _said(lin, d, text):
+    """A linearised analysis's JSON entry and text: ``linearised_at`` (and the point) first
+    in the entry, the point on the text's first line; unchanged for a linear network."""
+    if lin is None:
+        return d, text
+    return {**lin.to_dict(), **d}, f"{lin.line()}\n{text}"
 
 
 def _modes(net):
@@ -216,8 +280,9 @@ def write_ac_csv(path, f, probes, units, H) -> str:
     return atomic_write(path, lambda fh: write_columns(fh, header, cols))
 
 
-def _ac(net, spec, pos, out_dir, plot):
-    """The ac analysis: sweep, CSV, summary (largest |G| refined as tf's resonances), plot."""
+def _ac(net, spec, pos, out_dir, plot, inp=None):
+    """The ac analysis: sweep, CSV, summary (largest |G| refined as tf's resonances), plot;
+    `inp` the input source's name where it was resolved already (a linearised network)."""
     import numpy as np
 
     from ..analysis.drive import drive_label, pick_source, ratio_unit
@@ -226,7 +291,8 @@ def _ac(net, spec, pos, out_dir, plot):
 
     check_fields(spec, AC_KEYS, "ac")
     how = input_as(spec, "ac", pos)
-    inp = source_name(spec, "input", "ac") if spec.get("input") is not None else None
+    if inp is None and spec.get("input") is not None:
+        inp = source_name(spec, "input", "ac")
     src, j = pick_source(net, inp, where(spec, "input", pos))
     probes = ac_outputs(net, spec, pos)
     f, per_decade = ac_grid(net, spec, pos, src)
