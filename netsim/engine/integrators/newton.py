@@ -132,14 +132,16 @@ class _DenseLU:
     """LAPACK's LU of a small dense matrix, with `solve(b)`."""
 
     def __init__(self, A):
-        from scipy.linalg import lu_factor
+        from scipy.linalg import lapack
 
-        self.lu = lu_factor(A, check_finite=False)
+        cplx = np.iscomplexobj(A)
+        trf, self._trs = (lapack.zgetrf, lapack.zgetrs) if cplx else (lapack.dgetrf, lapack.dgetrs)
+        self.lu, self.piv, info = trf(A)
+        if info > 0:
+            raise SimulationError("the network's matrix is singular at this step size")
 
     def solve(self, b):
-        from scipy.linalg import lu_solve
-
-        return lu_solve(self.lu, b, check_finite=False)
+        return self._trs(self.lu, self.piv, b)[0]
 
 
 def _law_probes(st):

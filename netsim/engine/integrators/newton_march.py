@@ -24,7 +24,7 @@ from .radau5 import DDT, GAMMA, MU, C, RadauMarch, T, TI, lagrange
 
 MAX_NEWTON = 8         # iterations of one step's simplified Newton before it is retried
 KAPPA = 0.03           # Newton stops when its estimated remaining error is below κ × the tolerance
-JAC_REUSE = 1e-3       # keep the Jacobian for the next step while Newton contracts faster than this
+JAC_REUSE = 0.1       # keep the Jacobian for the next step while Newton contracts faster than this
 _DL1 = lagrange(1.0)[1][:, 0]     # the collocation polynomial's slope at the step's end
 _TIR, _TIC = TI[0], TI[1] + 1j * TI[2]
 
@@ -38,7 +38,7 @@ class Scales:
         self.rtol, self.atol = rtol, atol
         names = st.names or [""] * st.E.shape[0]
         kinds = np.array([nm.split("(", 1)[0] for nm in names])
-        self.groups = [kinds == k for k in set(kinds.tolist())]
+        self.groups = [np.flatnonzero(kinds == k) for k in sorted(set(kinds.tolist()))]
         self.px = np.zeros(st.E.shape[0])
         self.pp = np.zeros(st.Cx.shape[0])
 
@@ -129,7 +129,7 @@ class Marcher:
             dz = np.column_stack([d0, dc.real, dc.imag]) @ T.T
             Z = Z + dz
             if stol is None:              # the scales, with the first iterate's stages counted
-                stol = self.sc.tols(np.max(np.abs(x[:, None] + Z), axis=1))[1]
+                stol = self.sc.tols(np.abs(x[:, None] + Z).max(axis=1))[1]
             dnorm = float(np.max(np.abs(dz) / stol[:, None], initial=0.0))
             if d_old is not None:
                 theta = dnorm / d_old if d_old > 0 else 0.0
