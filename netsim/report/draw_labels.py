@@ -99,6 +99,9 @@ def label_of(el) -> str:
         return f"{el.name}  {gain_text(el)} \u00d7 {el.control.ref.text}"
     if KINDS[el.kind].coupler:
         return el.name
+    nonlinear = _nonlinear_label(el)
+    if nonlinear is not None:
+        return nonlinear
     if getattr(el, "coupled", ()):
         return f"{el.name}  k = {el.value:.4g}"
     if el.etype.param:
@@ -106,6 +109,24 @@ def label_of(el) -> str:
     raw = el.raw.get("waveform") if hasattr(el.raw, "get") else None
     shape = raw.get("shape", "") if isinstance(raw, dict) else "constant"
     return f"{el.name}  {shape}"
+
+
+def _nonlinear_label(el) -> str | None:
+    """The label of a law element (its law: ``K1  force = k1*x + k3*x^3``; a linear law its
+    value) or a switched one (its values: ``S1  k 1e5 N/m, upper 5 mm``); None otherwise."""
+    from . import check_nonlinear as nl
+
+    if not hasattr(el, "raw"):
+        return None
+    if nl.is_switched(el):
+        return f"{el.name}  {nl.switched_text(el)}"
+    if not nl.is_law(el):
+        return None
+    if el.law is None and el.value is not None:
+        return f"{el.name}  {fmt(el.value, el.etype.unit)}"
+    if not el.etype.law:                # a word model's law (a Shockley diode)
+        return f"{el.name}  {nl.law_text(el)}"
+    return f"{el.name}  {el.etype.law} = {nl.law_of(el)}"
 
 
 def coupler_texts(el) -> tuple:

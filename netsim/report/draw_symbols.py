@@ -6,7 +6,11 @@ a zigzag for a through store, a dashpot for a dissipator, hatched ground) or ``c
 domain (its file's ``drawing:`` key in components/); a domain file without one is drawn
 mechanically when its across variable is a velocity. The two source kinds look alike in both
 styles: a circle with + and − (and an x when the source is driven by a derivative of its
-waveform, a displacement source) or with an arrow (p -> n). A kind without a symbol of its
+waveform, a displacement source) or with an arrow (p -> n). The switched kinds (B2) have one
+symbol each, in both styles: a stop a plate, a gap and a bump; a friction a block on a
+hatched surface; a diode the triangle and bar; a switch the lever. A law element (B1) is its
+linear element's symbol with an arrow through it, as a variable element is marked (a
+Shockley diode, a law of a diode type, keeps the diode). A kind without a symbol of its
 own is a plain rectangle on each of its ports. A controlled source is a diamond (the
 dependent-source symbol) with + and − or an arrow; a coupler is a box of its own
 (`coupler_size`, drawn by `netsim.report.draw`).
@@ -116,6 +120,50 @@ def _block():
     return [[(-0.5, 0.0), (-0.35, 0.0)], block, [(0.35, 0.0), (0.5, 0.0)]], [], []
 
 
+def _stop():
+    """A bump stop: a plate on p's side, a gap, and a rubber bump on n's (the free range is
+    the gap)."""
+    bump = [(0.06, -0.2), (0.2, -0.2), (0.2, 0.2), (0.06, 0.2), (0.0, 0.1), (0.0, -0.1),
+            (0.06, -0.2)]
+    return [[(-0.5, 0.0), (-0.14, 0.0)], [(-0.14, -0.26), (-0.14, 0.26)], bump,
+            [(0.2, 0.0), (0.5, 0.0)]], [], []
+
+
+def _friction():
+    """A block (p) on a hatched surface (n): the friction symbol of a textbook."""
+    block = [(-0.24, -0.06), (0.14, -0.06), (0.14, 0.22), (-0.24, 0.22), (-0.24, -0.06)]
+    surface = [(-0.32, -0.1), (0.32, -0.1)]
+    hatch = [[(-0.26 + 0.13 * i, -0.1), (-0.34 + 0.13 * i, -0.2)] for i in range(5)]
+    return ([[(-0.5, 0.0), (-0.38, 0.0), (-0.38, 0.08), (-0.24, 0.08)], block, surface]
+            + hatch + [[(0.32, -0.1), (0.4, -0.1), (0.4, 0.0), (0.5, 0.0)]]), [], []
+
+
+def _diode():
+    """A diode: the triangle pointing from the anode (p) to the bar of the cathode (n)."""
+    return [[(-0.5, 0.0), (-0.14, 0.0)], [(-0.14, -0.2), (-0.14, 0.2), (0.14, 0.0), (-0.14, -0.2)],
+            [(0.14, -0.2), (0.14, 0.2)], [(0.14, 0.0), (0.5, 0.0)]], [], []
+
+
+def _switch():
+    """A switch: a lever from p's contact, lifted off n's."""
+    return ([[(-0.5, 0.0), (-0.24, 0.0)], [(-0.2, 0.02), (0.22, 0.24)], [(0.24, 0.0), (0.5, 0.0)]],
+            [(-0.22, 0.0, 0.035), (0.22, 0.0, 0.035)], [])
+
+
+def _variable(shape):
+    """`shape` marked nonlinear as a variable element is marked: an arrow drawn through it
+    (a law element, B1, drawn as its linear element)."""
+    lines, circles, texts = shape()
+    arrow = [[(-0.24, -0.3), (0.24, 0.3)], [(0.13, 0.27), (0.24, 0.3), (0.23, 0.19)]]
+    return lines + arrow, circles, texts
+
+
+# the switched kinds: one symbol in both styles (a stop and a friction are mechanical, a
+# diode and a switch electrical, whichever domain a library gives them)
+_SWITCHED = {kinds.STOP: _stop, kinds.FRICTION: _friction, kinds.DIODE: _diode,
+             kinds.SWITCH: _switch}
+_LAW_BASE = {law: base for base, law in kinds.LAWS.items()}    # law_T -> T, ...
+
 # kind -> (its mechanical symbol, its circuit symbol)
 _PASSIVE = {kinds.A: (_box, _plates), kinds.T: (_zigzag, _coil),
             kinds.D: (_dashpot, lambda: _zigzag(n=8, amp=0.14))}
@@ -138,6 +186,13 @@ def symbol(el, mech: bool):
     """
     if el.kind in _PASSIVE:
         return _PASSIVE[el.kind][0 if mech else 1]()
+    if el.kind in _SWITCHED:
+        return _SWITCHED[el.kind]()
+    if el.kind in _LAW_BASE:
+        library_kind = _library_kind(el)
+        if library_kind in _SWITCHED:         # a word model's law (a Shockley diode)
+            return _SWITCHED[library_kind]()
+        return _variable(_PASSIVE[_LAW_BASE[el.kind]][0 if mech else 1])
     if el.kind == kinds.ACROSS_SOURCE:
         return _across_source("x" if el.etype.derivative else "")
     if el.kind == kinds.THROUGH_SOURCE:
@@ -145,6 +200,14 @@ def symbol(el, mech: bool):
     if kinds.KINDS[el.kind].controlled:
         return _diamond(el.kind == kinds.CONTROLLED_ACROSS)
     return _block()
+
+
+def _library_kind(el) -> str | None:
+    """The kind the library gives `el`'s type (a law element's own kind is its law kind)."""
+    from ..model.library import element_types
+
+    et = element_types().get(getattr(el.etype, "name", None))
+    return et.kind if et is not None else None
 
 
 COUPLER_PAD = 0.25     # room around the texts inside a coupler's box
