@@ -259,8 +259,8 @@ def _solve_levels(eqs):
         raise SimulationError("the operating point: Newton did not converge (with damping and"
                               " source stepping); the laws of " + ", ".join(worst or ["?"]) +
                               " kept it from converging",
-                              hint="check that the laws have an equilibrium under the sources"
-                                   " (a softening spring may give way under the load)")
+                              hint="check that each law has an equilibrium under the sources"
+                                   " (a softening law may give way under the load)")
     return z, F
 
 

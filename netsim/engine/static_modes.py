@@ -49,15 +49,16 @@ def _inconsistent(net, eqs, w, system):
         verb = "is" if len(bodies) == 1 or (not bodies and len(nodes) == 1) else "are"
         return SimulationError(f"no unique equilibrium: {who} {verb} free under a net force of"
                                f" {force:.6g} {unit} (nothing holds "
-                               f"{'it' if len(nodes) == 1 else 'them'}: no spring, stop or"
-                               " source to ground)",
-                               hint="add a spring or a support, or balance the sources")
+                               f"{'it' if len(nodes) == 1 else 'them'} to the reference: no"
+                               " through store, contact or across source)",
+                               hint="tie it to the reference by a T-kind element, or balance"
+                                    " the through sources")
     names = [eqs.what[r] for r in big]
     return SimulationError("no equilibrium: the sources hold a constant nonzero across difference"
                            " over through stores, whose stored quantity then grows without end"
                            f" (rows: {', '.join(names[:6])})",
-                           hint="a constant velocity across springs (or a DC voltage across an"
-                                " inductor) has no operating point; hold the source at 0")
+                           hint="a constant nonzero across difference over T-kind elements has"
+                                " no operating point; hold the across source at 0")
 
 
 def solve_mode(net, modes):
