@@ -159,3 +159,23 @@ def mode_effects(net) -> list:
     """`EFFECT`'s sentence of each switched kind the network has, in the kinds' order."""
     have = {el.kind for el in net.elements.values()}
     return [text for kind, text in EFFECT.items() if kind in have]
+
+
+# what a law element is among the states, by its law kind (B1: a law keeps its kind's store)
+LAW_STATE = {
+    kinds.LAW_T: "through stores, their state the integral x of the across difference"
+                 " (through = g(x))",
+    kinds.LAW_A: "across stores, their state the across difference v (integral of the"
+                 " through = c(v))",
+    kinds.LAW_D: "no state (through = h(v), as a dissipator)",
+}
+
+
+def law_states(net) -> dict:
+    """{law kind: [element names]} of the network's nonlinear law elements, in `LAW_STATE`'s
+    order (what `check` says of them under its states)."""
+    out = {}
+    for el in net.elements.values():
+        if el.kind in LAW_STATE:
+            out.setdefault(el.kind, []).append(el.name)
+    return {k: out[k] for k in LAW_STATE if k in out}

@@ -58,6 +58,20 @@ def _expr_names(raw, names) -> set:
     return out
 
 
+def _law_variable(entry) -> set:
+    """{the variable} of an element entry that gives a law (B1: x or v, which hides a
+    parameter of that name there, so the law does not use it), else the empty set. (A
+    parameter the entry reads outside its law is found apart, in its other keys.)"""
+    from ..model.library import element_types
+
+    et = element_types().get(entry.get("type")) if isinstance(entry, dict) else None
+    if et is None or not et.law or et.law not in entry:
+        return set()
+    var = kinds.KINDS[et.kind].law_of
+    rest = {k: v for k, v in entry.items() if k != et.law}
+    return {var} - _expr_names(rest, {var})
+
+
 def unused_parameters(net) -> list:
     """Warnings for parameters that no element, analysis, scale or other parameter reads."""
     doc, names = net.doc, set(net.parameters)
@@ -65,9 +79,12 @@ def unused_parameters(net) -> list:
     used = set()
     for k, v in params.items():
         used |= _expr_names(v, names) - {k}
-    for key in ("elements", "analyses", "scale"):
+    for key in ("analyses", "scale"):
         if key in doc:
             used |= _expr_names(doc[key], names)
+    elems = doc.get("elements")
+    for entry in (elems.values() if isinstance(elems, dict) else ()):
+        used |= _expr_names(entry, names) - _law_variable(entry)
     for ins in (doc.get("analyses") or {}).values() if isinstance(doc.get("analyses"), dict) else ():
         if isinstance(ins, dict) and isinstance(ins.get("initial"), dict):
             used |= _expr_names(list(ins["initial"].values()), names)

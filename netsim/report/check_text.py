@@ -8,7 +8,7 @@ a network of 10⁵ elements is summarised, not listed. Light: no numpy, pint or 
 from __future__ import annotations
 
 from ..model.kinds import KINDS
-from .check_nonlinear import element_dict, mode_effects, value_text
+from .check_nonlinear import LAW_STATE, element_dict, law_states, mode_effects, value_text
 from .si import fmt
 
 LIST_MAX = 40   # names listed per line of `netsim check`; longer lists end "... (N more)"
@@ -170,6 +170,8 @@ def text(rep) -> str:
                  + _some(s for s, _ in st["deflections"]))
     if ni:
         L.append(f"  integrals:        {ni}  " + _some(st["integrals"]))
+    for kind, names in law_states(net).items():
+        L.append(f"  laws: {_some(names)}: {LAW_STATE[kind]}")
     if st.get("per_mode"):
         fixed = st["fixed_across"] + st["fixed_through"] + st["fixed_deflections"]
         if fixed and st["order"] is not None:
@@ -267,10 +269,15 @@ def _states_dict(st) -> dict:
 def as_dict(rep) -> dict:
     """The report as a JSON-ready dict (`netsim check --json`)."""
     net, st = rep.net, rep.states
+    states = _states_dict(st)
+    laws = law_states(net)
+    if laws:
+        states["laws"] = {name: (f"{KINDS[kind].state} store" if KINDS[kind].state else "no state")
+                          for kind, names in laws.items() for name in names}
     return {"netlist": net.name, "file": net.file, "nodes": list(net.nodes),
             "domains": sorted(set(net.node_domain.values())),
             "elements": {e.name: _element_dict(e, net) for e in net.elements.values()},
-            "states": _states_dict(st),
+            "states": states,
             "analyses": list(net.analyses), "probes": [p.text for p in net.probes],
             "warnings": [n.line() for n in rep.warnings],
             "topology": None if rep.topology is None else rep.topology.lines()[0]}

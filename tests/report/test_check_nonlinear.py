@@ -103,6 +103,9 @@ def test_law_network_states(tmp_path):
     assert js["states"]["order"] == 3
     assert js["states"]["across"] == ["v(body)"] and js["states"]["through"] == ["f(K1)", "f(K2)"]
     assert "states: order 3, plus 1 integral for x probes:" in lines
+    assert js["states"]["laws"] == {"K1": "through store", "B1": "no state"}
+    assert any(ln.startswith("  laws: K1: through stores") for ln in lines)
+    assert any(ln.startswith("  laws: B1: no state") for ln in lines)
 
 
 @pytest.mark.parametrize("damper, order", [("", 2), ("  B: {type: damper, nodes: [j, ground],"
@@ -122,11 +125,25 @@ def test_law_springs_in_a_cut_set(tmp_path, damper, order):
 
 
 def test_hidden_parameter_warned(tmp_path):
-    """`x: 3 m` is hidden in K1's and K2's laws: check warns at each law."""
+    """`x: 3 m` is hidden in K1's and K2's laws: check warns at each law, and, as nothing
+    else reads it, that it is not used (at its definition, line 4)."""
     path = _write(tmp_path, LAW)
     _, _, err = run(["check", path])
     hidden = [ln for ln in err.splitlines() if "the parameter 'x' is hidden" in ln]
     assert [ln.split(":")[1] for ln in hidden] == ["7", "8"]
+    unused = [ln for ln in err.splitlines() if "is not used" in ln]
+    assert len(unused) == 1 and "parameter 'x'" in unused[0] and unused[0].split(":")[1] == "4"
+
+
+def test_a_parameter_read_beside_a_law_is_used(tmp_path):
+    """x hidden in the law but read by another element: no 'not used' warning."""
+    text = LAW.replace(
+        "  B2: {type: damper, nodes: [body, ground], b: b}",
+        "  B2: {type: damper, nodes: [body, ground], b: b}\n"
+        "  K9: {type: spring, nodes: [body, ground], k: x*(100 N/m^2)}")
+    path = _write(tmp_path, text)
+    _, _, err = run(["check", path])
+    assert "parameter 'x' is not used" not in err
 
 
 def _sw(belt="0.1", initial="initial: {state(F1): sliding}"):
