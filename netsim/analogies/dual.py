@@ -113,7 +113,6 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
     """
     from .multi import build_multi, needs_multi
 
-    refuse(net, analogy)
     if isinstance(scale, dict) and (to is not None or not needs_multi(net, scale, domains)):
         scale = float(scale.get(to, scale.get("*", 1.0)))
     if to is None and needs_multi(net, scale, domains):
@@ -124,6 +123,7 @@ def build(net, analogy: str = "mobility", scale=1.0, domains=None, to=None):
     if to is not None and to != sides(analogy)[0]:
         raise InputError(f"dual --to {to}: an electrical network goes back to"
                          f" {sides(analogy)[0]} only", net.where())
+    refuse(net, analogy)
     doms = set(net.node_domain.values())
     if len(doms) != 1:
         raise InputError("dual: the netlist must have exactly one domain", net.where())

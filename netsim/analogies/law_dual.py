@@ -56,18 +56,21 @@ def _law_text(el) -> str:
     return el.law.text
 
 
-def refuse(net, analogy: str) -> None:
+def refuse(net, analogy: str, converted=None) -> None:
     """An InputError at the first element that has no analog under `analogy`: the first
     switched element (under any analogy: --analogy mobility would not help), else the first
-    nonlinear law (under impedance)."""
-    for el in net.elements.values():
+    nonlinear law (under impedance). Only elements of the `converted` domains count (None:
+    every domain); the others are copied into the analog as they are."""
+    mine = [el for el in net.elements.values()
+            if converted is None or el.etype.domain in converted]
+    for el in mine:
         if el.kind in SWITCHED:
             raise InputError(
                 f"element {el.name}: a {el.etype.name} is a switched element (modes"
                 f" {', '.join(KINDS[el.kind].modes)}), which has no analog in the library",
                 el.pos, "netsim dual converts linear elements and smooth laws; simulate the"
                 " switched network itself")
-    for el in net.elements.values():
+    for el in mine:
         if analogy == "impedance" and el.law is not None:
             raise InputError(
                 f"element {el.name}: its law ({_law_text(el)}) has no impedance analog: it"

@@ -21,7 +21,7 @@ from .coupler_dual import PortMap, relation
 from .multi_probes import branches as _branches, pair_all, waveform
 from .tables import domain_rows, element_name, number_text, sides, units_text, value_text
 from .tables import value_of as _qtext
-from .law_dual import base_kind, is_law, law_field, law_row, parameter_text
+from .law_dual import base_kind, is_law, law_field, law_row, parameter_text, refuse
 
 ELECTRICAL = "electrical"
 
@@ -108,6 +108,7 @@ def scales_for(net, scale, only) -> dict:
 def build_multi(net, analogy: str, scale, only=None) -> MultiDual:
     """The analog of `net`: each converted domain electrical at its scale (see the module)."""
     d = MultiDual(net, analogy, scales_for(net, scale, only))
+    refuse(net, analogy, set(d.scales))
     _lay_out(d)
     taken = {n for n, el in net.elements.items() if not _touches_converted(d, el)}
     for el in net.elements.values():

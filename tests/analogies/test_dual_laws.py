@@ -245,3 +245,39 @@ def test_laws_inside_a_part_have_their_constants_written_in(mount_library, tmp_p
     capsys.readouterr()
     assert main(["compare", str(src), out]) == 0
     assert "every pair within tolerance" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("analogy", ["mobility", "impedance"])
+def test_switched_element_of_an_unconverted_domain_is_copied(analogy, tmp_path, capsys):
+    """An ideal diode in the electrical part of a loudspeaker needs no analog: only the
+    mechanical part is converted, the diode copied as it is; compare within tolerance."""
+    out = _dual("speaker_diode", tmp_path, "--analogy", analogy, "--scale", "10")
+    assert re.search(r"\n  Dd: \{type: diode, .*vf: ", open(out).read())
+    capsys.readouterr()
+    assert main(["compare", _path("speaker_diode"), out]) == 0
+    assert "every pair within tolerance" in capsys.readouterr().out
+
+
+def test_law_of_an_unconverted_domain_is_copied(tmp_path, capsys):
+    """A Shockley diode in the electrical part is copied as it is (under impedance too: it
+    is not converted); the mobility analog compares within tolerance."""
+    imp = _dual("speaker_shockley", tmp_path, "--analogy", "impedance", out="i.yaml")
+    assert re.search(r"\n  Dd: \{type: diode, .*model: \"shockley\"", open(imp).read())
+    out = _dual("speaker_shockley", tmp_path, "--scale", "10")
+    capsys.readouterr()
+    assert main(["compare", _path("speaker_shockley"), out]) == 0
+    assert "every pair within tolerance" in capsys.readouterr().out
+
+
+def test_switched_element_of_a_converted_domain_is_refused(tmp_path, capsys):
+    """A stop on the cone of a loudspeaker (the mechanical part is converted, through
+    netsim.analogies.multi) is an input error at the stop, exit 2."""
+    text = open(_path("speaker_diode")).read()
+    net = tmp_path / "stopped.yaml"
+    net.write_text(text.replace("probes:", "  St: {type: stop, nodes: [cone, ground], k: 1e5 N/m,"
+                                " upper: 1 mm}\nprobes:"))
+    line = net.read_text().splitlines().index(next(
+        ln for ln in net.read_text().splitlines() if ln.startswith("  St:"))) + 1
+    assert main(["dual", str(net)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{net}:{line}:3: error: element St: a stop is a switched element")
