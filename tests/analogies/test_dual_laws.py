@@ -49,7 +49,7 @@ def _where(name, key, element):
 
 @pytest.mark.parametrize("scale", ["1", "100"])
 @pytest.mark.parametrize("name", ["duffing", "quad_damper", "shockley_rc", "linear_law", "dcm_law",
-                                  "hydraulic_laws"])
+                                  "hydraulic_laws", "thermal_law", "duffing_initial"])
 def test_cli_dual_of_laws_then_compare(name, scale, tmp_path, capsys):
     """The mobility dual of a network with laws runs and equals the source's probes scaled
     by S, every pair within the default tolerance (1e-6 of the source probe's RMS)."""
@@ -281,3 +281,13 @@ def test_switched_element_of_a_converted_domain_is_refused(tmp_path, capsys):
     assert main(["dual", str(net)]) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"{net}:{line}:3: error: element St: a stop is a switched element")
+
+
+def test_dual_law_starts_at_g_of_the_initial_flux(tmp_path):
+    """Released from x0 = 0.03 m, the spring's force starts at k1 x0 + k3 x0^3 = 66 N and
+    the dual inductor's current at 66 N / S (S = 100), the dual's λ0 = 0.03 V·s."""
+    dual = netsim.load(_dual("duffing_initial", tmp_path, "--scale", "100"))
+    res = netsim.simulate(dual)
+    x0 = 0.03
+    assert res["x(body)"][0] == pytest.approx(x0, rel=1e-12)
+    assert res["i(L_K)"][0] == pytest.approx((400.0 * x0 + 2e6 * x0 ** 3) / 100.0, rel=1e-12)
