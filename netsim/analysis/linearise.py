@@ -36,7 +36,7 @@ from ..errors import InputError, Pos, SimulationError
 from ..model import kinds as K
 
 __all__ = ["RestPoint", "Linearisation", "rest_point", "linearised", "linearise", "linearise_for",
-           "needs_linearising", "slope_symbol", "AT_CHOICES"]
+           "linear_io", "needs_linearising", "slope_symbol", "AT_CHOICES"]
 
 AT_CHOICES = ("operating_point", "rest")
 _PASSIVE_OF = {law: passive for passive, law in K.LAWS.items()}    # LAW_T -> T, ...
@@ -88,8 +88,8 @@ class Linearisation:
         items = []
         for name, (sym, s, unit) in self.slopes.items():
             var, z, zunit = self.args.get(name, ("", None, ""))
-            arg = f"{var} = {z:.6g} {zunit}, " if self.at != "rest" and z is not None else ""
-            items.append(f"{name} {arg}{sym} = {s:.6g} {unit}".replace("  ", " "))
+            arg = [f"{var} = {z:.6g} {zunit}".rstrip()] if self.at != "rest" and z is not None else []
+            items.append(f"{name} " + ", ".join(arg + [f"{sym} = {s:.6g} {unit}".rstrip()]))
         items += [f"{name} {mode}" for name, mode in self.modes.items()]
         where = "the operating point" if self.at == "operating_point" else "rest"
         return f"linearised at {where}: " + ("; ".join(items) or "nothing to linearise")
@@ -115,8 +115,7 @@ class Linearisation:
             raise InputError(f"probe {probe.text}: at this point {name} is linearised as a"
                              f" spring {name} ∥ a damper {self.split[name]}, so its"
                              f" {ref.letter}(...) is the sum of two elements' probes",
-                             pos or probe.pos, "probe the nodes across it instead, or use"
-                             " --at rest if it is free at rest")
+                             pos or probe.pos, "probe the nodes across it instead")
 
 
 def needs_linearising(net) -> bool:
@@ -334,6 +333,30 @@ def linearised(net, point):
         The copy (its elements replaced; the original is untouched).
     """
     return linearise(net, point).net
+
+
+def linear_io(net, at, inp, out, pos: Pos | None = None) -> tuple:
+    """What a frequency analysis from a source to a probe of `net` works on: (its
+    linearisation or None, the network to analyse, the input source's name, the output).
+
+    A linear network is analysed as it is (`at` ignored, `inp` and `out` returned as given).
+    One with laws or switched elements is linearised (`linearise_for`); its input is then
+    resolved on the netlist's own network, so the sources of 0 that stand for open or
+    shorted elements are never the default input, and an output the linearisation would
+    split is an input error (`Linearisation.check_probe`). `out` may be a list of probes
+    (texts or Probes): a list of Probes comes back.
+    """
+    lin = linearise_for(net, at, pos)
+    if lin is None:
+        return None, net, inp, out
+    from .drive import output_probe, pick_source
+
+    src, _j = pick_source(net, inp, pos)
+    outs = out if isinstance(out, (list, tuple)) else [out]
+    probes = [output_probe(lin.net, o, pos, src) for o in outs]
+    for o, probe in zip(outs, probes):
+        lin.check_probe(probe, pos if o is not None and not hasattr(o, "ref") else None)
+    return lin, lin.net, src.name, probes if isinstance(out, (list, tuple)) else probes[0]
 
 
 def linearise_for(net, at: str | None, pos: Pos | None = None) -> Linearisation | None:

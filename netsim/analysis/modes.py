@@ -137,10 +137,13 @@ def group_modes(poles) -> list:
 
 
 def modes(net) -> list:
-    """The natural modes of a network (every source at rest), slowest first."""
+    """The natural modes of a network (every source at rest), slowest first; of a network
+    with laws or switched elements, at its operating point (`netsim.analysis.linearise`)."""
     from ..engine.signals import prepare
+    from .linearise import linearise_for
 
-    p = prepare(net, [])
+    lin = linearise_for(net, None)
+    p = prepare(net if lin is None else lin.net, [])
     A, C = p.red.A, motion_rows(net, p)
     if A.size and np.abs(A).sum(axis=1).max() <= ZERO_TOL * pencil_scale(p.system):
         # all rounding: every state static or rigid, and it moves where C is more than

@@ -72,7 +72,8 @@ class Sweep:
 
 def frequency_response(net, f_hz, input=None, outputs=None, *, input_as: str = "drive",
                        pos: Pos | None = None):
-    """G(j2πf) of several probes by direct solves (see `Sweep`).
+    """G(j2πf) of several probes by direct solves (see `Sweep`); a network with laws or
+    switched elements linearised at its operating point (`netsim.analysis.linearise`).
 
     Returns
     -------
@@ -83,6 +84,8 @@ def frequency_response(net, f_hz, input=None, outputs=None, *, input_as: str = "
     from ..model.analyses import resolve_probe
     from .drive import pick_source
 
+    from .linearise import linear_io, needs_linearising
+
     if input_as not in ("drive", "waveform"):
         raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
     src, j = pick_source(net, input, pos)
@@ -91,6 +94,9 @@ def frequency_response(net, f_hz, input=None, outputs=None, *, input_as: str = "
     else:
         probes = [p if hasattr(p, "ref") else resolve_probe(net, p, pos or Pos("<command line>"))
                   for p in outputs]
+    if needs_linearising(net):
+        _lin, net, name, probes = linear_io(net, None, src.name, probes, pos)
+        src, j = pick_source(net, name, pos)
     sweep = Sweep(net, j, probes, input_as, src.etype.derivative)
     return sweep(f_hz), probes, src
 

@@ -242,9 +242,15 @@ def transfer_function(net, input=None, output=None, *, input_as: str = "drive",
         ``"waveform"``: the source's own waveform quantity (displacement), G multiplied by s^d.
     pos : Pos, optional
         Where `input`/`output` were written, for error messages.
+
+    A network with laws or switched elements is linearised at its operating point first
+    (`netsim.analysis.linearise.linear_io`; `netsim tf --at rest` passes the linearised one).
     """
     if input_as not in ("drive", "waveform"):
         raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
+    from .linearise import linear_io
+
+    _lin, net, input, output = linear_io(net, None, input, output, pos)
     src, j = pick_source(net, input, pos)
     probe = output_probe(net, output, pos, src)
     from ..engine.signals import prepare

@@ -124,26 +124,11 @@ def _symbolic(net, tf, input_as, lin=None):
 
 
 def linear_network(net, at, inp, out, pos):
-    """What a frequency analysis of `net` works on: (its linearisation or None, the network
-    to analyse, the input source's name, the output).
+    """(its linearisation or None, the network to analyse, the input's name, the output):
+    `netsim.analysis.linearise.linear_io`."""
+    from ..analysis.linearise import linear_io
 
-    A linear network is analysed as it is (`at` ignored, `inp` and `out` unchanged). One with
-    laws or switched elements is linearised at the operating point or at rest
-    (`netsim.analysis.linearise`); its input is then resolved on the netlist's own network
-    (so the sources of 0 that stand for open or shorted elements are never the default
-    input), and an output probe that the linearisation would split is refused.
-    """
-    from ..analysis.linearise import linearise_for
-
-    lin = linearise_for(net, at, pos)
-    if lin is None:
-        return None, net, inp, out
-    from ..analysis.drive import output_probe, pick_source
-
-    src, _j = pick_source(net, inp, pos)
-    probe = output_probe(lin.net, out, pos, src)
-    lin.check_probe(probe, pos if out is not None else None)
-    return lin, lin.net, src.name, probe
+    return linear_io(net, at, inp, out, pos)
 
 
 # ------------------------------------------------------------------ plots
@@ -209,13 +194,12 @@ def run_analysis(net, kind, analysis, out_dir, plot, as_json, at=None):
     spec, pos = analysis.spec or {}, analysis.pos
     if kind not in ("transfer_function", "modes", "ac"):
         raise InputError(f"analysis '{kind}' is not a frequency-domain analysis", pos)
-    d, text = _run_one(net, kind, spec, pos, out_dir, plot, at)
-    return d, text
+    return _run_one(net, kind, spec, pos, out_dir, plot, at)
 
 
 def _run_one(net, kind, spec, pos, out_dir, plot, at):
     """`run_analysis` of one checked kind: linearised where the network needs it."""
-    from ..analysis.linearise import linearise_for
+    from ..analysis.linearise import linear_io, linearise_for, needs_linearising
 
     if kind == "transfer_function":
         check_fields(spec, TF_KEYS, kind)
@@ -234,16 +218,12 @@ def _run_one(net, kind, spec, pos, out_dir, plot, at):
         lin = linearise_for(net, at, pos)
         return _said(lin, *_modes(lin.net if lin is not None else net))
     check_fields(spec, AC_KEYS, "ac")
-    lin = linearise_for(net, at, pos)
-    inp = source_name(spec, "input", "ac") if spec.get("input") is not None else None
-    if lin is None:
+    if not needs_linearising(net):
         return _ac(net, spec, pos, out_dir, plot)
-    from ..analysis.drive import pick_source
-
-    inp = pick_source(net, inp, where(spec, "input", pos))[0].name
-    for p in ac_outputs(lin.net, spec, pos):
-        lin.check_probe(p)
-    return _said(lin, *_ac(lin.net, spec, pos, out_dir, plot, inp))
+    inp = source_name(spec, "input", "ac") if spec.get("input") is not None else None
+    lin, work, inp, _outs = linear_io(net, at, inp, ac_outputs(net, spec, pos),
+                                      where(spec, "input", pos))
+    return _said(lin, *_ac(work, spec, pos, out_dir, plot, inp))
 
 
 def _said(lin, d, text):

@@ -322,3 +322,21 @@ def test_rest_modes_and_needs_linearising():
     assert needs_linearising(netsim.loads(DUFFING))
     assert not needs_linearising(netsim.loads(RAIL.format(k1="force: k1*x", sb=0)
                                               .replace("  S1:", "  #S1:")))
+
+
+def test_the_api_linearises_at_the_operating_point():
+    """transfer_function, modes and frequency_response of the netlist's own network: the
+    operating point's linearisation (the Duffing spring under F0), never the law's linear
+    part alone. The point comes from the solver (converged to 1e-13): 1e-10."""
+    from netsim.analysis.responses import frequency_response
+
+    net = netsim.loads(DUFFING)
+    slope = K + 3 * K3 * d0_duffing() ** 2
+    tf = transfer_function(net, output="x(body)")
+    np.testing.assert_allclose(tf.den, [1.0, 0.0, slope / M], rtol=1e-10, atol=1e-9)
+    (mode,) = modes(net)
+    assert mode.natural_frequency == pytest.approx(math.sqrt(slope / M), rel=1e-10)
+    H, probes, src = frequency_response(net, [1.0], outputs=["x(body)"])
+    w = 2 * math.pi
+    assert abs(H[0, 0]) == pytest.approx(1 / abs(slope - M * w * w), rel=1e-10)
+    assert src.name == "F" and probes[0].text == "x(body)"
