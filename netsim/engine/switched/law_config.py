@@ -91,14 +91,36 @@ class LawConfig:
         return y
 
     def segment(self, y, ks, rtol, atol) -> np.ndarray:
-        """The states at the knots ks, the march landing on each."""
+        """The states at the knots ks: the march takes the steps its accuracy needs, landing
+        on the last knot only, and the knots between are read from each step's collocation
+        polynomial (and their rates from its slope, kept for `rates`)."""
+        from ..integrators.radau5 import T, lagrange
+
         mr = self.marcher
         out = np.empty((y.size, ks.size))
+        dout = np.empty_like(out)
         out[:, 0] = y
-        xp = self._to(y)
-        for i in range(1, ks.size):
-            xp = mr.advance(xp, float(ks[i - 1]), float(ks[i]), lands_edge=True)
-            out[:, i] = self._back(xp)
+        dout[:, 0] = self.rate(y, float(ks[0]))
+        perm = self.perm
+        at = {"i": 1}
+
+        def collect(step):
+            i = at["i"]
+            j = i
+            while j < ks.size and ks[j] <= step.t1 * (1 + 1e-15) + 1e-300:
+                j += 1
+            if j == i:
+                return
+            W = np.column_stack([step.w0, step.wc.real, step.wc.imag])
+            X = np.column_stack([step.x, step.x[:, None] + W @ T.T])      # nodes 0, c1, c2, 1
+            Lg, dLg = lagrange((ks[i:j] - step.t) / step.h)
+            out[perm, i:j] = X @ Lg
+            dout[perm, i:j] = (X @ dLg) / step.h
+            at["i"] = j
+
+        xp = mr.advance(self._to(y), float(ks[0]), float(ks[-1]), collect, lands_edge=True)
+        out[:, -1] = self._back(xp)
+        self._rates_of = (ks, dout)
         return out
 
     def evaluate(self, y, t, tau, m=1):
@@ -126,9 +148,7 @@ class LawConfig:
         M = self.E.copy()
         rhs = f
         if np.any(self.alg):
-            J = self.G.copy()
-            if s.laws is not None:
-                J -= s.laws.jacobian(s.laws.values(y)[2]).toarray()
+            J = self._J(y)
             M[self.alg] = J[self.alg]
             du = self.B @ self.inputs.at(t, 1) if u.size else np.zeros_like(f)
             rhs = f.copy()
@@ -138,7 +158,24 @@ class LawConfig:
         except np.linalg.LinAlgError:
             return np.linalg.lstsq(M, rhs, rcond=None)[0]
 
+    def _J(self, y) -> np.ndarray:
+        """G − S·diag(g'(L·y))·L, dense (a small network)."""
+        J = self.G.copy()
+        laws = self.system.laws
+        if laws is not None:
+            if not hasattr(self, "_Ld"):
+                self._Ld = laws.L.toarray()
+            J[laws.rows] -= laws.values(y)[2][:, None] * self._Ld
+        return J
+
     def rates(self, Y, ks) -> np.ndarray:
+        kept = getattr(self, "_rates_of", None)
+        if kept is not None:                              # the last segment's, from its steps
+            if kept[0] is ks:
+                return kept[1]
+            pos = np.searchsorted(kept[0], ks)
+            if pos.size and pos.max() < kept[0].size and np.array_equal(kept[0][pos], ks):
+                return kept[1][:, pos]
         return np.column_stack([self.rate(Y[:, i], float(t)) for i, t in enumerate(ks)]) \
             if ks.size else np.zeros_like(Y)
 
@@ -147,11 +184,7 @@ class LawConfig:
         rings and decays at, for the detection grid (the laws' slopes at rest)."""
         import scipy.linalg as la
 
-        J = self.G.copy()
-        laws = self.system.laws
-        if laws is not None:
-            J -= laws.jacobian(laws.values(np.zeros(self.G.shape[0]))[2]).toarray()
-        lam = la.eigvals(-J, self.E)
+        lam = la.eigvals(-self._J(np.zeros(self.G.shape[0])), self.E)
         return lam[np.isfinite(lam)]
 
     def unknowns(self, Y, dY, ks):
