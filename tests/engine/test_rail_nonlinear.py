@@ -65,6 +65,6 @@ def test_rail_with_hardening_spring_and_bump_stops():
     rtol = net.analyses["transient"].rtol
     for probe, ref in (("v(body)", v1), ("x(body)", x1), ("x(bogie)", x2)):
         err = np.max(np.abs(res[probe] - ref)) / np.max(np.abs(ref))
-        assert err < 10 * rtol, (probe, err)        # the contract: of the order of rtol
+        assert err < rtol, (probe, err)             # the contract: each probe within rtol of its peak
     f1 = k1 * (x2 - x1) + k3 * (x2 - x1) ** 3
-    assert np.max(np.abs(res["f(K1)"] - f1)) / np.max(np.abs(f1)) < 10 * rtol
+    assert np.max(np.abs(res["f(K1)"] - f1)) / np.max(np.abs(f1)) < rtol
