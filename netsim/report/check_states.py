@@ -162,6 +162,7 @@ def mode_states(net, graph: dict) -> dict:
     rows = _on_states(type("PM", (), {"Py": Py, "Pk": Pk}), order)
     out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
                method="modes", failed=None, per_mode=True, modes=modes, deflections=[],
+               from_rest="transient" not in net.analyses,
                fixed_deflections=[], integrals=[], fixed_integrals=[])
     basis = np.zeros((0, order))
     for (side, lab, name), r in zip(stores, rows):

@@ -200,7 +200,8 @@ def _modes_how(st, plus: str) -> str:
     """How the order of a network with switched elements was found: in the modes its run
     starts in, by the exact reduction of that configuration."""
     modes = ", ".join(f"{n} {m}" for n, m in st["modes"].items())
-    return (f" in the modes the run starts in ({modes}){plus}; it changes with the modes"
+    run = "a transient from rest would start" if st.get("from_rest") else "the run starts"
+    return (f" in the modes {run} in ({modes}){plus}; it changes with the modes"
             " (the exact reduction of that configuration)")
 
 
