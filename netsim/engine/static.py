@@ -33,19 +33,20 @@ flipped until their modes are consistent (`solve_static`).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..errors import SimulationError
-from ..model.kinds import (ACROSS_SOURCE, DIODE, FRICTION, KINDS, LAW_T, STOP, SWITCH, T,
-                           THROUGH_STORE, TRANSFORMER)
+from ..model.kinds import ACROSS_SOURCE, LAW_T, STOP, T, TRANSFORMER
 from ..model.probes import GROUND
 
-MAX_DENSE = 3000        # unknowns the dense least-squares solve takes
+MAX_DENSE = 3000        # unknowns the dense least squares takes (free directions, diagnosis)
+DENSE_STEP = 400        # beyond this many unknowns a Newton step is a sparse LU first
 NEWTON_ITER = 60        # damped Newton iterations at one source level
 TOL = 1e-13             # converged: the equilibrated residual below this (relative)
+RCOND = 1e-12           # rank: singular values (or R's diagonal) above this of the largest
 
 
 @dataclass
@@ -98,7 +99,8 @@ def _x_nodes(net) -> list:
 
 
 class Equations:
-    """The static equations of one assembled system: F(z) = A·z − S·g(L·x) − λ·b, z = (x, X)."""
+    """The static equations of one assembled system: F(z) = A·z − S·g(L·x) − λ·b, z = (x, X),
+    A sparse; `what` says what each row is about (for messages)."""
 
     def __init__(self, net, system):
         self.net, self.s = net, system
@@ -108,52 +110,59 @@ class Equations:
         self.xi = xi
         m = n + len(self.xn)
         u0, held = inputs_at_rest(system)
-        G, E = system.G.toarray(), system.E.toarray()
-        rows, rhs, self.what = [np.hstack([G, np.zeros((n, m - n))])], [system.B @ u0], []
-        self.what = list(system.names)          # what each row is about (for messages)
+        G, E, B = system.G.tocsr(), system.E.tocsr(), system.B.tocsr()
+        nodes = len(net.nodes)                  # the first unknowns: v of each node, in order
+        col_x = {i: xi[nd] for i, nd in enumerate(net.nodes) if nd in xi}
+        tr, tc, tv, rhs = [], [], [], []
+        self.what = list(system.names)
         index = {nm: i for i, nm in enumerate(system.names)}
-        node_ix = {nd: i for i, nd in enumerate(net.nodes)}
+
+        def row_of(M, r):
+            lo, hi = M.indptr[r], M.indptr[r + 1]
+            return M.indices[lo:hi], M.data[lo:hi]
+
+        def add_row(cols, vals, value, label):
+            k = n + len(rhs)
+            tr.extend([k] * len(cols))
+            tc.extend(cols)
+            tv.extend(vals)
+            rhs.append(value)
+            self.what.append(label)
 
         def integrated(r, value, label):
             """Row r of G over the nodes, its across columns read as X (and = value)."""
-            row = np.zeros(m)
-            for nd, i in node_ix.items():
-                if G[r, i] != 0.0:
-                    if nd not in xi:
-                        return
-                    row[xi[nd]] = G[r, i]
-            rows.append(row[None, :])
-            rhs.append(np.array([value]))
-            self.what.append(label)
+            cols, vals = row_of(G, r)
+            at = [(c, v) for c, v in zip(cols.tolist(), vals.tolist()) if c < nodes and v != 0.0]
+            if all(c in col_x for c, _ in at):
+                add_row([col_x[c] for c, _ in at], [v for _, v in at], value, label)
 
         for el in net.elements.values():
             kind = el.kind
             if kind in (T, LAW_T, STOP):
-                r = index[f"f({el.name})"] if KINDS[kind].state == THROUGH_STORE and kind == T \
-                    else index[f"f({el.name}#1)"]
-                row = np.zeros(m)
-                row[:n] = E[r]
-                for nd, sgn in zip(el.nodes, (-1.0, 1.0)):
-                    if nd != GROUND:
-                        row[xi[nd]] += sgn
-                rows.append(row[None, :])
-                rhs.append(np.zeros(1))
-                self.what.append(f"deflection of {el.name}")
+                r = index[f"f({el.name})"] if kind == T else index[f"f({el.name}#1)"]
+                cols, vals = row_of(E, r)                # its stored quantity (M terms too)
+                ends = [(xi[nd], sgn) for nd, sgn in zip(el.nodes, (-1.0, 1.0)) if nd != GROUND]
+                add_row(cols.tolist() + [c for c, _ in ends], vals.tolist() + [v for _, v in ends],
+                        0.0, f"deflection of {el.name}")
             elif kind in (ACROSS_SOURCE, TRANSFORMER) and any(nd in xi for nd in el.nodes):
                 r = index[f"f({el.name})"]
                 if kind == TRANSFORMER:
                     integrated(r, 0.0, f"displacements across {el.name}")
                     continue
-                cols = np.flatnonzero(system.B[r].toarray().ravel())
+                cols, vals = row_of(B, r)
                 k = int(cols[0]) if cols.size else None
                 if k in held:
-                    integrated(r, system.B[r, k] * held[k], f"displacement of {el.name}")
+                    integrated(r, float(vals[0]) * held[k], f"displacement of {el.name}")
                 elif k is not None and u0[k] == 0.0:
                     integrated(r, 0.0, f"displacement of {el.name}")
-        self.A = np.vstack(rows)
-        self.b = np.concatenate(rhs)
+        rows = n + len(rhs)
+        extra = sp.csr_matrix((np.asarray(tv, float), (np.asarray(tr, np.int64),
+                               np.asarray(tc, np.int64))), shape=(rows, m))
+        top = sp.csr_matrix((G.data, G.indices, G.indptr), shape=(n, m))
+        self.A = (sp.vstack([top, sp.csr_matrix((rows - n, m))]) + extra).tocsr()
+        self.b = np.concatenate([B @ u0, np.asarray(rhs, float)])
         self.n, self.m = n, m
-        scale = np.max(np.abs(self.A), axis=1)
+        scale = abs(self.A).max(axis=1).toarray().ravel()
         self.rs = 1.0 / np.where(scale > 0, scale, 1.0)            # row equilibration
         laws = system.laws
         self.laws = laws
@@ -161,29 +170,74 @@ class Equations:
             self.rs[laws.rows] = 1.0 / np.maximum(scale[laws.rows], 1.0)
 
     def residual(self, z, lam=1.0):
-        """F(z) and its Jacobian (dense), the laws at x = z[:n]."""
+        """F(z) and its sparse Jacobian, the laws at x = z[:n]."""
         F = self.A @ z - lam * self.b
         J = self.A
         if self.laws is not None:
-            x = z[: self.n]
-            _, g, dg = self.laws.values(x)
-            F = F.copy()
+            _, g, dg = self.laws.values(z[: self.n])
             F[self.laws.rows] -= g
-            J = self.A.copy()
-            J[: self.n, : self.n] -= self.laws.jacobian(dg).toarray()
+            Jl = self.laws.jacobian(dg).tocoo()
+            J = (self.A - sp.csr_matrix((Jl.data, (Jl.row, Jl.col)), shape=self.A.shape)).tocsr()
         return F, J
 
-    def step(self, F, J):
-        """The least-squares Newton step and (U_null, rank) of the equilibrated Jacobian."""
-        Js = self.rs[:, None] * J
-        cs = np.max(np.abs(Js), axis=0)
+    def _scaled(self, J):
+        """The equilibrated Jacobian D_r·J·D_c (sparse) and the column scales D_c."""
+        Js = sp.diags(self.rs) @ J
+        cs = abs(Js).max(axis=0).toarray().ravel()
         cs = 1.0 / np.where(cs > 0, cs, 1.0)
-        U, sv, Vt = np.linalg.svd(Js * cs[None, :], full_matrices=True)
-        tol = (sv[0] if sv.size else 1.0) * max(Js.shape) * 1e-13
-        rank = int(np.sum(sv > tol))
-        rhs = U[:, :rank].T @ (self.rs * F)
-        dz = -cs * (Vt[:rank].T @ (rhs / sv[:rank]))
-        return dz, U[:, rank:], rank
+        return (Js @ sp.diags(cs)).tocsc(), cs
+
+    def step(self, F, J):
+        """The least-squares (minimum-norm) Newton step on the equilibrated Jacobian and its
+        rank: LAPACK's rank-revealing QR (gelsy) up to DENSE_STEP unknowns; beyond, the
+        sparse LU of the augmented system [[I, J], [Jᵀ, 0]] (full column rank), and the
+        dense QR where that LU is singular or inaccurate."""
+        from scipy.linalg import lstsq
+
+        Js, cs = self._scaled(J)
+        rhs = -(self.rs * F)
+        if self.m > DENSE_STEP:
+            dz = _augmented(Js, rhs)
+            if dz is not None:
+                return cs * dz, self.m
+        if self.m > MAX_DENSE:
+            raise SimulationError(f"the operating point of {self.m} unknowns: the static"
+                                  " equations leave some unknowns free, and netsim finds them"
+                                  f" densely only up to {MAX_DENSE} unknowns")
+        dz, _, rank, _ = lstsq(Js.toarray(), rhs, cond=RCOND, lapack_driver="gelsy",
+                               check_finite=False)
+        return cs * dz, int(rank)
+
+    def spaces(self, J) -> tuple:
+        """(left null basis, right null basis) of the equilibrated Jacobian, by its dense SVD
+        (rank: singular values above RCOND of the largest); right null vectors in the
+        unknowns' own scale."""
+        Js, cs = self._scaled(J)
+        U, sv, Vt = np.linalg.svd(Js.toarray(), full_matrices=True)
+        rank = int(np.sum(sv > (sv[0] if sv.size else 1.0) * RCOND))
+        right = cs[:, None] * Vt[rank:].T
+        return U[:, rank:], right
+
+
+def _augmented(Js, rhs):
+    """The least-squares solution of Js·dz = rhs by the sparse LU of [[I, Js], [Jsᵀ, 0]], or
+    None when that matrix is singular or the normal equations are not met to 1e-10."""
+    import scipy.sparse.linalg as spla
+
+    rows, m = Js.shape
+    K = sp.bmat([[sp.identity(rows), Js], [Js.T, None]], format="csc")
+    try:
+        with np.errstate(all="ignore"):
+            sol = spla.splu(K).solve(np.concatenate([rhs, np.zeros(m)]))
+    except RuntimeError:
+        return None
+    dz = sol[rows:]
+    if not np.all(np.isfinite(dz)):
+        return None
+    normal = Js.T @ (rhs - Js @ dz)
+    if np.max(np.abs(normal), initial=0.0) > 1e-10 * max(np.max(np.abs(rhs), initial=0.0), 1e-300):
+        return None
+    return dz
 
 
 def _norm(eqs, F) -> float:
@@ -196,11 +250,11 @@ def _newton(eqs, z, lam):
     F, J = eqs.residual(z, lam)
     r = _norm(eqs, F)
     for _ in range(NEWTON_ITER):
-        dz, null, rank = eqs.step(F, J)
+        dz, rank = eqs.step(F, J)
         if eqs.laws is None:                      # linear: the step is exact (and refined once)
             z = z + dz
             F, J = eqs.residual(z, lam)
-            dz, _, _ = eqs.step(F, J)
+            dz, _ = eqs.step(F, J)
             z = z + dz
             F, _ = eqs.residual(z, lam)
             return z, True, F
@@ -226,7 +280,7 @@ def _polish(eqs, z, F, J, lam, steps=2):
     zero, a velocity at rest, then comes out as rounding noise, not as Newton's tolerance)."""
     r = _norm(eqs, F)
     for _ in range(steps):
-        dz, _, _ = eqs.step(F, J)
+        dz, _ = eqs.step(F, J)
         Ft, Jt = eqs.residual(z + dz, lam)
         rt = _norm(eqs, Ft)
         if not rt < r:

@@ -62,19 +62,27 @@ def _inconsistent(net, eqs, w, system):
 
 
 def solve_mode(net, modes):
-    """The static solution in one mode configuration: (eqs, z, residual norm, w, F)."""
+    """The static solution in one mode configuration: (eqs, z, residual norm, w, right)
+    with w the left null direction carrying the residual (zeros when none) and right the
+    right null basis (the directions the equations leave free); the SVD that gives them
+    only where the solve found a rank deficiency or a residual."""
     from .assemble import assemble
 
     system = assemble(net, [], (), modes or None)
     eqs = Equations(net, system)
-    if eqs.m > MAX_DENSE:
-        raise SimulationError(f"the operating point of {eqs.m} unknowns: netsim solves the"
-                              f" static equations densely, up to {MAX_DENSE}")
     z, F = _solve_levels(eqs)
+    r = _norm(eqs, F)
     _, J = eqs.residual(z)
-    _, null, _ = eqs.step(F, J)
-    w, _ = _free_group(eqs, null, F)
-    return eqs, z, _norm(eqs, F), w, null
+    _, rank = eqs.step(F, J)
+    w, right = np.zeros(len(F)), np.zeros((eqs.m, 0))
+    if rank < eqs.m or r > 1e-9:
+        if eqs.m > MAX_DENSE:
+            raise SimulationError(f"the operating point of {eqs.m} unknowns has no unique"
+                                  " solution, and netsim analyses that (which bodies are"
+                                  f" free) densely only up to {MAX_DENSE} unknowns")
+        null, right = eqs.spaces(J)
+        w, _ = _free_group(eqs, null, F)
+    return eqs, z, r, w, right
 
 
 def _first_modes(net) -> dict:
@@ -165,7 +173,7 @@ def solve_static(net) -> Static:
         if key in seen:
             break
         seen.add(key)
-        eqs, z, r, w, null = solve_mode(net, modes)
+        eqs, z, r, w, right = solve_mode(net, modes)
         if r > 1e-9:
             change = _release(net, eqs, w, modes)
             if not change:
@@ -179,25 +187,20 @@ def solve_static(net) -> Static:
             continue
         change = _flips(net, eqs, z, modes)
         if not change:
-            return _result(net, eqs, z, modes, null)
+            return _result(net, eqs, z, modes, right)
         modes.update(change)
     raise SimulationError("the operating point: no consistent set of modes for "
                           + ", ".join(modes) + " (solve, check and flip cycled)")
 
 
-def _result(net, eqs, z, modes, null) -> Static:
-    """The Static of a solved configuration; the right null space names the free values."""
+def _result(net, eqs, z, modes, right) -> Static:
+    """The Static of a solved configuration; the right null basis names the free values."""
     s = eqs.s
-    _, J = eqs.residual(z)
-    Js = eqs.rs[:, None] * J
-    sv = np.linalg.svd(Js, compute_uv=False)
     free = []
-    if sv.size and np.sum(sv > sv[0] * max(Js.shape) * 1e-13) < eqs.m:
-        _, sv2, Vt = np.linalg.svd(Js)
-        rank = int(np.sum(sv2 > sv2[0] * max(Js.shape) * 1e-13))
-        nul = np.max(np.abs(Vt[rank:]), axis=0)
+    if right.shape[1]:
         names = list(s.names) + [f"x({nd})" for nd in eqs.xn]
-        free = [names[i] for i in np.flatnonzero(nul > 1e-8)]
+        big = np.max(np.abs(right), axis=1)
+        free = [names[i] for i in np.flatnonzero(big > 1e-8 * max(np.max(big), 1e-300))]
     X = {nd: float(z[eqs.n + k]) for k, nd in enumerate(eqs.xn)}
     out = Static(net, s, z[: eqs.n].copy(), X, dict(modes), free)
     if s.laws is not None:
