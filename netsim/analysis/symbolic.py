@@ -246,10 +246,16 @@ def symbolic_transfer_function(net, input=None, output=None, *, input_as: str = 
 
     Parameters are as for `netsim.analysis.freq.transfer_function`; `slopes` (a linearised
     network's, `netsim.analysis.linearise.Linearisation.symbols`) maps a law element to its
-    slope's symbol text and value: G(s) is written in ``dF_K1/dx`` there.
+    slope's symbol text and value: G(s) is written in ``dF_K1/dx`` there. A network with laws
+    or switched elements is linearised at its operating point first, as `transfer_function`
+    does.
     """
     from .drive import drive_label as _drive_label, output_probe as _resolve, pick_source
+    from .linearise import linear_io
 
+    lin, net, input, output = linear_io(net, None, input, output, pos)   # (laws, switched)
+    if lin is not None and slopes is None:
+        slopes = lin.symbols()
     src, _j = pick_source(net, input, pos)
     probe = _resolve(net, output, pos, src)
     name = "s"

@@ -340,3 +340,18 @@ def test_the_api_linearises_at_the_operating_point():
     w = 2 * math.pi
     assert abs(H[0, 0]) == pytest.approx(1 / abs(slope - M * w * w), rel=1e-10)
     assert src.name == "F" and probes[0].text == "x(body)"
+
+
+def test_symbolic_of_the_netlists_network_uses_the_slope():
+    """symbolic_transfer_function of a law network: linearised at its operating point, the
+    slope a symbol dF_K1/dx whose value is the exact slope there (k + 3·k3·d0²)."""
+    import sympy as sp
+
+    from netsim.analysis.symbolic import symbolic_transfer_function
+
+    net = netsim.loads(DUFFING)
+    st = symbolic_transfer_function(net, output="x(body)")
+    sym = sp.Symbol("dF_K1/dx", positive=True)
+    assert sp.simplify(st.den - (sp.Symbol("m", positive=True) * st.s ** 2 + sym)) == 0
+    assert st.values[sym] == pytest.approx(K + 3 * K3 * d0_duffing() ** 2, rel=1e-10)
+    assert st.check(transfer_function(net, output="x(body)")) < 1e-12
