@@ -9,6 +9,8 @@ across difference and vice versa, so probes pair one to one; the generated netli
 
 Which type maps to which, and the units of the factors written, come from the library
 (`netsim.analogies.tables`); the text that reads back exactly from `netsim.analogies.yamltext`.
+Laws (extension B4) map to their analog type's law under mobility, and what has no analog
+(switched elements; nonlinear laws under impedance) is refused: `netsim.analogies.law_dual`.
 """
 from __future__ import annotations
 
