@@ -258,3 +258,49 @@ def test_friction_that_cannot_hold_the_load_slides_forever():
                  "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 5 N}}")
     op = operating_point(net)
     assert op.modes == {"Fr": "stuck"} and op.through["f(Fr)"] == pytest.approx(5.0, rel=1e-12)
+
+
+def test_rotational_keys_are_the_domain_symbols():
+    op = operating_point(net_of(
+        "  J: {type: inertia, nodes: [s], J: 0.1 kg*m^2}\n"
+        "  K: {type: torsion_spring, nodes: [s, ground], k: 50 N*m/rad}\n"
+        "  T: {type: torque_source, nodes: [ground, s], waveform: {shape: constant, value: 2 N*m}}",
+        domain="rotational"))
+    assert op.across == {"w(s)": 0.0}
+    assert op.integral["phi(s)"] == pytest.approx(2.0 / 50.0, rel=1e-12)
+    assert op.through["tau(K)"] == pytest.approx(2.0, rel=1e-12)
+    assert op.units["phi(s)"] == "rad" and op.units["tau(K)"] == "N*m"
+
+
+@pytest.mark.parametrize("volts, mode", [(5.0, "on"), (-5.0, "off")])
+def test_ideal_diode_conducts_or_blocks(volts, mode):
+    op = operating_point(net_of(
+        f"  V1: {{type: voltage_source, nodes: [in, ground], waveform: {{shape: constant, value: {volts} V}}}}\n"
+        "  D1: {type: diode, nodes: [in, a], vf: 0.7 V}\n"
+        "  R1: {type: resistor, nodes: [a, ground], R: 1 kohm}", domain="electrical"))
+    i = max(volts - 0.7, 0.0) / 1000.0            # on: v(a) = V − vf; off: no current
+    assert op.modes == {"D1": mode}
+    assert op.through["i(D1)"] == pytest.approx(i, rel=1e-12, abs=0)
+    assert op.across["v(a)"] == pytest.approx(1000.0 * i, rel=1e-12, abs=0)
+
+
+def test_switch_by_its_waveform_at_zero():
+    op = operating_point(net_of(
+        "  V1: {type: voltage_source, nodes: [in, ground], waveform: {shape: constant, value: 5 V}}\n"
+        "  SW: {type: switch, nodes: [in, a], closed: {shape: step, at: 1 s, value: 1}}\n"
+        "  R1: {type: resistor, nodes: [a, ground], R: 1 kohm}", domain="electrical"))
+    assert op.modes == {"SW": "open"} and op.through["i(SW)"] == 0.0
+
+
+def test_hardening_law_against_a_stop_against_brentq():
+    op = operating_point(net_of(
+        "  M: {type: mass, nodes: [a], m: 2 kg}\n"
+        "  K: {type: spring, nodes: [a, ground], force: k1*x + k3*x^3}\n"
+        "  S: {type: stop, nodes: [a, ground], k: 1e5 N/m, lower: -5 mm}\n"
+        "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: -19.62 N}}",
+        "{k1: 400 N/m, k3: 2e6 N/m^3}"))
+    d = brentq(lambda x: 400 * x + 2e6 * x ** 3 + 1e5 * (x + 5e-3) + 19.62, -1.0, -5e-3,
+               xtol=1e-16, rtol=1e-15)
+    assert op.modes == {"S": "contact"}
+    assert op.integral["x(a)"] == pytest.approx(d, rel=1e-10)
+    assert op.law_slopes["K"] == pytest.approx(400 + 6e6 * d * d, rel=1e-9)
