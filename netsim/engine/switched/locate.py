@@ -92,7 +92,7 @@ def _root(f, a, b, fa, tol_t):
     fb = f(b)
     if fb <= 0.0:
         return b
-    if fa > 0.0:
+    if fa > 0.0 or f(a) > 0.0:      # (the knot's value ≤ 0, its re-evaluation above by rounding)
         return a
     return brentq(f, a, b, xtol=tol_t, rtol=4 * np.finfo(float).eps, maxiter=200)
 
