@@ -201,6 +201,8 @@ def _result(net, eqs, z, modes, right) -> Static:
         names = list(s.names) + [f"x({nd})" for nd in eqs.xn]
         big = np.max(np.abs(right), axis=1)
         free = [names[i] for i in np.flatnonzero(big > 1e-8 * max(np.max(big), 1e-300))]
+    z = z.copy()       # rounding noise of an exact zero (a velocity at rest) made that zero
+    z[np.abs(z) <= 1e-15 * np.max(np.abs(z), initial=0.0)] = 0.0
     X = {nd: float(z[eqs.n + k]) for k, nd in enumerate(eqs.xn)}
     out = Static(net, s, z[: eqs.n].copy(), X, dict(modes), free)
     if s.laws is not None:
