@@ -135,7 +135,9 @@ def _flips(net, eqs, z, modes) -> dict:
             if mode == "stuck" and abs(j) > v["static"] * (1 + 1e-12):
                 out[name] = "sliding+" if j > 0 else "sliding-"
             elif mode.startswith("sliding") and dv * (1 if mode == "sliding+" else -1) <= 0:
-                out[name] = "stuck"
+                small = 1e-12 * max(1.0, abs(dv))
+                out[name] = ("stuck" if abs(dv) <= small else   # it slides the other way
+                             "sliding-" if mode == "sliding+" else "sliding+")
         elif el.kind == DIODE:
             if mode == "off" and dv > v["vf"] * (1 + 1e-12) + 1e-15:
                 out[name] = "on"
@@ -160,6 +162,11 @@ def _release(net, eqs, w, modes) -> dict:
             out[name] = "contact+" if math.isfinite(v["upper"]) else "contact-"
         elif el.kind == DIODE and mode == "off":
             out[name] = "on"
+    index = {nm: i for i, nm in enumerate(eqs.s.names)}
+    for name, mode in modes.items():      # a stuck friction whose row carries the residual: a
+        row = index.get(f"f({name})")     # belt under it moves on, so it slides
+        if mode == "stuck" and row is not None and abs(w[row]) > 1e-6:
+            out[name] = "sliding+"
     return out
 
 

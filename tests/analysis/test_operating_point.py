@@ -304,3 +304,16 @@ def test_hardening_law_against_a_stop_against_brentq():
     assert op.modes == {"S": "contact"}
     assert op.integral["x(a)"] == pytest.approx(d, rel=1e-10)
     assert op.law_slopes["K"] == pytest.approx(400 + 6e6 * d * d, rel=1e-9)
+
+
+def test_mass_on_a_moving_belt_held_by_a_spring_slides_steadily():
+    op = operating_point(net_of(
+        "  Vb: {type: velocity_source, nodes: [belt, ground], waveform: {shape: constant, value: 0.5 m/s}}\n"
+        "  M: {type: mass, nodes: [a], m: 1 kg}\n"
+        "  Fr: {type: friction, nodes: [a, belt], coulomb: 2 N, b: 4 N*s/m}\n"
+        "  K: {type: spring, nodes: [a, ground], k: 100 N/m}"))
+    # v_rel = v(a) − v(belt) = −0.5 m/s: f = −F_c + b·v_rel = −4 N; the spring holds it
+    assert op.modes == {"Fr": "sliding"}
+    assert op.through["f(Fr)"] == pytest.approx(-4.0, rel=1e-12)
+    assert op.integral["x(a)"] == pytest.approx(0.04, rel=1e-12)
+    assert op.across["v(belt)"] == 0.5 and "x(belt)" not in op.integral
