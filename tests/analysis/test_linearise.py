@@ -355,3 +355,43 @@ def test_symbolic_of_the_netlists_network_uses_the_slope():
     assert sp.simplify(st.den - (sp.Symbol("m", positive=True) * st.s ** 2 + sym)) == 0
     assert st.values[sym] == pytest.approx(K + 3 * K3 * d0_duffing() ** 2, rel=1e-10)
     assert st.check(transfer_function(net, output="x(body)")) < 1e-12
+
+
+RC_LAW = """
+netsim: 1
+name: rc_law
+domain: electrical
+parameters: {C0: 1 uF, c3: 2e-7 A*s/V^3, L0: 1 mH, a3: 5e3 A/Wb^3}
+elements:
+  Vs: {type: voltage_source, nodes: [in, ground], waveform: 2 V}
+  R1: {type: resistor, nodes: [in, a], R: 1 kohm}
+  C1: {type: capacitor, nodes: [a, ground], charge: C0*v + c3*v^3}
+  R2: {type: resistor, nodes: [in, b], R: 10 ohm}
+  L1: {type: inductor, nodes: [b, ground], current: x/L0 + a3*x^3}
+probes: [v(a), v(b)]
+"""
+
+
+def test_charge_and_flux_laws():
+    """A capacitor's charge law gives C = dQ/dv (p = C), an inductor's current law of the
+    flux linkage λ gives L = 1/(di/dλ) (p = L): the poles −1/(R1·C) and −R2/L."""
+    net = netsim.loads(RC_LAW)
+    v0, lam0 = 0.7, 0.03                     # any point: the slopes are taken there
+    lin = linearise(net, RestPoint(law_args={"C1": v0, "L1": lam0}))
+    c = 1e-6 + 3 * 2e-7 * v0 ** 2
+    ell = 1 / (1 / 1e-3 + 3 * 5e3 * lam0 ** 2)
+    assert lin.net.elements["C1"].kind == kinds.A and lin.net.elements["L1"].kind == kinds.T
+    assert lin.slopes["C1"][0] == "dQ_C1/dv" and lin.slopes["L1"][0] == "dI_L1/dx"
+    got = np.sort(np.array([m.pole.real for m in modes(lin.net)]))
+    np.testing.assert_allclose(got, np.sort([-1 / (1e3 * c), -10 / ell]), rtol=1e-12)
+
+
+def test_charge_and_flux_laws_at_the_operating_point():
+    """At DC the capacitor holds v = 2 V (no current through R1) and the inductor carries
+    i0 = 2 V/10 Ω = 0.2 A, its flux λ0 from brentq on λ/L0 + a3·λ³ = i0 (solver: 1e-10)."""
+    net = netsim.loads(RC_LAW)
+    lam0 = brentq(lambda x: x / 1e-3 + 5e3 * x ** 3 - 0.2, 0.0, 1.0, xtol=1e-17, rtol=1e-15)
+    c = 1e-6 + 3 * 2e-7 * 2.0 ** 2
+    ell = 1 / (1 / 1e-3 + 3 * 5e3 * lam0 ** 2)
+    got = np.sort(np.array([m.pole.real for m in modes(net)]))
+    np.testing.assert_allclose(got, np.sort([-1 / (1e3 * c), -10 / ell]), rtol=1e-10)
