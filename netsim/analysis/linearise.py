@@ -88,7 +88,8 @@ class Linearisation:
         items = []
         for name, (sym, s, unit) in self.slopes.items():
             var, z, zunit = self.args.get(name, ("", None, ""))
-            arg = [f"{var} = {z:.6g} {zunit}".rstrip()] if self.at != "rest" and z is not None else []
+            shown = self.at != "rest" and z is not None
+            arg = [f"{var} = {z:.6g} {zunit}".rstrip()] if shown else []
             items.append(f"{name} " + ", ".join(arg + [f"{sym} = {s:.6g} {unit}".rstrip()]))
         items += [f"{name} {mode}" for name, mode in self.modes.items()]
         where = "the operating point" if self.at == "operating_point" else "rest"
@@ -111,11 +112,12 @@ class Linearisation:
         contact: spring ∥ damper) would read one of them only: an input error."""
         ref = probe.ref
         if ref.letter in "fxa" and not ref.is_node and ref.targets[0] in self.split:
-            name = ref.targets[0]
+            name, other = ref.targets[0], self.split[ref.targets[0]]
+            a, b = (self.net.elements[n].etype.name for n in (name, other))
             raise InputError(f"probe {probe.text}: at this point {name} is linearised as a"
-                             f" spring {name} ∥ a damper {self.split[name]}, so its"
-                             f" {ref.letter}(...) is the sum of two elements' probes",
-                             pos or probe.pos, "probe the nodes across it instead")
+                             f" {a} {name} ∥ a {b} {other}, so its {ref.letter}(...) is the"
+                             " sum of two elements' probes", pos or probe.pos,
+                             "probe the nodes across it instead")
 
 
 def needs_linearising(net) -> bool:
