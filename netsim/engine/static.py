@@ -245,6 +245,23 @@ def _norm(eqs, F) -> float:
     return float(np.max(np.abs(eqs.rs * F)) / scale) if F.size else 0.0
 
 
+class NewtonFailure(SimulationError):
+    """Newton (damped, with source stepping) found no root: the message names the laws on
+    the nodes where the residual stayed (all the laws when it cannot tell)."""
+
+    def __init__(self, eqs, F):
+        res = np.abs(eqs.rs * F)
+        bad = {eqs.what[r][2:-1] for r in np.argsort(-res)[:5] if res[r] > 1e-9
+               and r < len(eqs.net.nodes)}
+        laws = eqs.laws.names if eqs.laws is not None else []
+        near = [nm for nm in laws if bad & set(eqs.net.elements[nm].nodes)] or list(laws)
+        super().__init__("the operating point: Newton did not converge (with damping and"
+                         " source stepping); the laws of " + (", ".join(near[:5]) or "?") +
+                         " kept it from converging",
+                         hint="check that each law has an equilibrium under the sources (a"
+                              " softening or saturating law may give way under the load)")
+
+
 def _newton(eqs, z, lam):
     """Damped Newton at source level lam from z: (z, converged, F)."""
     F, J = eqs.residual(z, lam)
@@ -286,7 +303,7 @@ def _polish(eqs, z, F, J, lam, steps=2):
         if not rt < r:
             break
         z, F, J, r = z + dz, Ft, Jt, rt
-    return z, True, F
+    return z, r <= 1e-9, F      # (stagnated above that: no root here, not converged)
 
 
 def _solve_levels(eqs):
@@ -306,15 +323,7 @@ def _solve_levels(eqs):
         else:
             dlam *= 0.25
     if not ok or lam < 1.0:
-        worst = []
-        if eqs.laws is not None:
-            res = np.abs(eqs.rs * F)[eqs.laws.rows]
-            worst = [eqs.laws.names[k] for k in np.argsort(-res)[:5]]
-        raise SimulationError("the operating point: Newton did not converge (with damping and"
-                              " source stepping); the laws of " + ", ".join(worst or ["?"]) +
-                              " kept it from converging",
-                              hint="check that each law has an equilibrium under the sources"
-                                   " (a softening law may give way under the load)")
+        raise NewtonFailure(eqs, F)
     return z, F
 
 

@@ -16,10 +16,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.sparse as sp
 
 from ..errors import SimulationError
 from ..model.kinds import DIODE, FRICTION, KINDS, STOP, SWITCH
-from .static import MAX_DENSE, Equations, Static, _norm, _solve_levels, start_state
+from .static import MAX_DENSE, Equations, NewtonFailure, Static, _norm, _solve_levels, start_state
 
 
 def _free_group(eqs, null, F):
@@ -70,7 +71,11 @@ def solve_mode(net, modes):
 
     system = assemble(net, [], (), modes or None)
     eqs = Equations(net, system)
-    z, F = _solve_levels(eqs)
+    try:
+        z, F = _solve_levels(eqs)
+    except NewtonFailure:
+        _structural(eqs)
+        raise
     r = _norm(eqs, F)
     _, J = eqs.residual(z)
     _, rank = eqs.step(F, J)
@@ -83,6 +88,27 @@ def solve_mode(net, modes):
         null, right = eqs.spaces(J)
         w, _ = _free_group(eqs, null, F)
     return eqs, z, r, w, right
+
+
+def _structural(eqs) -> None:
+    """Where Newton failed: the SimulationError of a network that has no equilibrium
+    whatever its laws' slopes (a free body under a net force), found with every law's slope
+    replaced by a generic positive value; nothing when such slopes give a solution (then
+    the laws are to blame)."""
+    if eqs.m > MAX_DENSE or eqs.laws is None:
+        return
+    rng = np.random.default_rng(12345)
+    slopes = rng.uniform(0.5, 2.0, eqs.laws.count) / np.maximum(eqs.rs[eqs.laws.rows], 1e-300)
+    Jl = eqs.laws.jacobian(slopes).toarray()
+    J = eqs.A.toarray()
+    J[: eqs.n, : eqs.n] -= Jl
+    J = sp.csr_matrix(J)
+    z, _ = eqs.step(-eqs.b, J)                  # a step from 0: J·z = b in least squares
+    F = J @ z - eqs.b
+    if _norm(eqs, F) > 1e-9:
+        null, _ = eqs.spaces(J)
+        w, _ = _free_group(eqs, null, F)
+        raise _inconsistent(eqs.net, eqs, w, eqs.s)
 
 
 def _first_modes(net) -> dict:

@@ -317,3 +317,28 @@ def test_mass_on_a_moving_belt_held_by_a_spring_slides_steadily():
     assert op.through["f(Fr)"] == pytest.approx(-4.0, rel=1e-12)
     assert op.integral["x(a)"] == pytest.approx(0.04, rel=1e-12)
     assert op.across["v(belt)"] == 0.5 and "x(belt)" not in op.integral
+
+
+def test_a_law_that_cannot_carry_the_load_is_named():
+    net = net_of("  M: {type: mass, nodes: [a], m: 1 kg}\n"
+                 "  K: {type: spring, nodes: [a, ground], force: f0*tanh(x/x0)}\n"
+                 "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 5 N}}",
+                 "{f0: 1 N, x0: 1 mm}")                 # the spring gives at most 1 N
+    with pytest.raises(SimulationError, match=r"Newton did not converge .* the laws of K kept it"):
+        operating_point(net)
+    op = operating_point(net_of(
+        "  M: {type: mass, nodes: [a], m: 1 kg}\n"
+        "  K: {type: spring, nodes: [a, ground], force: f0*tanh(x/x0)}\n"
+        "  W: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 0.999 N}}",
+        "{f0: 1 N, x0: 1 mm}"))                         # near saturation: source stepping's case
+    assert op.integral["x(a)"] == pytest.approx(1e-3 * math.atanh(0.999), rel=1e-10)
+
+
+def test_free_body_beside_a_law_is_said_as_such():
+    net = net_of("  M1: {type: mass, nodes: [a], m: 1 kg}\n"
+                 "  F: {type: force_source, nodes: [ground, a], waveform: {shape: constant, value: 5 N}}\n"
+                 "  K: {type: spring, nodes: [b, ground], force: k1*x + k3*x^3}\n"
+                 "  G: {type: force_source, nodes: [ground, b], waveform: {shape: constant, value: 1 N}}",
+                 "{k1: 400 N/m, k3: 2e6 N/m^3}")
+    with pytest.raises(SimulationError, match=r"M1 is free under a net force of 5 N"):
+        operating_point(net)
