@@ -74,76 +74,71 @@ def test_check_and_run(name, tmp_path):
 BUMP = dict(m=100.0, k=1e4, ks=1.5e5, bs=2400.0, g=0.03, v0=0.5)
 
 
+W0 = math.sqrt(BUMP["k"] / BUMP["m"])                                   # free
+SIG = BUMP["bs"] / (2 * BUMP["m"])                                       # in contact
+WD = math.sqrt((BUMP["k"] + BUMP["ks"]) / BUMP["m"] - SIG * SIG)
+
+
+def free(x0, v0, s):
+    """x, v at s after (x0, v0) on the spring alone (numpy or floats)."""
+    return (x0 * np.cos(W0 * s) + v0 / W0 * np.sin(W0 * s),
+            -x0 * W0 * np.sin(W0 * s) + v0 * np.cos(W0 * s))
+
+
+def contact(x0, v0, xe, s):
+    """x, v at s after (x0, v0) in contact: y = x − xe a damped oscillation."""
+    y0, e, c, sn = x0 - xe, np.exp(-SIG * s), np.cos(WD * s), np.sin(WD * s)
+    b = (v0 + SIG * y0) / WD
+    return xe + e * (y0 * c + b * sn), e * ((b * WD - SIG * y0) * c - (y0 * WD + SIG * b) * sn)
+
+
 def bump_reference(t_stop):
-    """[(t_contact, t_release, side, v_release)], and x(t), v(t) of the piecewise closed form."""
-    m, k, ks, bs, g = (BUMP[n] for n in ("m", "k", "ks", "bs", "g"))
-    w0 = math.sqrt(k / m)
-    sig = bs / (2 * m)
-    wd = math.sqrt((k + ks) / m - sig * sig)
-    pieces, hits = [], []                  # pieces: (t0, kind, x0, v0, side)
+    """The hits [(t_contact, t_release, side, v_release)] and the pieces [(t0, f(s) -> (x, v))]
+    of the piecewise closed form."""
+    k, ks, bs, g = (BUMP[n] for n in ("k", "ks", "bs", "g"))
+    pieces, hits = [], []
     t, x, v = 0.0, 0.0, BUMP["v0"]
     while t < t_stop:
         # free: x = R cos(w0 τ − φ); outward through +g at θ = −acos(g/R), through −g at π − acos
-        R, phi = math.hypot(x, v / w0), math.atan2(v / w0, x)
-        pieces.append((t, "free", x, v, 0))
+        R, phi = math.hypot(x, v / W0), math.atan2(v / W0, x)
+        pieces.append((t, lambda s, x=x, v=v: free(x, v, s)))
         if R <= g:
             break
         cands = []
         for side, th in ((1, -math.acos(g / R)), (-1, math.pi - math.acos(g / R))):
-            tau = (th + phi) % (2 * math.pi) / w0
+            tau = (th + phi) % (2 * math.pi) / W0
             if tau < 1e-12:                 # leaving that side (a release is inside the range)
-                tau += 2 * math.pi / w0
+                tau += 2 * math.pi / W0
             cands.append((tau, side))
         tau, side = min(cands)
         tc = t + tau
-        x, v = side * g, -R * w0 * math.sin(w0 * tau - phi)
-        # contact: y = x − x_e, a damped oscillator; release where the stop's force is 0 again
-        xe = side * ks * g / (k + ks)
-        y0, dy0 = x - xe, v
+        x, v = free(x, v, tau)
+        xe = side * ks * g / (k + ks)       # contact: release where the stop's force is 0 again
 
-        def xv(s, y0=y0, dy0=dy0, xe=xe):
-            e, c, sn = math.exp(-sig * s), math.cos(wd * s), math.sin(wd * s)
-            b = (dy0 + sig * y0) / wd
-            return xe + e * (y0 * c + b * sn), e * ((b * wd - sig * y0) * c - (y0 * wd + sig * b) * sn)
-
-        def force(s, side=side, xv=xv):
-            xs, vs = xv(s)
+        def force(s, side=side, x=x, v=v, xe=xe):
+            xs, vs = contact(x, v, xe, s)
             return side * (ks * (xs - side * g) + bs * vs)
-        grid = np.linspace(1e-9, math.pi / wd, 2001)
-        first = next(s for s in grid if force(s) <= 0)
+        first = next(s for s in np.linspace(1e-9, math.pi / WD, 2001) if force(s) <= 0)
         tr = brentq(force, 1e-9, first, xtol=1e-16, rtol=1e-15)
-        pieces.append((tc, "contact", x, v, side))
-        x, v = xv(tr)
+        pieces.append((tc, lambda s, x=x, v=v, xe=xe: contact(x, v, xe, s)))
+        x, v = contact(x, v, xe, tr)
         hits.append((tc, tc + tr, side, v))
         t = tc + tr
-    return hits, pieces, (w0, sig, wd)
+    return hits, pieces
 
 
-def bump_eval(pieces, consts, t):
+def bump_eval(pieces, t):
     """x(t), v(t) from the pieces."""
-    w0, sig, wd = consts
-    m, k, ks, g = BUMP["m"], BUMP["k"], BUMP["ks"], BUMP["g"]
     x, v = np.empty_like(t), np.empty_like(t)
-    for i, (t0, kind, x0, v0, side) in enumerate(pieces):
-        t1 = pieces[i + 1][0] if i + 1 < len(pieces) else np.inf
-        s = t[(t >= t0) & (t < t1)] - t0
-        if kind == "free":
-            xs, vs = x0 * np.cos(w0 * s) + v0 / w0 * np.sin(w0 * s), -x0 * w0 * np.sin(w0 * s) + v0 * np.cos(w0 * s)
-        else:
-            xe = side * ks * g / (k + ks)
-            y0, b = x0 - xe, (v0 + sig * (x0 - xe)) / wd
-            e, c, sn = np.exp(-sig * s), np.cos(wd * s), np.sin(wd * s)
-            xs = xe + e * (y0 * c + b * sn)
-            vs = e * ((b * wd - sig * y0) * c - (y0 * wd + sig * b) * sn)
-        x[(t >= t0) & (t < t1)], v[(t >= t0) & (t < t1)] = xs, vs
-    assert m > 0
+    for i, (t0, f) in enumerate(pieces):
+        sel = (t >= t0) & (t < (pieces[i + 1][0] if i + 1 < len(pieces) else np.inf))
+        x[sel], v[sel] = f(t[sel] - t0)
     return x, v
 
 
 def test_bump_stop_contacts_and_rebounds():
     res = simulate("bump_stop")
-    hits, pieces, consts = bump_reference(res.t[-1])
-    w0 = consts[0]
+    hits, pieces = bump_reference(res.t[-1])
     assert res.initial_modes == {"S": "free"}
     want = [(tc, "contact") for tc, _, _, _ in hits] + [(tr, "free") for _, tr, _, _ in hits]
     want = sorted(p for p in want if p[0] < res.t[-1])
@@ -151,18 +146,18 @@ def test_bump_stop_contacts_and_rebounds():
     assert [(e["element"], e["to"]) for e in res.events] == [("S", m) for _, m in want]
     for e, (t, _) in zip(res.events, want):
         assert e["t"] == pytest.approx(t, rel=TOL, abs=0), e
+    durations = [b["t"] - a["t"] for a, b in zip(res.events[::2], res.events[1::2])]
+    assert durations == pytest.approx([tr - tc for tc, tr, _, _ in hits][:len(durations)], rel=TOL)
     # the rebound velocity: netsim's free motion just after each release, carried back to it
     for tc, tr, side, vr in hits:
         if tr > res.t[-1] - 0.01:
             continue
         te = next(e["t"] for e in res.events if e["to"] == "free" and abs(e["t"] - tr) < 1e-6)
         i = int(np.searchsorted(res.t, te, "right"))
-        s = te - res.t[i]
-        xs, vs = res["x(mass)"][i], res["v(mass)"][i]
-        v_back = -xs * w0 * math.sin(w0 * s) + vs * math.cos(w0 * s)
+        v_back = free(res["x(mass)"][i], res["v(mass)"][i], te - res.t[i])[1]
         assert v_back == pytest.approx(vr, rel=TOL), (tr, v_back, vr)
         assert side * vr < 0 and abs(vr) < BUMP["v0"]            # it comes back, slower
-    x, v = bump_eval(pieces, consts, res.t)
+    x, v = bump_eval(pieces, res.t)
     assert rel_err(res["x(mass)"], x) < TOL
     assert rel_err(res["v(mass)"], v) < TOL
     f = res["f(S)"]
