@@ -22,8 +22,8 @@ Whatever else (KCL with D-kind through = across/p, laws h(across), sources) is t
 assembled G·x rows. The equations may have more rows than unknowns (loops of springs);
 they are solved by least squares on the equilibrated matrix (LAPACK's rank-revealing QR
 up to DENSE_STEP unknowns, the sparse LU of the augmented system [[I, J], [Jᵀ, 0]] beyond),
-with the laws' exact slopes (damped Newton, then source stepping when plain Newton fails). A residual that least
-squares cannot remove is no equilibrium: the left null vector says where (a free body
+with the laws' exact slopes (damped Newton, then source stepping when plain Newton
+fails). A residual that least squares cannot remove is no equilibrium: the left null vector says where (a free body
 under a net force; a velocity source across springs). Directions the equations leave
 free (a free body under zero net force: its position and velocity) take the smallest
 solution (minimum norm in the equilibrated unknowns): a free body stays at its rest place,
