@@ -23,8 +23,8 @@ assembled G·x rows. The equations may have more rows than unknowns (loops of sp
 they are solved by least squares on the equilibrated matrix (LAPACK's rank-revealing QR
 up to DENSE_STEP unknowns, the sparse LU of the augmented system [[I, J], [Jᵀ, 0]] beyond),
 with the laws' exact slopes (damped Newton, then source stepping when plain Newton
-fails). A residual that least squares cannot remove is no equilibrium: the left null vector says where (a free body
-under a net force; a velocity source across springs). Directions the equations leave
+fails). A residual that least squares cannot remove is no equilibrium: the left null
+vector says where (a free body under a net force; a velocity source across springs). Directions the equations leave
 free (a free body under zero net force: its position and velocity) take the smallest
 solution (minimum norm in the equilibrated unknowns): a free body stays at its rest place,
 at rest (`Static.free` names them).
@@ -101,8 +101,8 @@ def _x_nodes(net) -> list:
 
 
 class Equations:
-    """The static equations of one assembled system: F(z) = A·z − S·g(L·x) − λ·b, z = (x, X),
-    A sparse; `what` says what each row is about (for messages)."""
+    """The static equations of one assembled system: F(z) = A·z − S·g(L·x) − λ·b with
+    z = (x, X), A sparse; `what` says what each row is about (for messages)."""
 
     def __init__(self, net, system):
         self.net, self.s = net, system
@@ -355,7 +355,8 @@ def start_state(st, system, initial=()) -> tuple:
         elif nm.startswith("x(") and nm[2:-1] in X:
             x0[i] = X[nm[2:-1]]
     index = {nm: i for i, nm in enumerate(system.names)}
-    moved = {pr.ref.targets[0] for pr, _, _ in initial if pr.ref.letter == "x" and not pr.ref.element}
+    moved = {pr.ref.targets[0] for pr, _, _ in initial
+             if pr.ref.letter == "x" and not pr.ref.element}
     for el in st.net.elements.values():
         if moved & set(el.nodes) and el.kind in (T, LAW_T, STOP):
             d = X.get(el.nodes[0], 0.0) - X.get(el.nodes[1], 0.0)
