@@ -24,10 +24,10 @@ they are solved by least squares on the equilibrated matrix (LAPACK's rank-revea
 up to DENSE_STEP unknowns, the sparse LU of the augmented system [[I, J], [Jᵀ, 0]] beyond),
 with the laws' exact slopes (damped Newton, then source stepping when plain Newton
 fails). A residual that least squares cannot remove is no equilibrium: the left null
-vector says where (a free body under a net force; a velocity source across springs). Directions the equations leave
-free (a free body under zero net force: its position and velocity) take the smallest
-solution (minimum norm in the equilibrated unknowns): a free body stays at its rest place,
-at rest (`Static.free` names them).
+vector says where (a free body under a net force; a velocity source across springs).
+Directions the equations leave free (a free body under zero net force: its position and
+velocity) take the smallest solution (minimum norm in the equilibrated unknowns): a free
+body stays at its rest place, at rest (`Static.free` names them).
 
 Switched elements start in their most constrained mode (a stop in contact on the bound
 nearer rest, a friction stuck, a diode off, a switch by its waveform at 0) and are
