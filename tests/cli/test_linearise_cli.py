@@ -203,7 +203,8 @@ def test_at_takes_two_words(tmp_path, capsys):
     path = write(tmp_path, DUFFING)
     with pytest.raises(SystemExit) as exc:
         cli(capsys, "tf", path, "--at", "equilibrium")
-    assert exc.value.code == 2 and "choose from 'operating_point', 'rest'" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and "choose from 'operating_point', 'rest'" in err
 
 
 def test_rail_hardening_spring_at_the_gravity_point(tmp_path, capsys):
