@@ -55,6 +55,45 @@ class LawStepper(Stepper):
         self.rows = self.laws.rows
         self.jac_evals = self.newton_iters = 0
         self._x_guess = None
+        self._algebraic()
+
+    # -- dense output of the algebraic unknowns
+    def _algebraic(self):
+        """The algebraic equations (rows of E that are zero) and unknowns (its zero columns)
+        of a small index-1 system, for `project`; None where they do not pair up."""
+        self.alg = None
+        if not self.dense:
+            return
+        rows = np.flatnonzero(~np.any(self.Em != 0.0, axis=1))
+        cols = np.flatnonzero(~np.any(self.Em != 0.0, axis=0))
+        if not rows.size or rows.size != cols.size:
+            return
+        GA = self.Gm[np.ix_(rows, cols)]
+        # each law's part of J on them: e_row ⊗ L restricted (laws outside: zero)
+        at = {r: k for k, r in enumerate(rows)}
+        ML = np.zeros((len(self.rows), rows.size, cols.size))
+        for l, r in enumerate(self.rows):
+            if r in at:
+                ML[l, at[r]] = self.Lm[l, cols]
+        self.alg = (rows, cols, GA, ML)
+
+    def project(self, X, times):
+        """The algebraic unknowns of the states X (n × m, e.g. read from a step's collocation
+        polynomial) re-solved at their times, the others held: a source-driven algebraic node
+        between steps is then as exact as the interpolated stores, where the polynomial alone
+        misses a sine's curvature over a long step. X is changed in place."""
+        if self.alg is None or not X.size:
+            return X
+        rows, cols, GA, ML = self.alg
+        for _ in range(4):
+            F = self.f_stages(tuple(times), X)[rows]                    # (k, m): should be 0
+            _, dg = self.laws.batch.eval((self.Lm @ X).T)               # (m, n_laws)
+            JA = GA[None] - np.einsum("ml,lij->mij", dg, ML)
+            d = np.linalg.solve(JA, F.T[:, :, None])[:, :, 0].T          # J·Δ = f (J = −∂f)
+            X[cols] += d
+            if np.max(np.abs(d), initial=0.0) <= 1e-13 * max(np.max(np.abs(X[cols]), initial=0.0), 1e-300):
+                break
+        return X
 
     # -- the nonlinear system in the stepper's order
     def f(self, t, x, left=False):
@@ -172,6 +211,22 @@ def _law_sample(st, lawprobe, out, grid, g0, g1, t, h, x, w0, wc):
     out[:, g0:g1] += Cl @ (g[:, used].T - held)
 
 
+def _sample_projected(st, out, grid, g0, g1, step):
+    """Probe values at grid[g0:g1] from the step's collocation polynomial in full state, its
+    algebraic unknowns re-solved at each time (`LawStepper.project`)."""
+    from .radau5 import T
+
+    tq = grid[g0:g1]
+    W = np.column_stack([step.w0, step.wc.real, step.wc.imag])
+    Xn = np.column_stack([step.x, step.x[:, None] + W @ T.T])          # nodes 0, c1, c2, 1
+    Lg, dLg = lagrange((tq - step.t) / step.h)
+    X = st.project(Xn @ Lg, tq)
+    vals = st.Cx @ X
+    if st.Cd.nnz:
+        vals = vals + st.Cd @ ((Xn @ dLg) / step.h)
+    out[:, g0:g1] = vals + st.feedthrough(tq)
+
+
 def _law_list(laws) -> str:
     names = laws.names[:5]
     return ", ".join(names) + (" ..." if len(laws.names) > 5 else "")
@@ -198,9 +253,13 @@ def march(st, grid, t_stop, rtol, atol):
         while g1 < grid.size and grid[g1] <= hi:
             g1 += 1
         if g1 > gi:
-            _sample(st, out, grid, gi, g1, step.t, step.h, step.P, step.Q)
-            if lawprobe is not None:          # probes of a law's value: g of the argument's
-                _law_sample(st, lawprobe, out, grid, gi, g1, step.t, step.h, step.x, step.w0, step.wc)
+            if st.alg is not None:            # small: the full state, algebraic parts re-solved
+                _sample_projected(st, out, grid, gi, g1, step)
+            else:
+                _sample(st, out, grid, gi, g1, step.t, step.h, step.P, step.Q)
+                if lawprobe is not None:      # probes of a law's value: g of the argument's
+                    _law_sample(st, lawprobe, out, grid, gi, g1, step.t, step.h, step.x,
+                                step.w0, step.wc)
             now["gi"] = g1
 
     def advance(x, seg):
