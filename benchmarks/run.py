@@ -6,6 +6,12 @@ DC motors on gears, benchmarks/motors.py) — one command.
     python benchmarks/run.py --quick               # N <= 1000, 1 repeat (about a minute)
     python benchmarks/run.py --sizes 10,1000,10000 --repeat 3 --families ladder,chain
     python benchmarks/run.py --families motors --sizes 10,100,1000 --step-cost ''
+    python benchmarks/run.py --families cubic,diodes --sizes 10,100,1000 --step-cost ''
+    python benchmarks/run.py --families cubic --sizes 10000 --no-match --step-cost ''
+
+Nonlinear families (extension B, benchmarks/nonlinear.py; not run by default): `cubic`, a
+chain of masses with cubic springs (ngspice: B sources on flux integrators), and `diodes`, a
+diode-RC ladder (ngspice's diode model); their reference is scipy's Radau at rtol 1e-11.
 
 For each family and N it writes the same circuit as a netsim netlist and an ngspice deck
 (`netsim spice`'s of that netlist, benchmarks/out/), runs both as whole processes (`python -m netsim run X.yaml --out DIR
@@ -37,6 +43,7 @@ sys.path.insert(0, str(HERE))
 import numpy as np  # noqa: E402
 
 import circuits  # noqa: E402
+import nonlinear  # noqa: E402
 import reference  # noqa: E402
 
 OUT = HERE / "out"
@@ -45,6 +52,22 @@ NOISY = 0.20        # (max - min) / median above this marks a row as noisy
 
 def log(msg):
     print(msg, file=sys.stderr, flush=True)
+
+
+# ---------------------------------------------------------------- families
+class _Linear:
+    """The linear families (circuits.py, motors.py; reference.py: DOP853)."""
+    circuit = staticmethod(circuits.circuit)
+    netsim_netlist = staticmethod(circuits.netsim_netlist)
+    spice_deck = staticmethod(circuits.spice_deck)
+    cached = staticmethod(reference.cached)
+    grid = staticmethod(reference.grid)
+
+
+def family_module(family):
+    """Where a family's circuit, netlist, deck and reference come from: nonlinear.py for the
+    nonlinear families (cubic, diodes: Radau reference), circuits.py/reference.py otherwise."""
+    return nonlinear if family in nonlinear.FAMILIES else _Linear
 
 
 # ---------------------------------------------------------------- processes
@@ -96,7 +119,7 @@ def spread(xs):
 def bench_netsim(c, rtol, repeat, ref, grid):
     tag = f"{c.name}_rtol{rtol:g}"
     yaml_path = OUT / f"{tag}.yaml"
-    yaml_path.write_text(circuits.netsim_netlist(c, rtol))
+    yaml_path.write_text(family_module(c.family).netsim_netlist(c, rtol))
     res_dir = OUT / f"res_{tag}"
     res_dir.mkdir(exist_ok=True)
     walls, mems = [], []
@@ -131,7 +154,7 @@ def bench_ngspice(c, repeat):
     tag = f"{c.name}_ngspice"
     data = OUT / f"{tag}_tran.txt"        # the deck's wrdata file: STEM_tran.txt
     cir = OUT / f"{tag}.cir"
-    cir.write_text(circuits.spice_deck(c, str(OUT / tag), NGSPICE_SAVE[0]))
+    cir.write_text(family_module(c.family).spice_deck(c, str(OUT / tag), NGSPICE_SAVE[0]))
     walls, mems = [], []
     raw = None
     for r in range(repeat):
@@ -248,8 +271,9 @@ def main(argv=None):
     ap.add_argument("--sizes", default="10,100,1000,10000,100000",
                     help="comma-separated section counts N (default %(default)s)")
     ap.add_argument("--families", default="ladder,chain",
-                    help="ladder,chain,motors (default ladder,chain; motors: ngspice takes\n"
-                         " about 3 minutes at N = 1000 and grows faster than N)")
+                    help="ladder,chain,motors,cubic,diodes (default ladder,chain; motors: ngspice takes\n"
+                         " about 3 minutes at N = 1000 and grows faster than N; cubic, diodes: the\n"
+                         " nonlinear families, benchmarks/nonlinear.py)")
     ap.add_argument("--repeat", type=int, default=3, help="runs per measurement; medians (default 3)")
     ap.add_argument("--rtol", default="1e-4,1e-3", help="netsim rtol values, one row each (default %(default)s)")
     ap.add_argument("--quick", action="store_true", help="N <= 1000, --repeat 1, no per-step section")
@@ -294,12 +318,15 @@ def main(argv=None):
     report = {"machine": info, "args": vars(args), "rows": [], "step_cost": [], "reference_validation": []}
     if args.validate_reference:
         report["reference_validation"] = reference.validate(log=log)
+        if any(f in nonlinear.FAMILIES for f in families):
+            report["reference_validation"] += nonlinear.validate(log=log)
 
     for fam in families:
         spice_times = {}
         for n in sizes:
-            c = circuits.circuit(fam, n)
-            grid = reference.grid(c)
+            fm = family_module(fam)
+            c = fm.circuit(fam, n)
+            grid = fm.grid(c)
             log(f"{fam} N={n}:")
             srow, raw = {}, None
             if run_spice and n <= args.ngspice_max:
@@ -311,10 +338,10 @@ def main(argv=None):
             ref = None
             if n <= args.ref_max:
                 if raw is not None:
-                    ref, ref_own = reference.cached(c, raw[0], log=log)
+                    ref, ref_own = fm.cached(c, raw[0], log=log)
                     srow.update(ngspice_errors(raw, ref, ref_own, grid))
                 else:
-                    ref = reference.cached(c, log=log)
+                    ref = fm.cached(c, log=log)
             done = {}
             for rtol in rtols:
                 row = dict(family=fam, n=n, rtol=rtol, repeat=repeat, **srow)
@@ -330,7 +357,7 @@ def main(argv=None):
     if step_cost:
         import solvers
 
-        for fam in families:
+        for fam in (f for f in families if f not in nonlinear.FAMILIES):   # linear schemes only
             for n in step_cost:
                 report["step_cost"].append(solvers.step_cost(fam, n, rtols[0], OUT, log=log))
                 save(report)
@@ -354,7 +381,8 @@ def render(report):
              "(loosest rtol of 1e-3 ... 1e-8 with netsim err <= ngspice err); ratio = ngspice s / netsim s; "
              "errors: max |y - y_ref| over the probes / the largest probe peak, netsim's on its "
              "output grid, ngspice's at its own time points ('on grid': its points linearly "
-             "interpolated onto the output grid); reference: DOP853 rtol 1e-11 on the hand-derived ODE.", "", table(report["rows"])]
+             "interpolated onto the output grid); reference: DOP853 rtol 1e-11 on the hand-derived ODE "
+             "(the nonlinear families cubic and diodes: scipy's Radau at rtol 1e-11).", "", table(report["rows"])]
     if report["step_cost"]:
         import solvers
 
