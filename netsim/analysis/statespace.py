@@ -167,6 +167,11 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
         raise InputError(f"input_as must be 'drive' or 'waveform', not {input_as!r}", pos)
     if isinstance(derivative, bool) or not isinstance(derivative, int) or derivative < 0:
         raise InputError(f"derivative must be a whole number >= 0, not {derivative!r}", pos)
+    from .linearise import linearise_for
+
+    lin = linearise_for(net, None, pos)     # laws, switched elements: at the operating point
+    if lin is not None:
+        net = lin.net
     names = [input] if input is None or isinstance(input, str) else list(input)
     picked = [pick_source(net, nm, pos) for nm in names]
     if len({j for _, j in picked}) < len(picked):

@@ -82,7 +82,7 @@ def cmd_run(args) -> int:
         if kind != "transient":   # ac, transfer_function, modes
             from .freq import run_analysis
 
-            entry, text = run_analysis(net, kind, an, out_dir, args.plot, args.json)
+            entry, text = run_analysis(net, kind, an, out_dir, args.plot, args.json, at=args.at)
             report["analyses"][kind] = entry
             if not args.json:
                 print(text)
@@ -205,6 +205,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write a PNG of the probes (default DIR/NAME.png)")
     add_json(r)
     add_set(r)
+    r.add_argument("--at", choices=("operating_point", "rest"), default=None,
+                   help="linearise a network with laws or switched elements for its ac,"
+                        " transfer_function and modes analyses at its operating point (default)"
+                        " or at rest")
     r.add_argument("--probe", action="append", metavar="P", help="record this probe (repeatable);"
                    " replaces the netlist's probes")
     r.set_defaults(func=cmd_run)

@@ -172,7 +172,10 @@ def index_one(net) -> bool:
         from .pencil import index_one as pencil_index_one
 
         s = assemble(net, probes=[])        # (no probe integrals: they never feed back)
-        return pencil_index_one(s.E, s.G)
+        G = s.G
+        if s.laws is not None:              # a law's row as its slope at rest makes it
+            G = (G - s.laws.jacobian(s.laws.values(s.x0)[2])).tocsr()   # (B1: j − g(z))
+        return pencil_index_one(s.E, G)
     g = _Graph(net)
     labels = g.labels(_across_store)
     uf = UnionFind()

@@ -237,7 +237,7 @@ def _element() -> dict:
 
 
 def _analyses() -> dict:
-    """The `analyses:` mapping: transient, ac, transfer_function, modes."""
+    """The `analyses:` mapping: transient, ac, transfer_function, modes, operating_point."""
     from .analyses import ANALYSES, METHODS, TRANSIENT_KEYS
 
     from .freq_spec import AC_KEYS, TF_KEYS
@@ -266,7 +266,8 @@ def _analyses() -> dict:
     table = {"transient": fields(TRANSIENT_KEYS, ("stop",)),
              "ac": {"anyOf": [empty, fields(AC_KEYS)]},
              "transfer_function": {"anyOf": [empty, fields(TF_KEYS)]},
-             "modes": {"anyOf": [empty, fields(())]}}
+             "modes": {"anyOf": [empty, fields(())]},
+             "operating_point": {"anyOf": [empty, fields(())]}}
     return {"type": "object", "properties": {k: table.get(k, {}) for k in ANALYSES},
             "additionalProperties": False}
 

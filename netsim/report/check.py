@@ -59,7 +59,7 @@ def frequency_analyses(net):
     from ..model.freq_spec import check_spec
 
     for kind, an in net.analyses.items():
-        if kind != "transient":
+        if kind not in ("transient", "operating_point"):
             check_spec(net, kind, an.spec or {}, an.pos, pick_source)
 
 

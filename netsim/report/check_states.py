@@ -179,16 +179,14 @@ def mode_states(net, graph: dict) -> dict:
 
 def _start(net):
     """The configuration a switched network's transient starts in and its modes (contract
-    words): the engine's own start (`netsim.engine.switched.run.SwitchedRun`), for the
+    words): the engine's own start (`netsim.engine.switched.run.start_modes`), for the
     netlist's transient, or from rest without one."""
     from types import SimpleNamespace
 
-    from ..engine.switched.run import SwitchedRun
+    from ..engine.switched.run import start_modes
 
     tr = net.analyses.get("transient") or SimpleNamespace(initial=[], modes={}, stop=1.0)
-    run = SwitchedRun(net, tr)
-    cfg, _, _ = run._start()
-    return cfg, dict(run.initial_modes)
+    return start_modes(net, tr)
 
 
 def has_couplers(net) -> bool:

@@ -34,6 +34,7 @@ elements:
   R: {type: resistor, nodes: [e, f], R: 1 kohm}
   D: {type: diode, nodes: [f, g], vf: 0.7 V, r_on: 1 ohm}
   W: {type: switch, nodes: [g, ground], closed: {shape: step, at: 1 ms, value: 1}}
+  RG: {type: resistor, nodes: [g, ground], R: 1 Mohm}   # (D off, W open: g would float, exit 3)
   J: {type: inertia, nodes: [r], J: 1 kg*m^2}
   Q: {type: rotary_stop, nodes: [r, ground], k: 10 N*m/rad, b: 2 N*m*s/rad, lower: -2 deg, upper: 0.1}
   FR: {type: rotary_friction, nodes: [r, ground], coulomb: 1 N*m, static: 1.5 N*m}

@@ -53,7 +53,9 @@ class Scales:
         sc = px.copy()
         top = float(px.max(initial=0.0))
         for sel in self.groups:
-            g = float(px[sel].max(initial=0.0)) or top
+            g = float(px[sel].max(initial=0.0))
+            if g <= 1e-9 * top:          # a kind of state at rounding level only (velocities
+                g = top                  # at rest): held against the largest peak instead
             sc[sel] = np.maximum(px[sel], 1e-3 * g)
         stol = self.rtol * sc + self.atol + 1e-300
         pp = self.pp if p_new is None else np.maximum(self.pp, np.abs(p_new))

@@ -311,6 +311,17 @@ class SwitchedRun:
         self.out[:, lo:hi] = cfg.probe_values(Y[:, pos], te)
 
 
+def start_modes(net, tr):
+    """(configuration, modes in the contract's words) the transient `tr` of `net` starts in: given by `initial:
+    state(E)`, else from the initial values, then resolved at t = 0 (what `netsim check`
+    counts the states of)."""
+    run = SwitchedRun(net, tr)
+    run.configs.shared.update(t_stop=tr.stop, step=getattr(tr, "step", tr.stop / 1000),
+                              rtol=getattr(tr, "rtol", 1e-6), atol=getattr(tr, "atol", None))
+    cfg, _, _ = run._start()
+    return cfg, dict(run.initial_modes)
+
+
 def simulate_switched(net, tr, probes=None, progress=None):
     """`engine.transient.simulate_transient` for a network with switched elements: the
     TransientResult with `events` and `initial_modes`; `method` says what ran."""
