@@ -15,7 +15,8 @@ linkage) as unknowns, and one row per stored integral:
   pre-stress), so parallel springs share a load by stiffness;
 - a spring law's or a stop's deflection unknown d equals X(p) − X(n) (its law or its
   mode's row then gives the force);
-- a displacement source fixes X(p) − X(n) to its waveform at t = 0 (its velocity is held
+- a displacement source fixes X(p) − X(n) to 0, its waveform's value at t = 0 being the
+  rest place of its node, as in the transient (x(node) = x0 + ∫v) (its velocity is held
   at 0); a velocity source at 0 fixes it to 0; a transformer's across row holds for X too.
 
 Whatever else (KCL with D-kind through = across/p, laws h(across), sources) is the
@@ -76,8 +77,9 @@ def inputs_at_rest(system) -> tuple:
     u0, held = np.zeros(len(system.inputs)), {}
     for k, w in enumerate(system.inputs):
         if isinstance(w, Derived) and w.derivative:
-            if w.derivative == 1:
-                held[k] = w.gain * float(w.base(0.0))
+            if w.derivative == 1:       # displacements are measured from rest, as the
+                held[k] = 0.0           # transient's x(node) = x0 + ∫v: the source's own
+                                        # value at t = 0 is where its node rests
             continue
         u0[k] = float(w(0.0))
     return u0, held

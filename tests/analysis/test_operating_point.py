@@ -66,7 +66,7 @@ def test_rail_model_under_gravity_body_and_bogie_sags():
     net = loads(_rail_with(GRAVITY).replace("analyses:\n", "analyses:\n  operating_point: {}\n"))
     op = operating_point(net)
     m1, m2, k = 0.794, 0.748, 400.0
-    rail = net.elements["Y"].waveform(0.0)   # the crank-slider held at its t = 0 place
+    rail = 0.0       # the crank-slider held at its t = 0 place: its node's rest (x = x0 + ∫v)
     bogie = rail - (m1 + m2) * G / k
     body = bogie - m1 * G / k
     assert op.integral["x(rail)"] == pytest.approx(rail, rel=1e-12)
@@ -217,7 +217,7 @@ def test_equilibrium_start_stays_put_and_takes_values_on_top():
     net = loads(text)
     res = simulate_transient(net, net.analyses["transient"])
     m1, m2, k = 0.794, 0.748, 400.0
-    body = 0.01 - (m1 + m2) * G / k - m1 * G / k
+    body = -(m1 + m2) * G / k - m1 * G / k     # (the source's constant 0.01 m is its rest)
     col = res.probes.index("x(body)")
     assert np.max(np.abs(res.values[col] - body)) <= 1e-12 * abs(body)
     assert np.max(np.abs(res.values[res.probes.index("v(body)")])) <= 1e-12
