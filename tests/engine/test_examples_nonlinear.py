@@ -54,9 +54,7 @@ def simulate(name, probes=()):
     return netsim.simulate(net, probes=list(dict.fromkeys([p.text for p in net.probes] + list(probes))))
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(
-    strict=True, reason="the bridge: see BRIDGE_CRASH")) if n == "bridge_rectifier" else n
-    for n in SWITCHED + LAWS])
+@pytest.mark.parametrize("name", SWITCHED + LAWS)
 def test_check_and_run(name, tmp_path):
     """`netsim check` passes with no warning, `netsim run` exits 0; the file starts with a comment."""
     path = EXAMPLES / f"{name}.yaml"
@@ -272,11 +270,6 @@ def test_half_wave_rectifier():
     assert 0.4 < ripple < 0.5                              # the comment's 0.45 V
 
 
-BRIDGE_CRASH = ("engine.switched.locate._root trusts the knot's guard value fa ≤ 0 while f(0) "
-                "evaluates to +3.6e-15: brentq raises 'f(a) and f(b) must have different signs' "
-                "(an internal error of netsim run) on the second diode of a releasing pair")
-
-
 def bridge_run():
     """The bridge's result, its reference events [(diode, mode, t)] and output u(t)."""
     c, r, vf, roff = 470e-6, 1000.0, 0.7, 1e9
@@ -298,7 +291,6 @@ def pair_errors(res, want):
     return out
 
 
-@pytest.mark.xfail(strict=True, reason=BRIDGE_CRASH)
 def test_bridge_rectifier():
     """The output u = v(p,n) to 1e-9 of its peak (r_off counted: without its leak the closed
     form differs by 2e-8), each pair's change located to 1e-9 × stop (the first diode of it)."""
@@ -312,9 +304,9 @@ def test_bridge_rectifier():
     assert rel_err(res["i(RL)"], ref / 1000.0) < TOL
 
 
-@pytest.mark.xfail(strict=True, reason=BRIDGE_CRASH + "; then the pair's second diode is released "
-                   "3.0e-8 s (3e-7 × stop) after the first, where the closed form releases both "
-                   "at once (its current has a double zero there and turns negative)")
+@pytest.mark.xfail(strict=True, reason="the pair's second diode is released 3.0e-8 s (3e-7 × stop) "
+                   "after the first, where the closed form releases both at once: in the mode "
+                   "between, its current has a double zero there and turns negative")
 def test_bridge_pairs_change_together():
     res, want, _ = bridge_run()
     worst = max(max(p) for p in pair_errors(res, want))
@@ -382,14 +374,14 @@ def test_shockley_rectifier_against_ngspice(shockley, probe, tol):
         assert res[probe].max() > 1.0 and res[probe].min() == pytest.approx(-2.52e-9, rel=1e-6)
 
 
-@pytest.mark.xfail(strict=True, reason="the law stepper's output between its steps: v(a) (≈ v(in),"
-                   " a voltage source's node, while the diode blocks) is 9 mV (4e-4 of peak) off at "
-                   "any rtol: its steps grow long while the states are quiet, and the algebraic "
-                   "unknowns' interpolation is not held to rtol")
 def test_shockley_rectifier_anode_against_ngspice(shockley):
+    """The anode v(a) (the source's node less RS·i: quiet while the diode blocks, where the
+    stepper's steps grow long) against ngspice to 1e-5 of its peak (measured 3.1e-6), and the
+    source's node v(in) against its sine to 1e-12 between the steps too."""
     res, spice = shockley
     ref = np.interp(res.t, spice["time"], spice["v(a)"])
     assert rel_err(res["v(a)"], ref) < 1e-5
+    assert np.abs(res["v(in)"] - V * np.sin(W * res.t)).max() <= 1e-12 * V
 
 
 # ------------------------------------------------------------------------------ Duffing
