@@ -106,7 +106,12 @@ class LawStepper(Stepper):
         g, _ = self.laws.batch.eval((self.Lm @ X).T)
         out[self.rows, :] += g.T
         if self.inputs.waves:
-            U = np.column_stack([self.u(t, left and k == len(times) - 1) for k, t in enumerate(times)])
+            if len(times) == 1:
+                U = self.u(times[0], left)[:, None]
+            else:                       # all at once; a step's last stage may need a left limit
+                U = self.inputs.at(np.asarray(times, float), 0)
+                if left:
+                    U[:, -1] = self.u(times[-1], True)
             out += self.Bm @ U
         return out
 

@@ -20,11 +20,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 PER_PERIOD = 16          # detection knots per shortest period (eigen or drive)
 RAMP = 8.0               # the first knot after a restart at 1/(RAMP·max|λ|)
 XTOL = 1e-13             # events located to XTOL × stop in time
+MAX_KNOTS = 2 ** 16      # detection knots per output step a run may need (bounded work)
 
 
 def _frequencies(waves):
@@ -68,7 +68,14 @@ def knots(t, b, h, h0, grid, limit):
         return pts
     seg = grid[max(k - 1, 0): k + limit + 1]
     if seg.size >= 2:
-        n = max(1, int(np.ceil(np.diff(seg).max() / h * (1 - 1e-9))))
+        n = max(1, int(np.ceil(min(np.diff(seg).max() / h, 1e300) * (1 - 1e-9))))
+        if n > MAX_KNOTS:
+            from ...errors import SimulationError
+
+            raise SimulationError(
+                f"the detection of events would need {n:.3g} knots per output step (a spacing"
+                f" of {h:.3g} s, for the network's fastest source or mode): more than the"
+                f" {MAX_KNOTS} netsim allows", hint="a slower source, or a shorter step")
         fine = (seg[:-1, None] + np.diff(seg)[:, None] * (np.arange(n) / n)[None, :]).ravel()
         fine = np.append(fine, seg[-1])
     else:
@@ -94,6 +101,8 @@ def _root(f, a, b, fa, tol_t):
         return b
     if fa > 0.0 or f(a) > 0.0:      # (the knot's value ≤ 0, its re-evaluation above by rounding)
         return a
+    from scipy.optimize import brentq      # (lazily: scipy.optimize costs 0.3 s to import)
+
     return brentq(f, a, b, xtol=tol_t, rtol=4 * np.finfo(float).eps, maxiter=200)
 
 
@@ -137,6 +146,8 @@ def first_event(cfg, Y, ks, G, dG, funcs, tol_t):
         if up[j, i]:
             tau = _root(f, 0.0, float(h[i]), float(G[j, i]), tol_t)
         else:
+            from scipy.optimize import minimize_scalar
+
             res = minimize_scalar(lambda s: -f(s), bounds=(0.0, float(h[i])), method="bounded",
                                   options={"xatol": tol_t})
             if -res.fun <= 0.0:
