@@ -43,6 +43,9 @@ def test_every_method_runs_every_example(path, method):
     try:
         res = _run(path, method)
     except InputError as exc:   # a refusal with its reason is allowed, never a crash
+        if "cannot integrate switched elements" in str(exc) or \
+                "cannot integrate a network with laws" in str(exc):
+            return                  # extension B: only auto (and radau5, for laws) integrate them
         assert method in ("radau5", "trapezoid"), exc
         if "index-1" in str(exc):   # only where the exact reduction finds index > 1 too
             from netsim.engine.signals import prepare
