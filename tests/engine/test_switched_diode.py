@@ -120,3 +120,23 @@ def test_behind_a_transformer(tmp_path):
     ref = np.maximum(0.0, 2 * V * np.sin(W * res.t))
     assert np.max(np.abs(res["v(o)"] - ref)) <= 1e-9 * 2 * V
     assert [e["to"] for e in res.events][:3] == ["off", "on", "off"]
+
+
+def test_release_tangent_to_zero_is_no_chatter():
+    """A smoothing capacitor's diode releases where its off-mode voltage touches zero (a
+    double zero: value and rate 0, then falling): at every output step the diode stays off
+    (at step 0.05 ms this once read as chattering, exit 3). Reference: the half-wave
+    example's own events, at step 0.1 ms."""
+    from pathlib import Path
+
+    import netsim
+
+    path = Path(__file__).resolve().parents[2] / "netlists" / "examples" / "half_wave_rectifier.yaml"
+    text = path.read_text()
+    runs = []
+    for step in ("0.1 ms", "0.05 ms", "0.025 ms"):
+        net = netsim.loads(text.replace("step: 0.1 ms", f"step: {step}"), str(path))
+        runs.append(netsim.simulate(net).events)
+    for events in runs[1:]:
+        assert [(e["element"], e["to"]) for e in events] == [(e["element"], e["to"]) for e in runs[0]]
+        assert max(abs(a["t"] - b["t"]) for a, b in zip(events, runs[0])) < 1e-12

@@ -61,6 +61,13 @@ class Sampler:
             pick = np.argmin(rows[sel], axis=0)
             G[j] = rows[sel].min(axis=0)
             dG[j] = drows[sel][pick, np.arange(ks.size)]
+        # at the first knot (an instant just resolved) a rate within rounding of the terms it
+        # is made of is zero: a guard that touches zero there (a released diode's voltage,
+        # tangent to zero) is no graze
+        dseen = abs(cfg.gs.Cg) @ self.dxs
+        for j, g in enumerate(cfg.gs.guards):
+            if abs(dG[j, 0]) <= TOL * float(dseen[list(g.rows)].max(initial=0.0)):
+                dG[j, 0] = 0.0
         off = len(cfg.gs.guards)
         for j, el in enumerate(self.switches):
             s = 1.0 if cfg.modes[el.name] == "open" else -1.0
