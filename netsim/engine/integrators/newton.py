@@ -27,7 +27,7 @@ from ...errors import SimulationError
 from .linsolve import Factored, solver_name
 from .radau5 import RadauMarch, _sample, lagrange
 from .segments import piecewise
-from .sparse import Stepper
+from .sparse import PILOT, Stepper
 
 DENSE_MAX = 120        # up to this many unknowns: dense matrices and LAPACK
 MAX_OUT = 64           # the longest step, in output steps
@@ -167,9 +167,34 @@ class LawStepper(Stepper):
         grid = np.asarray(grid, float)
         with flush_subnormals() as self.ftz:
             t0 = _time.perf_counter()
-            out = march(self, grid, t_stop, rtol, atol or 0.0)
-            self.timing = {"march_s": _time.perf_counter() - t0}
+            seed = self.pilot_peaks(grid, t_stop)
+            t1 = _time.perf_counter()
+            out = march(self, grid, t_stop, rtol, atol or 0.0, seed)
+            self.timing = {"pilot_s": t1 - t0, "march_s": _time.perf_counter() - t1}
             return out
+
+    def pilot_peaks(self, grid, t_stop):
+        """(probe peaks, state peaks in this stepper's order) from the linear stepper's coarse
+        pilot pass on the network linearised at its start (each law by its slope there): the
+        scales the tolerances start from, as the linear march's, where running peaks alone
+        would hold the first steps of a growing response to a tolerance of its first, small
+        values (a chain driven from rest took 5× the steps). None where the pilot fails (a
+        law of slope 0 leaves a free store): then running peaks alone."""
+        from dataclasses import replace
+
+        s = self.s
+        G = (s.G - s.laws.jacobian(s.laws.values(s.x0)[2])).tocsr()
+        try:
+            lin = Stepper(replace(s, G=G, laws=None), None, "radau")
+            h_out = float(np.min(np.diff(grid))) if grid.size > 1 else t_stop
+            steps = max(1, min(PILOT, int(round(t_stop / h_out))))
+            px = np.zeros(s.n)
+            pp = lin._pilot(t_stop, steps, px)
+        except (SimulationError, ValueError, ArithmeticError):
+            return None
+        natural = np.empty_like(px)
+        natural[lin.perm] = px
+        return pp, natural[self.perm]
 
 
 class _DenseLU:
@@ -237,13 +262,16 @@ def _law_list(laws) -> str:
     return ", ".join(names) + (" ..." if len(laws.names) > 5 else "")
 
 
-def march(st, grid, t_stop, rtol, atol):
-    """Step over [0, t_stop]; probe values on `grid` (m_probes × len(grid))."""
+def march(st, grid, t_stop, rtol, atol, seed=None):
+    """Step over [0, t_stop]; probe values on `grid` (m_probes × len(grid)); `seed`: the
+    pilot's (probe peaks, state peaks) the scales start from."""
     from .newton_march import Marcher
 
     out = np.empty((st.Cx.shape[0], grid.size))
     h_max = max(min(t_stop / 16, MAX_OUT * (grid[1] - grid[0]) if grid.size > 1 else t_stop), 1e-300)
     mr = st.marcher = Marcher(st, rtol, atol, h_max, t_stop)
+    if seed is not None and np.all(np.isfinite(seed[0])) and np.all(np.isfinite(seed[1])):
+        mr.sc.see(seed[1], seed[0])
     lawprobe = _law_probes(st)
     now = {"t": 0.0, "gi": 0}
 

@@ -26,7 +26,18 @@ MAX_NEWTON = 8         # iterations of one step's simplified Newton before it is
 KAPPA = 0.03           # Newton stops when its estimated remaining error is below κ × the tolerance
 JAC_REUSE = 0.1       # keep the Jacobian for the next step while Newton contracts faster than this
 _DL1 = lagrange(1.0)[1][:, 0]     # the collocation polynomial's slope at the step's end
-_TIR, _TIC = TI[0], TI[1] + 1j * TI[2]
+_TIR = TI[0]
+
+
+def _by_tic(M):
+    """M @ (TI[1] + i·TI[2]) as two real products: numpy's float-by-complex matmul takes a
+    slow loop, 200 times slower on states near underflow (a wave front's tail)."""
+    return (M @ TI[1]) + 1j * (M @ TI[2])
+
+
+def _times_complex(A, w):
+    """A @ w for a real (sparse or dense) A and a complex w, as two real products."""
+    return (A @ w.real) + 1j * (A @ w.imag)
 
 
 class Scales:
@@ -114,7 +125,7 @@ class Marcher:
             _, h_old, X = self.prev
             Lg, _ = lagrange(1.0 + (h / h_old) * C)        # the new nodes, in the old step
             Z = X @ Lg - x[:, None]
-            w0, wc = Z @ _TIR, Z @ _TIC
+            w0, wc = Z @ _TIR, _by_tic(Z)
         else:
             w0, wc = np.zeros(n), np.zeros(n, complex)
             Z = np.zeros((n, 3))
@@ -125,7 +136,7 @@ class Marcher:
             if not np.all(np.isfinite(F)):
                 return None, None, theta
             d0 = real.solve(F @ _TIR - (GAMMA / h) * (E @ w0))
-            dc = np.asarray(cplx.solve(F @ _TIC - (MU / h) * (E @ wc)))
+            dc = np.asarray(cplx.solve(_by_tic(F) - (MU / h) * _times_complex(E, wc)))
             w0 = w0 + d0
             wc = wc + dc
             dz = np.column_stack([d0, dc.real, dc.imag]) @ T.T
