@@ -351,6 +351,26 @@ def cached(c: Circuit, extra_times=None, rtol=RTOL, atol=ATOL, log=print):
     return res
 
 
+def netsim_reference(c: Circuit, rtol: float = 1e-9, log=print) -> np.ndarray:
+    """Where the Radau reference is unaffordable (scipy's Radau takes tens of minutes at
+    N = 10^3 on a shared core): netsim itself at `rtol` (5 decades below the benchmarked
+    1e-4), on the output grid, cached. Not independent: it only measures ngspice's error and
+    netsim's at loose tolerances against netsim's converged solution; the table marks it."""
+    import netsim
+
+    CACHE.mkdir(exist_ok=True)
+    path = CACHE / f"nlnetsim_{c.name}_{_key(c, rtol, 0.0)}.npz"
+    if path.exists():
+        return np.load(path)["grid"]
+    t0 = time.perf_counter()
+    log(f"  reference {c.name} (netsim rtol {rtol:g}) ...")
+    res = netsim.simulate(netsim.loads(netsim_netlist(c, rtol), file=f"{c.name}.yaml"))
+    vals = np.asarray(res.values, float)
+    np.savez(path, grid=vals)
+    log(f"  reference {c.name}: {time.perf_counter() - t0:.1f} s")
+    return vals
+
+
 def validate(sizes=(10,), log=print) -> list:
     """The reference's own error: Radau rtol 1e-11 against DOP853 at rtol 1e-12 (explicit,
     order 8: a different method), max |difference| / the largest probe peak."""

@@ -186,6 +186,15 @@ def ngspice_errors(raw, ref_grid, ref_own, grid):
                 ngspice_err_grid=reference.max_error(on_grid, ref_grid))
 
 
+def ngspice_errors_on_grid(raw, ref_grid, grid):
+    """ngspice's error when the reference exists only on the output grid (a netsim run): its
+    points linearly interpolated onto the grid, used as its error too."""
+    t, vals = raw
+    on_grid = np.array([np.interp(grid, t, v) for v in vals])
+    err = reference.max_error(on_grid, ref_grid)
+    return dict(ngspice_err=err, ngspice_err_grid=err, ngspice_err_per_probe=reference.per_probe(on_grid, ref_grid))
+
+
 MATCH_RTOLS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8)
 
 
@@ -251,14 +260,16 @@ def table(rows):
         ns = fmt_s(r["netsim_s"]) + (" ~" if (r.get("netsim_spread") or 0) > NOISY else "")
         if r.get("ngspice_s") is not None:
             gs = fmt_s(r["ngspice_s"]) + (" ~" if (r.get("ngspice_spread") or 0) > NOISY else "")
-            ratio = f"{r['ngspice_s'] / r['netsim_s']:.1f}×"
+            q = r['ngspice_s'] / r['netsim_s']
+            ratio = f"{q:.1f}×" if q >= 0.1 else f"1/{1 / q:.0f}×"     # netsim far slower: 1/55×
         elif r.get("ngspice_est") is not None:
             gs = f"≈ {fmt_s(r['ngspice_est'])} (est.)"
             ratio = f"≈ {r['ngspice_est'] / r['netsim_s']:.0f}×"
         else:
             gs, ratio = "—", "—"
         lines.append("| " + " | ".join([
-            r["family"], f"{r['n']:,}", f"{r['rtol']:g}" + (" =" if r.get("matched") else ""), ns, gs, ratio,
+            r["family"] + (f" (ref: {r['reference']})" if r.get("reference") else ""), f"{r['n']:,}",
+            f"{r['rtol']:g}" + (" =" if r.get("matched") else ""), ns, gs, ratio,
             fmt_e(r.get("netsim_err")), fmt_e(r.get("ngspice_err")), fmt_e(r.get("ngspice_err_grid")),
             f"{r['netsim_mib']:.0f}", "—" if r.get("ngspice_mib") is None else f"{r['ngspice_mib']:.0f}",
         ]) + " |")
@@ -286,6 +297,9 @@ def main(argv=None):
     ap.add_argument("--ref-max", type=int, default=10000,
                     help="largest N checked against the reference (default %(default)s; the reference "
                          "costs about as much as ngspice at 10^4 and 10x that at 10^5; cached)")
+    ap.add_argument("--nl-ref-max", type=int, default=1000,
+                    help="largest N of a nonlinear family checked against scipy's Radau (default "
+                         "%(default)s); above it the reference is netsim at rtol 1e-9, marked 'ref netsim'")
     ap.add_argument("--step-cost", default="10000",
                     help="N for the per-step cost vs triangular solves section ('' to skip; default %(default)s)")
     ap.add_argument("--no-match", dest="match", action="store_false",
@@ -336,7 +350,12 @@ def main(argv=None):
                 est, p = extrapolate(spice_times, n)
                 srow = {"ngspice_est": est, "ngspice_est_exponent": p}
             ref = None
-            if n <= args.ref_max:
+            if fm is nonlinear and n > args.nl_ref_max and n <= args.ref_max:
+                ref = nonlinear.netsim_reference(c, log=log)      # grid only: ngspice's error on the grid
+                srow["reference"] = "netsim rtol 1e-9"
+                if raw is not None:
+                    srow.update(ngspice_errors_on_grid(raw, ref, grid))
+            elif n <= args.ref_max:
                 if raw is not None:
                     ref, ref_own = fm.cached(c, raw[0], log=log)
                     srow.update(ngspice_errors(raw, ref, ref_own, grid))
