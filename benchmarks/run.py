@@ -261,7 +261,7 @@ def table(rows):
         if r.get("ngspice_s") is not None:
             gs = fmt_s(r["ngspice_s"]) + (" ~" if (r.get("ngspice_spread") or 0) > NOISY else "")
             q = r['ngspice_s'] / r['netsim_s']
-            ratio = f"{q:.1f}×" if q >= 0.1 else f"1/{1 / q:.0f}×"     # netsim far slower: 1/55×
+            ratio = f"{q:.1f}×" if q >= 0.05 else f"1/{1 / q:.0f}×"    # below 0.05 "0.0×" says nothing: 1/55×
         elif r.get("ngspice_est") is not None:
             gs = f"≈ {fmt_s(r['ngspice_est'])} (est.)"
             ratio = f"≈ {r['ngspice_est'] / r['netsim_s']:.0f}×"
