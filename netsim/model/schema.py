@@ -282,7 +282,7 @@ def _words(words) -> list:
 def _initial() -> dict:
     """A transient's `initial:`: probe values, switched elements' modes (``state(E)``) and
     ``equilibrium`` (the word alone, or a key beside the values)."""
-    from .analyses import EQUILIBRIUM
+    from .initial import EQUILIBRIUM
     from .switched import STATE_PATTERN, initial_words
 
     values = {"type": "object", "additionalProperties": _VALUE,
