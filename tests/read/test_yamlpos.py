@@ -94,6 +94,8 @@ def same(text):
 
 
 CASES = [
+    # an empty flow mapping in a run of key lines (the fast reader once lost y)
+    "b:\n  x: {}\n  y: {}\n  z: {s: 6}\n", "b:\n  x: {a: 1}\n  y: {}\n  z: {s: 6}\n",
     # block structure
     "a: 1\nb:\n  c: 2\n  d: [1, 2]\ne:\n- x\n- y\nf: 3\n",
     "a:\n  - 1\n  - {b: 2}\n  -\n  - [3]\nz: 0\n",

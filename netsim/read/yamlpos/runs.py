@@ -98,6 +98,8 @@ class _Runs:
             if len(lines) != span:
                 values = [v for k, v in zip(keys, values) if k is not _NOTHING]
                 keys = [k for k in keys if k is not _NOTHING]
+        if len(keys) != sum(len(b[0]) for b in built):    # a line whose key went missing
+            raise _Unsupported                             # (the full reader reads it)
         before = len(m)
         m.update(zip(keys, values))
         if len(m) != before + len(keys):    # a repeated key
@@ -151,15 +153,18 @@ class _Runs:
         keys = _resolve_column(col, R, self.memo, (op, 0))
         codes = idx
         src = self.src
+        # the lines' scalars, row by row (a value without scalars, `{}` or `[]`: empty rows,
+        # one per line: zip() of no columns would give no rows at all)
+        table = list(zip(*cols)) if cols else [()] * n
         try:
             if not bad:
-                values = list(map(make, zip(*cols), codes, _repeat(src)))
+                values = list(map(make, table, codes, _repeat(src)))
             else:
                 values = [None if r in bad else make(row, code, src)
-                          for r, (row, code) in enumerate(zip(zip(*cols), codes))]
+                          for r, (row, code) in enumerate(zip(table, codes))]
         except _Duplicate:
             values = []
-            for r, (row, code) in enumerate(zip(zip(*cols), idx)):
+            for r, (row, code) in enumerate(zip(table, idx)):
                 try:
                     values.append(None if r in bad else make(row, code, src))
                 except _Duplicate:
