@@ -39,6 +39,20 @@ CASES = {
                            [[0, 0], [0, 0]],
                            [[0, 0], [0, 0]],
                            [[-1], [1]]),
+    # laws (B1): the linear part of the row of the law's unknown (its −g(argument) is the
+    # engine's nonlinear term, not in G); unknowns [v(a), v(b), j (, d)]
+    kinds.LAW_D: ("{type: resistor, nodes: [a, b], current: 1e-12 A*(exp(v/(25 mV)) - 1)}",
+                  [[0, 0, 0], [0, 0, 0], [0, 0, 0]],
+                  [[0, 0, 1], [0, 0, -1], [0, 0, 1]],
+                  np.zeros((3, 0))),
+    kinds.LAW_T: ("{type: inductor, nodes: [a, b], current: x/(3 V*s/A) + x^3*1 A/V^3/s^3}",
+                  [[0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1]],
+                  [[0, 0, 1, 0], [0, 0, -1, 0], [0, 0, 1, 0], [-1, 1, 0, 0]],
+                  np.zeros((4, 0))),
+    kinds.LAW_A: ("{type: capacitor, nodes: [a, b], charge: 2 F*v + 1 F/V^2*v^3}",
+                  [[0, 0, 1], [0, 0, -1], [0, 0, 0]],
+                  [[0, 0, 0], [0, 0, 0], [0, 0, 1]],
+                  np.zeros((3, 0))),
 }
 
 
@@ -53,8 +67,9 @@ def _system(element: str, domain: str = "electrical", nodes=("a", "b")):
 
 
 def test_every_kind_has_a_case():
-    """A kind added to the table needs its hand-written stamp here."""
-    assert set(CASES) | NOT_ONE_PORT == set(kinds.KINDS)
+    """A kind added to the table needs its hand-written stamp here (a switched kind's rows
+    depend on its mode: tests/engine/test_switched_stamp.py, by mode)."""
+    assert set(CASES) | NOT_ONE_PORT | set(kinds.SWITCHED) == set(kinds.KINDS)
 
 
 @pytest.mark.parametrize("kind", list(CASES))
