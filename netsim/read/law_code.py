@@ -121,6 +121,11 @@ def _times(d, k):
 
 def _power(a, da, b, db):
     """a^b and its derivative: b a constant (b·a^(b−1)·da, 0 for b = 0) or a function of z."""
+    if db is None and np.ndim(b) == 0 and b in (2.0, 3.0):    # the common cases, by products
+        sq = a * a
+        if b == 2.0:
+            return sq, None if da is None else da * (2.0 * a)
+        return sq * a, None if da is None else da * (3.0 * sq)
     v = a ** b
     if db is None:
         if da is None:
