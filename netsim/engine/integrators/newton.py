@@ -25,7 +25,7 @@ import scipy.sparse as sp
 
 from ...errors import SimulationError
 from .linsolve import Factored, solver_name
-from .radau5 import RadauMarch, _sample, lagrange
+from .radau5 import RadauMarch, _sample, fill_last, lagrange
 from .segments import piecewise
 from .sparse import PILOT, Stepper
 
@@ -301,8 +301,4 @@ def march(st, grid, t_stop, rtol, atol, seed=None):
         return x
 
     x = piecewise(st.inputs, None, t_stop, None, enter, advance)
-    gi = now["gi"]
-    while gi < grid.size:
-        out[:, gi] = st.probes(x, np.zeros_like(x), grid[gi])
-        gi += 1
-    return out
+    return fill_last(st, out, grid, now["gi"], x)

@@ -227,7 +227,12 @@ def march(st, grid, t_stop, ptol, stol, rtol=None):
         return x
 
     x = piecewise(st.inputs, None, t_stop, None, enter, advance)
-    gi = now["gi"]
+    return fill_last(st, out, grid, now["gi"], x)
+
+
+def fill_last(st, out, grid, gi, x):
+    """The output times from grid[gi] on (those at the run's end, not yet sampled) from the
+    final state x; returns `out`."""
     while gi < grid.size:
         out[:, gi] = st.probes(x, np.zeros_like(x), grid[gi])
         gi += 1
