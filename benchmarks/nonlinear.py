@@ -326,29 +326,11 @@ def _key(c, rtol, atol):
 
 def cached(c: Circuit, extra_times=None, rtol=RTOL, atol=ATOL, log=print):
     """The reference on the output grid (and at `extra_times`, then a pair), from
-    benchmarks/.cache/, computed and stored when missing."""
-    CACHE.mkdir(exist_ok=True)
-    base = f"nlref_{c.name}_{_key(c, rtol, atol)}"
-    if extra_times is None:
-        hits = sorted(CACHE.glob(base + "*.npz"))
-        if hits:
-            return np.load(hits[0])["grid"]
-        path = CACHE / f"{base}.npz"
-    else:
-        h = hashlib.sha1(np.ascontiguousarray(extra_times, dtype=float).tobytes()).hexdigest()[:10]
-        path = CACHE / f"{base}_{h}.npz"
-        if path.exists():
-            z = np.load(path)
-            return z["grid"], z["extra"]
-    t0 = time.perf_counter()
-    log(f"  reference {c.name} (Radau rtol {rtol:g}) ...")
-    res = solve(c, rtol, atol, extra_times)
-    if extra_times is None:
-        np.savez(path, grid=res)
-    else:
-        np.savez(path, grid=res[0], extra=res[1])
-    log(f"  reference {c.name}: {time.perf_counter() - t0:.1f} s")
-    return res
+    benchmarks/.cache/, computed and stored when missing (reference.cached_by)."""
+    from reference import cached_by
+
+    return cached_by(c, solve, f"nlref_{c.name}_{_key(c, rtol, atol)}", f"Radau rtol {rtol:g}",
+                     extra_times, rtol, atol, log)
 
 
 def netsim_reference(c: Circuit, rtol: float = 1e-9, log=print) -> np.ndarray:

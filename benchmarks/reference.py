@@ -97,8 +97,15 @@ def _key(c, rtol, atol):
 def cached(c: circuits.Circuit, extra_times=None, rtol=RTOL, atol=ATOL, log=print):
     """The reference on the output grid (and at `extra_times`, if given: then a pair), from
     the cache (benchmarks/.cache/), computing and storing it when missing."""
+    return cached_by(c, solve, f"ref_{c.name}_{_key(c, rtol, atol)}", f"DOP853 rtol {rtol:g}",
+                     extra_times, rtol, atol, log)
+
+
+def cached_by(c, solver, base, label, extra_times=None, rtol=RTOL, atol=ATOL, log=print):
+    """`solver(c, rtol, atol, extra_times)` on the output grid (and at `extra_times`: then a
+    pair), cached in benchmarks/.cache/ under `base` (the circuit and its tolerances); the
+    linear families' reference and the nonlinear ones' (benchmarks/nonlinear.py) share it."""
     CACHE.mkdir(exist_ok=True)
-    base = f"ref_{c.name}_{_key(c, rtol, atol)}"
     if extra_times is None:
         hits = sorted(CACHE.glob(base + "*.npz"))
         if hits:
@@ -111,8 +118,8 @@ def cached(c: circuits.Circuit, extra_times=None, rtol=RTOL, atol=ATOL, log=prin
             z = np.load(path)
             return z["grid"], z["extra"]
     t0 = time.perf_counter()
-    log(f"  reference {c.name} (DOP853 rtol {rtol:g}) ...")
-    res = solve(c, rtol, atol, extra_times)
+    log(f"  reference {c.name} ({label}) ...")
+    res = solver(c, rtol, atol, extra_times)
     if extra_times is None:
         np.savez(path, grid=res)
     else:
