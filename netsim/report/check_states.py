@@ -164,17 +164,26 @@ def mode_states(net, graph: dict) -> dict:
                method="modes", failed=None, per_mode=True, modes=modes, deflections=[],
                from_rest="transient" not in net.analyses,
                fixed_deflections=[], integrals=[], fixed_integrals=[])
-    basis = np.zeros((0, order))
-    for (side, lab, name), r in zip(stores, rows):
-        rest = r - basis.T @ (basis @ r)
-        new = np.linalg.norm(rest) > TOL and len(basis) < order
-        if new:
-            basis = np.vstack([basis, rest / np.linalg.norm(rest)])
-        out[side if new else f"fixed_{side}"].append((lab, name))
+    _sort_stores(out, stores, rows, order)
     out["order"] -= len(out["integrals"])
     out["integrals"] = graph["integrals"]
     del out["fixed_integrals"]
     return out
+
+
+def _sort_stores(out, stores, rows, order):
+    """Each store (side, label, name) under `out[side]` when its row on the states (`rows`)
+    adds a new direction to those before it (at most `order`), else under `fixed_<side>`:
+    the stores the states are, and those the others fix."""
+    import numpy as np
+
+    basis = np.zeros((0, order))
+    for (side, lab, name), row in zip(stores, rows):
+        rest = row - basis.T @ (basis @ row)
+        new = np.linalg.norm(rest) > TOL and len(basis) < order
+        if new:
+            basis = np.vstack([basis, rest / np.linalg.norm(rest)])
+        out[side if new else f"fixed_{side}"].append((lab, name))
 
 
 def _start(net):
@@ -268,16 +277,10 @@ def exact_states(net, graph: dict) -> dict:
     order = A.shape[0]
     lam = np.abs(np.linalg.eigvals(A)) if order else np.zeros(0)
     scales = sorted(float(1.0 / x) for x in lam if x > 0 and np.isfinite(x))
-    basis = np.zeros((0, order))
     out = dict(graph, across=[], through=[], fixed_across=[], fixed_through=[], order=order,
                method="reduction", failed=None, scales=scales)
     rows = _on_states(prep.probe_map, order)
     rows = rows if len(rows) == len(stores) else np.zeros((len(stores), order))
-    for (side, lab, name), row in zip(stores, rows):
-        rest = row - basis.T @ (basis @ row)
-        new = np.linalg.norm(rest) > TOL and len(basis) < order
-        if new:
-            basis = np.vstack([basis, rest / np.linalg.norm(rest)])
-        out[side if new else f"fixed_{side}"].append((lab, name))
+    _sort_stores(out, stores, rows, order)
     _LAST[:] = [net, out]
     return out
