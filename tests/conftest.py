@@ -55,6 +55,29 @@ def run_netsim(args, cwd=None, timeout=120, env=None, **kw) -> subprocess.Comple
         pytest.fail(f"netsim {' '.join(cmd[3:])} did not finish within {timeout} s")
 
 
+def run_ngspice(tmp_path, name, text, out, timeout=120):
+    """Run ngspice deck `text` (written to NAME.cir in `tmp_path`) in batch mode; return
+    {column: values} of the `wrdata` table `out` ('time' and the vectors, as its header
+    names them). The tests that compare with ngspice share it."""
+    import shutil
+
+    import numpy as np
+
+    cir = tmp_path / f"{name}.cir"
+    cir.write_text(text)
+    proc = subprocess.run([shutil.which("ngspice"), "-b", str(cir)], capture_output=True,
+                          text=True, timeout=timeout, cwd=tmp_path)
+    # in batch mode with only a .control block ngspice notes "no simulations run" and exits 1
+    log = proc.stdout + proc.stderr
+    ok = proc.returncode in (0, 1) and out.exists() and "error" not in log.lower()
+    assert ok, f"ngspice failed (exit {proc.returncode}):\n{log}"
+    with open(out) as fh:
+        header = fh.readline().split()
+    data = np.loadtxt(out, skiprows=1, ndmin=2)
+    assert header[0] == "time" and len(header) == data.shape[1], header
+    return {h: data[:, j] for j, h in enumerate(header)}
+
+
 @contextlib.contextmanager
 def _inside(folder):
     """The working directory set to `folder` for the block (contextlib.chdir is Python 3.11+)."""

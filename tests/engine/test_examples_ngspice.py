@@ -27,14 +27,13 @@ from __future__ import annotations
 
 import math
 import shutil
-import subprocess
 
 import numpy as np
 import pytest
 import scipy.linalg as sla
 
 import netsim
-from conftest import EXAMPLES
+from conftest import EXAMPLES, run_ngspice
 
 NGSPICE = shutil.which("ngspice")
 
@@ -54,18 +53,10 @@ def ngspice(tmp_path, name, elements, tstop, tmax, vectors, ac=None):
     deck = "\n".join([f"* {name}: netsim comparison deck (mobility analog)", *elements,
                       ".options reltol=1e-7 abstol=1e-15 vntol=1e-12 chgtol=1e-20",
                       ".control", *ctrl, ".endc", ".end", ""])
-    cir = tmp_path / f"{name}.cir"
-    cir.write_text(deck)
-    proc = subprocess.run([NGSPICE, "-b", str(cir)], capture_output=True, text=True, timeout=300,
-                          cwd=tmp_path)
-    log = proc.stdout + proc.stderr
-    ok = proc.returncode in (0, 1) and out.exists() and "error" not in log.lower()
-    assert ok, f"ngspice failed (exit {proc.returncode}):\n{log}"
-    with open(out) as fh:
-        header = fh.readline().split()
-    data = np.loadtxt(out, skiprows=1)
-    assert header[0] == "time" and len(header) == len(vectors) + 1, header
-    got = {"time": data[:, 0], **{v: data[:, j] for j, v in enumerate(vectors, start=1)}}
+    table = run_ngspice(tmp_path, name, deck, out, timeout=300)
+    assert len(table) == len(vectors) + 1, list(table)
+    cols = list(table.values())
+    got = {"time": cols[0], **dict(zip(vectors, cols[1:]))}
     if ac:
         d = np.loadtxt(aco, skiprows=1)
         got["freq"], got["ac"] = d[:, 0], d[:, 1] + 1j * d[:, 2]

@@ -16,38 +16,19 @@ from __future__ import annotations
 import math
 import re
 import shutil
-import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import netsim
-from conftest import EXAMPLES, NETLISTS
+from conftest import EXAMPLES, NETLISTS, run_ngspice
 from netsim.report.spice import deck
 
 NGSPICE = shutil.which("ngspice")
 TOL = 1e-4
 
 pytestmark = pytest.mark.skipif(NGSPICE is None, reason="ngspice is not installed (no `ngspice` on PATH)")
-
-
-def run_ngspice(tmp_path, name, text, out):
-    """Run deck `text` (written to NAME.cir) in batch mode; return {column: values} of the
-    `wrdata` table `out` ('time' and the vectors, as its header names them)."""
-    cir = tmp_path / f"{name}.cir"
-    cir.write_text(text)
-    proc = subprocess.run([NGSPICE, "-b", str(cir)], capture_output=True, text=True, timeout=120,
-                          cwd=tmp_path)
-    # in batch mode with only a .control block ngspice notes "no simulations run" and exits 1
-    log = proc.stdout + proc.stderr
-    ok = proc.returncode in (0, 1) and out.exists() and "error" not in log.lower()
-    assert ok, f"ngspice failed (exit {proc.returncode}):\n{log}"
-    with open(out) as fh:
-        header = fh.readline().split()
-    data = np.loadtxt(out, skiprows=1, ndmin=2)
-    assert header[0] == "time" and len(header) == data.shape[1], header
-    return {h: data[:, j] for j, h in enumerate(header)}
 
 
 def spice_of(tmp_path, net, name, tmax):
