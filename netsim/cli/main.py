@@ -15,7 +15,7 @@ from .progress import simulation_progress
 
 # command modules: each has register(subparsers) and keeps heavy imports inside its commands
 PLUGINS = ("netsim.cli.freq", "netsim.cli.author", "netsim.cli.study", "netsim.cli.interop",
-           "netsim.cli.importer")
+           "netsim.cli.importer", "netsim.cli.serve", "netsim.cli.fmu")
 
 
 class _Parser(argparse.ArgumentParser):

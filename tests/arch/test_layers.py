@@ -6,7 +6,7 @@ seen: absolute and relative, at the top of a module and lazy ones inside functio
 lowest first:
 
     base  netsim/errors.py, netsim/tables.py   (import nothing of netsim)
-    read < model < engine < analysis < analogies < studies < report < cli
+    read < model < engine < analysis < analogies < studies < report < serve < cli
 
 A module may import its own floor and the floors below it. The top (netsim/__init__.py,
 netsim/__main__.py and the public facades netsim/dual.py, netsim/compare.py) may import
@@ -29,7 +29,8 @@ import pytest
 
 from conftest import PKG_ROOT, netsim_env
 
-FLOORS = ("base", "read", "model", "engine", "analysis", "analogies", "studies", "report", "cli")
+FLOORS = ("base", "read", "model", "engine", "analysis", "analogies", "studies", "report", "serve",
+          "cli")
 BASE = {"netsim.errors", "netsim.tables"}
 TOP = {"netsim", "netsim.__main__", "netsim.dual", "netsim.compare"}
 # what `netsim --help` must not load (each costs tens to hundreds of milliseconds to import)
