@@ -267,6 +267,9 @@ def main(argv=None) -> int:
 
     for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(var, "1")   # BLAS threads made the small dense path 4x slower
+    from .lazy import defer
+
+    defer()   # numpy.testing and numpy.f2py, which scipy's import touches, load only if used
     was = gc.isenabled()
     gc.disable()   # a short run that builds large acyclic structures: collections only cost
     try:
