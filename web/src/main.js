@@ -1,0 +1,212 @@
+// main.js: the playground page. It holds the state (the text, its path, the parameter
+// values set by the sliders), asks the server on each change, and hands each answer to
+// the panel that shows it.
+//
+// An edit waits DEBOUNCE_MS for the next keystroke; a slider runs at once. Only one round of
+// requests is in flight at a time: a change meanwhile runs again when it ends, with the
+// latest text (and the server cancels superseded requests itself: 409, ignored).
+
+import "uplot/dist/uPlot.min.css";
+import "./app.css";
+import { get, post } from "./api.js";
+import { createEditor } from "./editor.js";
+import { timePlots, overlayPlots } from "./plots.js";
+import { showSvg, statsTable, sliders, compareTable, tfPanel, genericPanel } from "./panels.js";
+
+const DEBOUNCE_MS = 150;
+const $ = (id) => document.getElementById(id);
+
+const state = { path: null, set: {}, schema: null, params: [], tab: "analog", last: {} };
+let editor, timer = null, busy = false, again = false;
+
+function status(text, cls = "") {
+  const s = $("status");
+  s.textContent = text;
+  s.className = cls;
+}
+
+function showDiagnostics(diags) {
+  // markers in the editor, and the same messages listed under it (with their hints)
+  editor.showDiagnostics(diags);
+  const ul = $("diagnostics");
+  ul.replaceChildren();
+  for (const d of diags || []) {
+    const li = document.createElement("li");
+    li.className = d.severity;
+    li.dataset.line = d.line;
+    li.textContent = `${d.line}:${d.col}: ${d.severity}: ${d.message}${d.hint ? ` (hint: ${d.hint})` : ""}`;
+    li.onclick = () => {
+      const line = editor.view.state.doc.line(Math.min(d.line, editor.view.state.doc.lines));
+      editor.view.dispatch({ selection: { anchor: line.from + Math.max(0, d.col - 1) }, scrollIntoView: true });
+      editor.view.focus();
+    };
+    ul.appendChild(li);
+  }
+}
+
+function body() {
+  // what every POST of this text carries; `set` only names parameters the netlist still has
+  const names = new Set(state.params.map((p) => p.name));
+  const set = Object.fromEntries(Object.entries(state.set).filter(([k]) => !names.size || names.has(k)));
+  return { text: editor.text(), path: state.path, set };
+}
+
+async function refresh() {
+  // check, run, and the open tab's analysis of the current text, at once
+  if (busy) { again = true; return; }
+  busy = true;
+  const t0 = performance.now();
+  try {
+    const b = body();
+    // each answer shown as it is; one refused request (an error status) does not hide the others
+    const [check, run, extra] = (await Promise.allSettled([post("check", b), post("run", b), tabRequest(b)]))
+      .map((r) => (r.status === "fulfilled" ? r.value : (status(String(r.reason.message || r.reason), "error"), null)));
+    if (check) {
+      showDiagnostics(check.diagnostics);
+      if (check.ok) {
+        state.params = check.parameters || [];
+        sliders($("sliders"), state.params, state.set, () => refresh());
+      }
+    }
+    if (run) showRun(run, t0);
+    if (extra) showTab(extra);
+  } catch (e) {
+    status(String(e.message || e), "error");
+  } finally {
+    busy = false;
+    if (again) { again = false; refresh(); }
+  }
+}
+
+function schedule() {
+  clearTimeout(timer);
+  timer = setTimeout(refresh, DEBOUNCE_MS);
+}
+
+function showRun(run, t0) {
+  if (!run.ok) {
+    showDiagnostics(run.diagnostics);
+    const n = (run.diagnostics || []).filter((d) => d.severity === "error").length;
+    status(`${n} error${n === 1 ? "" : "s"}: the plots show the last good run`, "error");
+    return;
+  }
+  state.last.run = run;
+  showSvg($("drawing"), run.svg);
+  const name = (state.path || "run").split("/").pop().replace(/\.ya?ml$/, "");
+  statsTable($("stats"), run.transient);
+  timePlots($("plots"), run.transient, { name });
+  $("transient").hidden = !run.transient;
+  for (const [key, tab] of [["ac", "ac"], ["operating_point", "op"]]) {
+    $(`tabbtn-${tab}`).hidden = !run[key];
+    genericPanel($(`tab-${tab}`), run[key], key);
+  }
+  if (!run.operating_point && state.tab === "op" || !run.ac && state.tab === "ac") openTab("analog");
+  status(`ran in ${Math.round(run.elapsed_ms ?? 0)} ms (page ${Math.round(performance.now() - t0)} ms)`, "ok");
+  document.body.dataset.runs = String(Number(document.body.dataset.runs || 0) + 1);
+}
+
+// ---- tabs: analog (mobility/impedance), tf, ac, operating point ----
+
+function tabRequest(b) {
+  if (state.tab === "analog") {
+    return post("analog", { ...b, analogy: $("analogy").value, scale: Number($("scale").value) || 1 });
+  }
+  if (state.tab === "tf") return post("tf", b);
+  return Promise.resolve(null);
+}
+
+function showTab(ans) {
+  const panel = state.tab === "analog" ? $("analog-out") : $("tf-out");
+  const msg = $(`${state.tab}-msg`);
+  if (!ans.ok) {
+    msg.textContent = (ans.diagnostics || []).map((d) => `${d.line}:${d.col}: ${d.message}${d.hint ? ` (hint: ${d.hint})` : ""}`).join("\n");
+    panel.classList.add("stale");
+    return;
+  }
+  msg.textContent = "";
+  panel.classList.remove("stale");
+  if (state.tab === "analog") {
+    $("analog-netlist").textContent = ans.netlist;
+    showSvg($("analog-drawing"), ans.svg);
+    compareTable($("compare"), ans.compare);
+    const mech = state.last.run && state.last.run.transient;
+    overlayPlots($("overlay"), mech, ans.transient, ans.compare ? ans.compare.rows : [], "analog");
+    $("compare-verdict").textContent = ans.compare ? (ans.compare.ok ? "every pair agrees" : "some pairs differ") : "";
+    document.body.dataset.analog = ans.compare && ans.compare.ok ? "ok" : "differs";
+  } else {
+    tfPanel($("tf-out"), ans);
+  }
+}
+
+function openTab(name) {
+  state.tab = name;
+  for (const b of document.querySelectorAll("#tabs button")) b.classList.toggle("active", b.dataset.tab === name);
+  for (const s of document.querySelectorAll(".tab")) s.hidden = s.id !== `tab-${name}`;
+}
+
+// ---- examples and save ----
+
+function fillExamples(examples) {
+  const sel = $("examples");
+  const groups = new Map();
+  for (const ex of examples) {
+    if (!groups.has(ex.group)) groups.set(ex.group, []);
+    groups.get(ex.group).push(ex);
+  }
+  sel.replaceChildren(new Option("examples…", ""));
+  for (const [g, exs] of groups) {
+    const og = document.createElement("optgroup");
+    og.label = g || "netlists";
+    for (const ex of exs) og.appendChild(new Option(ex.title || ex.path, ex.path));
+    sel.appendChild(og);
+  }
+  sel.onchange = async () => {
+    if (!sel.value) return;
+    const ex = await get("example", { path: sel.value });
+    open(ex.path, ex.text);
+    sel.value = "";
+  };
+}
+
+function open(path, text) {
+  state.path = path;
+  state.set = {};
+  state.params = [];
+  $("sliders").dataset.names = "";
+  $("path").textContent = path || "(unsaved)";
+  editor.setText(text);       // its change event schedules the refresh
+}
+
+async function save() {
+  try {
+    const ans = await post("save", { path: state.path, text: editor.text() });
+    if (ans) status(ans.ok ? `saved ${ans.path}` : (ans.error || "not saved"), ans.ok ? "ok" : "error");
+  } catch (e) {
+    status(`not saved: ${e.message || e}`, "error");
+  }
+}
+
+async function start() {
+  const [session, schema] = await Promise.all([get("session"), get("schema")]);
+  state.schema = schema;
+  $("version").textContent = session.version ? `netsim ${session.version}` : "";
+  fillExamples(session.examples || []);
+  editor = createEditor($("editor"), {
+    text: "",
+    onChange: schedule,
+    getSchema: () => state.schema,
+    getExtra: () => state.params.map((p) => ({ label: p.name, detail: p.text })),
+  });
+  for (const b of document.querySelectorAll("#tabs button")) b.onclick = () => { openTab(b.dataset.tab); refresh(); };
+  $("analogy").onchange = refresh;
+  $("scale").onchange = refresh;
+  $("save").onclick = save;
+  openTab("analog");
+  if (session.netlist) open(session.netlist.path, session.netlist.text);
+  else if (session.examples && session.examples.length) {
+    const ex = await get("example", { path: session.examples[0].path });
+    open(ex.path, ex.text);
+  }
+}
+
+start().catch((e) => status(`could not start: ${e.message || e}`, "error"));

@@ -1,0 +1,196 @@
+// panels.js: the page's panels, each drawn from one API answer: the drawing, the parameter
+// sliders, the probe statistics, the analog's compare table, the transfer function, and a
+// generic view of the ac and operating-point answers. Nothing here knows an element type:
+// what is shown is what the answers hold.
+
+import { fmt, plot, polesZeros } from "./plots.js";
+
+const el = (tag, attrs = {}, text) => {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  if (text !== undefined) e.textContent = text;
+  return e;
+};
+
+export function showSvg(parent, svgText) {
+  // The server's drawing (netsim's own SVG), without scripts or event handlers should a
+  // netlist's text have smuggled any into it.
+  parent.replaceChildren();
+  if (!svgText) return;
+  const doc = new DOMParser().parseFromString(svgText, "image/svg+xml");
+  const svg = doc.documentElement;
+  if (svg.nodeName !== "svg") return;
+  svg.querySelectorAll("script, foreignObject").forEach((n) => n.remove());
+  for (const n of [svg, ...svg.querySelectorAll("*")]) {
+    for (const a of [...n.attributes]) if (/^on/i.test(a.name) || /javascript:/i.test(a.value)) n.removeAttribute(a.name);
+  }
+  svg.removeAttribute("width");
+  svg.removeAttribute("height");
+  parent.appendChild(document.importNode(svg, true));
+}
+
+export function table(parent, head, rows, cls) {
+  // a <table> of strings (a row's cell may be {text, cls} for a marked cell)
+  const t = el("table", cls ? { class: cls } : {});
+  const tr = el("tr");
+  head.forEach((h) => tr.appendChild(el("th", {}, h)));
+  t.appendChild(el("thead")).appendChild(tr);
+  const body = t.appendChild(el("tbody"));
+  for (const r of rows) {
+    const row = body.appendChild(el("tr"));
+    for (const c of r) {
+      const cell = typeof c === "object" && c !== null ? el("td", c.attrs || {}, c.text) : el("td", {}, c);
+      row.appendChild(cell);
+    }
+  }
+  parent.appendChild(t);
+  return t;
+}
+
+export function statsTable(parent, tr) {
+  // RMS, min, max, mean of each probe, to 4 significant digits
+  parent.replaceChildren();
+  if (!tr) return;
+  table(parent, ["probe", "unit", "RMS", "min", "max", "mean"], tr.probes.map((p) => [
+    p.name, p.unit,
+    { text: fmt(p.rms), attrs: { class: "num rms", "data-probe": p.name } },
+    { text: fmt(p.min), attrs: { class: "num" } }, { text: fmt(p.max), attrs: { class: "num" } },
+    { text: fmt(p.mean), attrs: { class: "num" } }]), "stats");
+}
+
+// ---- sliders ----
+
+function scaleOf(p) {
+  // slider position 0..1000 <-> value: logarithmic over a positive range, else linear
+  const lo = Number(p.min), hi = Number(p.max);
+  if (lo > 0 && hi > lo) {
+    return { toValue: (s) => lo * (hi / lo) ** (s / 1000), toPos: (v) => (1000 * Math.log(v / lo)) / Math.log(hi / lo) };
+  }
+  const a = Number.isFinite(lo) ? lo : -1, b = Number.isFinite(hi) && hi > a ? hi : a + 1;
+  return { toValue: (s) => a + ((b - a) * s) / 1000, toPos: (v) => (1000 * (v - a)) / (b - a) };
+}
+
+export function sliders(parent, params, set, onSet) {
+  // One slider per parameter of /api/check. Moving one sets set[name] to the value text
+  // shown beside it (the same text `netsim run --set name=TEXT` would take) and calls
+  // onSet(); double-clicking the label puts the netlist's own value back.
+  const names = params.map((p) => p.name).join(",");
+  if (parent.dataset.names === names) return;     // same parameters: keep the sliders as moved
+  parent.dataset.names = names;
+  parent.replaceChildren();
+  for (const p of params) {
+    if (typeof p.value !== "number" || !Number.isFinite(p.value)) continue;
+    const sc = scaleOf(p);
+    const row = el("div", { class: "slider", "data-param": p.name });
+    const label = el("label", { title: "double-click: back to the netlist's value" });
+    const name = el("span", { class: "pname" }, p.name);
+    const value = el("output", { class: "pvalue" });
+    label.append(name, " = ", value);
+    const input = el("input", { type: "range", min: "0", max: "1000", step: "1", "aria-label": p.name });
+    const show = (text, moved) => {
+      value.textContent = text;
+      row.dataset.set = text;
+      row.classList.toggle("moved", moved);
+    };
+    const setPos = (v) => { input.value = String(Math.round(Math.min(1000, Math.max(0, sc.toPos(v))))); };
+    if (set[p.name] !== undefined) { show(set[p.name], true); setPos(parseFloat(set[p.name])); }
+    else { show(p.text || `${fmt(p.value)} ${p.unit}`.trim(), false); setPos(p.value); }
+    input.addEventListener("input", () => {
+      const text = `${fmt(sc.toValue(Number(input.value)))} ${p.unit || ""}`.trim();
+      set[p.name] = text;
+      show(text, true);
+      onSet();
+    });
+    label.addEventListener("dblclick", () => {
+      delete set[p.name];
+      show(p.text || `${fmt(p.value)} ${p.unit}`.trim(), false);
+      setPos(p.value);
+      onSet();
+    });
+    row.append(label, input);
+    parent.appendChild(row);
+  }
+}
+
+// ---- analog, tf, ac, operating point ----
+
+export function compareTable(parent, compare) {
+  parent.replaceChildren();
+  if (!compare) return;
+  table(parent, ["source", "analog", "RMS (source)", "RMS (analog)", "error", "ok"], compare.rows.map((r) => [
+    r.a, r.b, { text: fmt(r.rms_a), attrs: { class: "num" } }, { text: fmt(r.rms_b), attrs: { class: "num" } },
+    { text: fmt(r.error, 3), attrs: { class: "num" } },
+    { text: r.ok ? "ok" : "FAIL", attrs: { class: r.ok ? "ok" : "fail" } }]), "compare");
+}
+
+export function tfPanel(parent, tf) {
+  // G(s), its Bode plot, poles and zeros, and the modes
+  parent.replaceChildren();
+  if (!tf) return;
+  parent.appendChild(el("p", { class: "latex" }, `${tf.latex || ""}   (input ${tf.input}, output ${tf.output}${tf.unit ? `, ${tf.unit}` : ""})`));
+  const bode = parent.appendChild(el("div", { class: "plots" }));
+  if (tf.bode) {
+    plot(bode, { title: "|G| (dB)", x: tf.bode.f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode.csv",
+                 series: [{ label: "|G|", unit: "dB", values: tf.bode.mag_db }] });
+    plot(bode, { title: "phase (°)", x: tf.bode.f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode_phase.csv",
+                 series: [{ label: "phase", unit: "°", values: tf.bode.phase_deg }] });
+  }
+  const row = parent.appendChild(el("div", { class: "pz-row" }));
+  polesZeros(row, tf.poles || [], tf.zeros || []);
+  const lists = row.appendChild(el("div"));
+  const cx = ([a, b]) => `${fmt(a)} ${b < 0 ? "−" : "+"} ${fmt(Math.abs(b))}j`;
+  table(lists, ["poles (1/s)"], (tf.poles || []).map((p) => [cx(p)]));
+  table(lists, ["zeros (1/s)"], (tf.zeros || []).map((p) => [cx(p)]));
+  if (tf.gain !== undefined) lists.appendChild(el("p", {}, `gain ${fmt(tf.gain)}`));
+  if (tf.modes && tf.modes.length) {
+    const keys = [...new Set(tf.modes.flatMap((m) => Object.keys(m)))];
+    table(parent, keys, tf.modes.map((m) => keys.map((k) => (typeof m[k] === "number" ? fmt(m[k]) : JSON.stringify(m[k] ?? "")))), "modes");
+  }
+}
+
+function scalars(obj, prefix = "") {
+  // [path, value] of every scalar in obj, depth first
+  const out = [];
+  for (const [k, v] of Object.entries(obj || {})) {
+    const p = prefix ? `${prefix}.${k}` : k;
+    if (v !== null && typeof v === "object" && !Array.isArray(v)) out.push(...scalars(v, p));
+    else if (!Array.isArray(v)) out.push([p, v]);
+  }
+  return out;
+}
+
+function arrays(obj, prefix = "") {
+  // [path, array] of every numeric array in obj
+  const out = [];
+  for (const [k, v] of Object.entries(obj || {})) {
+    const p = prefix ? `${prefix}.${k}` : k;
+    if (Array.isArray(v) && v.length && v.every((x) => typeof x === "number")) out.push([p, v]);
+    else if (v && typeof v === "object" && !Array.isArray(v)) out.push(...arrays(v, p));
+  }
+  return out;
+}
+
+export function genericPanel(parent, data, title) {
+  // Any answer (ac, operating_point): its numeric arrays plotted against its frequency
+  // (or first) array, its scalars as a table of name and value.
+  parent.replaceChildren();
+  if (!data) return;
+  const arr = arrays(data);
+  const xi = arr.findIndex(([p]) => /(^|\.)(f|freq|f_hz|frequency)$/.test(p));
+  if (arr.length > 1 && xi >= 0) {
+    const [xp, x] = arr[xi];
+    const groups = new Map();
+    for (const [p, v] of arr) {
+      if (p === xp || v.length !== x.length) continue;
+      const leaf = p.split(".").pop();
+      if (!groups.has(leaf)) groups.set(leaf, []);
+      groups.get(leaf).push({ label: p.slice(0, -leaf.length - 1) || leaf, unit: /db/i.test(leaf) ? "dB" : /deg/.test(leaf) ? "°" : "", values: v });
+    }
+    const box = parent.appendChild(el("div", { class: "plots" }));
+    for (const [leaf, series] of groups) {
+      plot(box, { title: `${title}: ${leaf}`, x, xLabel: "f", xUnit: "Hz", logX: true, series, file: `${title}_${leaf}.csv` });
+    }
+  }
+  const rows = scalars(data).map(([p, v]) => [p, { text: typeof v === "number" ? fmt(v, 6) : String(v), attrs: { class: "num" } }]);
+  if (rows.length) table(parent, ["", "value"], rows, "generic");
+}
