@@ -100,20 +100,31 @@ class LawStepper(Stepper):
         """E·ẋ = f(t, x) = B·u(t) − G·x + S·g(L·x)."""
         return self.f_stages((t,), x[:, None], left)[:, 0]
 
-    def f_stages(self, times, X, left=False):
-        """f at several (t_i, X[:, i]) at once (a step's stages): one pass of the laws."""
+    def f_stages(self, times, X, left=False, BU=None):
+        """f at several (t_i, X[:, i]) at once (a step's stages): one pass of the laws.
+        `BU`: B·u at those times when the caller has it (`forcing`: Newton's iterations of
+        one step share their stage times)."""
         out = -(self.Gm @ X)
         g, _ = self.laws.batch.eval((self.Lm @ X).T)
         out[self.rows, :] += g.T
-        if self.inputs.waves:
-            if len(times) == 1:
-                U = self.u(times[0], left)[:, None]
-            else:                       # all at once; a step's last stage may need a left limit
-                U = self.inputs.at(np.asarray(times, float), 0)
-                if left:
-                    U[:, -1] = self.u(times[-1], True)
-            out += self.Bm @ U
+        if BU is None:
+            BU = self.forcing(times, left)
+        if BU is not None:
+            out += BU
         return out
+
+    def forcing(self, times, left=False):
+        """B·u(t_i) at the times (columns), None without sources; a step's last stage may need
+        the sources' left limit (`left`: it lands on a breakpoint)."""
+        if not self.inputs.waves:
+            return None
+        if len(times) == 1:
+            U = self.u(times[0], left)[:, None]
+        else:                           # all at once
+            U = self.inputs.at(np.asarray(times, float), 0)
+            if left:
+                U[:, -1] = self.u(times[-1], True)
+        return self.Bm @ U
 
     def J(self, x):
         """J = G − S·diag(g'(L·x))·L, the derivative of −f (dense or sparse as the stepper)."""

@@ -130,9 +130,10 @@ class Marcher:
             w0, wc = np.zeros(n), np.zeros(n, complex)
             Z = np.zeros((n, 3))
         d_old, theta, stol = None, 1.0, None
+        BU = st.forcing(times, lands)            # the iterations share the stage times
         for _ in range(MAX_NEWTON):
             st.newton_iters += 1
-            F = st.f_stages(times, x[:, None] + Z, lands)
+            F = st.f_stages(times, x[:, None] + Z, lands, BU)
             if not np.all(np.isfinite(F)):
                 return None, None, theta
             d0 = real.solve(F @ _TIR - (GAMMA / h) * (E @ w0))
