@@ -1,0 +1,271 @@
+"""An FMI 2.0 Model Exchange FMU of a linear network (`netsim fmu`).
+
+The FMU is the network's exact reduced state-space model (`netsim.analysis.statespace`:
+ẋ = A·x + B·v, y = C·x + D·v, input derivatives removed by a change of state), with
+
+- the probes as its outputs (named as netsim writes them, ``v(body)``, with their units);
+- the parameters fixed: their values are compiled into A, B, C, D (listed in comments);
+- the start state from the netlist's transient (its ``initial:`` included), as `netsim run`;
+- each source's drive compiled to C (`netsim.report.fmu_waves`: exact for every shape netsim
+  has), its breakpoints in (0, stop] reported as time events so that the solver stops on
+  them; or, for a source named in `external`, an FMU input variable (causality input) that
+  carries the drive (a displacement source's velocity), its waveform dropped.
+
+A network with nonlinear laws or switched elements has no such model: an InputError at the
+element (exit 2), as is an output that follows an input's rate (no state-space form) and a
+drive with Dirac impulses (a displacement that jumps). `fmu_spec` builds the description,
+`build_fmu` compiles and zips it (`netsim.report.fmu_build`).
+"""
+from __future__ import annotations
+
+import hashlib
+import re
+import time
+import uuid
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError, Pos
+
+MAX_EVENTS = 2_000_000      # time events an FMU may carry (a fast pulse train over a long run)
+
+
+@dataclass
+class FmuSource:
+    """One input of the model: a source's drive, compiled (`cfunc`) or an FMU input
+    (`external`: its position among the FMU inputs)."""
+
+    name: str
+    label: str
+    unit: str
+    external: int | None = None
+    cfunc: str = ""
+    how: str = ""
+
+
+@dataclass
+class FmuSpec:
+    """Everything an FMU of a network is made of (SI numbers, names, C of the waveforms)."""
+
+    name: str
+    identifier: str
+    title: str
+    file: str
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    x0: np.ndarray
+    nominal: np.ndarray
+    u0: np.ndarray
+    sources: list
+    outputs: list
+    output_units: list
+    output_notes: list
+    events: np.ndarray
+    stop: float
+    step: float
+    rtol: float
+    parameters: list
+    waves_c: str
+    notes: list = field(default_factory=list)
+    guid: str = ""
+    note: str = ""
+
+
+@dataclass
+class FmuResult:
+    """What `build_fmu` wrote."""
+
+    path: str
+    spec: FmuSpec
+    seconds: float
+    compiler: str
+    library: str
+
+
+def identifier(name: str) -> str:
+    """A C identifier from a netlist name (the FMU's modelIdentifier and library name)."""
+    ident = re.sub(r"[^A-Za-z0-9_]", "_", name) or "model"
+    return ident if re.match(r"[A-Za-z_]", ident) else "m_" + ident
+
+
+def check_linear(net) -> None:
+    """InputError at the first element with a nonlinear law or switched modes."""
+    from ..model.kinds import SWITCHED
+
+    for el in net.elements.values():
+        if el.law is not None:
+            key = el.etype.law if el.etype.law in getattr(el.raw, "keys", lambda: ())() else None
+            raise InputError(f"fmu: {el.name} has a nonlinear law ({el.etype.law}): an FMU is"
+                             " written for linear networks only", net.where_element(el, key),
+                             "netsim run simulates it; a linear law (k1*x) or a parameter"
+                             " value gives an FMU")
+        if el.kind in SWITCHED:
+            raise InputError(f"fmu: {el.name} is a switched element ({el.etype.name}): an FMU"
+                             " is written for linear networks only", el.pos,
+                             "netsim run simulates it with its events")
+
+
+def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
+    """The FMU of a loaded network.
+
+    Parameters
+    ----------
+    net : Network
+        Linear, with a transient analysis and probes (the outputs).
+    external : sequence of str
+        Sources exposed as FMU inputs instead of their waveforms.
+    pos : Pos, optional
+        Where `external` was written (the command line), for messages.
+
+    Raises
+    ------
+    InputError
+        Laws, switched elements, no transient, no probes, an unknown source, an output that
+        follows an input's rate, a drive with impulses, too many events.
+    """
+    from ..analysis.drive import pick_source, sources
+    from ..analysis.statespace import state_space
+    from ..engine.signals import Inputs
+    from .fmu_waves import CWaves
+    from .spice_waves import describe
+
+    check_linear(net)
+    tr = net.analyses.get("transient")
+    if tr is None:
+        raise InputError("fmu: the FMU's start state, time events and default experiment come"
+                         " from the netlist's transient analysis, and it has none", net.where(),
+                         "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
+    if not net.probes:
+        raise InputError("fmu: the netlist has no probes, and they are the FMU's outputs",
+                         net.where(), "add probes: [v(NODE), ...] or give --probe")
+    ext = list(dict.fromkeys(external))
+    for name in ext:
+        pick_source(net, name, pos or Pos("<command line>"))
+    names = [s.name for s in sources(net)]
+    try:
+        model = state_space(net, input=names)
+    except InputError as exc:
+        if "improper" not in exc.message:
+            raise
+        raise InputError(f"fmu: {exc.message}", exc.pos or _probes_pos(net),
+                         "leave that probe out of the FMU (--probe to choose the outputs)") from None
+    internal = [w for nm, w in zip(names, model.waves) if nm not in ext]
+    inputs = Inputs(internal)
+    if internal and inputs.has_impulses(tr.stop):
+        bad = [nm for nm, w in zip(names, model.waves) if nm not in ext
+               and Inputs([w]).has_impulses(tr.stop)]
+        raise InputError(f"fmu: the drive of {', '.join(bad)} carries Dirac impulses (its"
+                         " waveform jumps), which an FMU's input cannot", net.where_element(
+                             net.elements[bad[0]]), "give the waveform a ramp instead of a jump")
+    if internal and inputs.waves and sum(w.count_breakpoints(tr.stop) for w in internal) > MAX_EVENTS:
+        raise InputError(f"fmu: the waveforms have more than {MAX_EVENTS} breakpoints in"
+                         f" 0..{tr.stop:g} s: too many time events for an FMU", net.where())
+    events = np.asarray(inputs.breakpoints(tr.stop) if internal else [], float)
+    cw = CWaves(tr.stop, tr.rtol)
+    srcs = []
+    for j, (nm, label, unit, w, q) in enumerate(zip(names, model.input_labels, model.input_units,
+                                                    model.waves, model.orders)):
+        if nm in ext:
+            srcs.append(FmuSource(nm, label, unit, external=ext.index(nm)))
+            continue
+        n_notes = len(cw.notes)
+        fn = cw.input_function(j, w, q, f"{label} of source {nm}")
+        how = cw.notes[-1] if len(cw.notes) > n_notes else f"{describe(w)} compiled to C exactly"
+        srcs.append(FmuSource(nm, label, unit, cfunc=fn, how=how))
+    u = model.input_signal(np.array([0.0]))[:, 0]
+    u0 = np.array([u[names.index(nm)] for nm in ext], float)
+    nominal = state_scales(model, tr.stop)
+    spec = FmuSpec(
+        name=net.name, identifier=identifier(net.name), title=net.title or net.name,
+        file=str(net.file), A=model.A, B=model.B, C=model.C, D=model.D,
+        x0=np.asarray(model.x0, float), nominal=nominal, u0=u0, sources=srcs,
+        outputs=list(model.outputs), output_units=list(model.output_units),
+        output_notes=[f"probe {p} of {net.name}" for p in model.outputs], events=events,
+        stop=float(tr.stop), step=float(tr.step), rtol=float(tr.rtol),
+        parameters=[(k, str(v)) for k, v in net.parameters.items()], waves_c=cw.text(),
+        notes=list(cw.notes))
+    spec.note = _note(spec)
+    return spec
+
+
+def _probes_pos(net) -> Pos:
+    """Where the netlist's probes are written (else the netlist)."""
+    try:
+        return net.doc.where("probes")
+    except (AttributeError, KeyError, TypeError):
+        return net.where()
+
+
+def _note(spec: FmuSpec) -> str:
+    """The modelDescription's comment: what the FMU is and what is fixed."""
+    pars = ", ".join(f"{k} = {v}" for k, v in spec.parameters) or "none"
+    ins = "; ".join(f"{s.name} ({s.label}): " + ("FMU input" if s.external is not None else s.how)
+                    for s in spec.sources) or "none"
+    return (f"netsim fmu of {spec.file}: the exact reduced state-space model, {spec.A.shape[0]}"
+            f" states. Parameters fixed (compiled into A, B, C, D): {pars}. Inputs: {ins}."
+            f" Time events: {len(spec.events)} waveform breakpoints in (0, {spec.stop:g}] s.")
+
+
+def state_scales(model, stop: float, samples: int = 2000) -> np.ndarray:
+    """Each state's size over 0..stop (the FMU's nominals, which scale the solver's absolute
+    tolerance): the peak of |x| on a coarse exact-discretised run (inputs held over each of
+    `samples` steps), at least 1e-12 of the largest; 1 for a network whose states stay 0."""
+    from scipy.linalg import expm
+
+    n, m = model.A.shape[0], model.B.shape[1]
+    if n == 0:
+        return np.zeros(0)
+    x = np.asarray(model.x0, float).copy()
+    peak = np.abs(x)
+    if n <= 400:
+        h = stop / samples
+        M = np.zeros((n + m, n + m))
+        M[:n, :n], M[:n, n:] = model.A * h, model.B * h
+        E = expm(M)
+        Ad, Bd = E[:n, :n], E[:n, n:]
+        t = (np.arange(samples) + 0.5) * h
+        V = model.input_signal(t) if m else np.zeros((0, samples))
+        for k in range(samples):
+            x = Ad @ x + Bd @ V[:, k]
+            np.maximum(peak, np.abs(x), out=peak)
+    top = float(peak.max()) if np.all(np.isfinite(peak)) else 0.0
+    if not top > 0.0:
+        return np.ones(n)
+    return np.maximum(peak, 1e-12 * top)
+
+
+def build_fmu(net, path: str, external=(), *, cc: str | None = None,
+              pos: Pos | None = None) -> FmuResult:
+    """Write the FMU of `net` to `path` (a .fmu zip, atomically).
+
+    Parameters
+    ----------
+    net : Network
+    path : str
+        The .fmu file.
+    external : sequence of str
+        Sources exposed as FMU inputs.
+    cc : str, optional
+        The C compiler (default: $CC, else cc, gcc or clang on the PATH).
+
+    Returns
+    -------
+    FmuResult
+        The path, the spec, the build time (s), the compiler and the library's member name.
+    """
+    from .fmu_build import write_fmu
+    from .fmu_c import c_source
+    from .fmu_xml import model_description
+
+    t0 = time.perf_counter()
+    spec = fmu_spec(net, external, pos)
+    spec.guid = "@GUID@"
+    draft = c_source(spec)
+    spec.guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, "netsim-fmu:" + hashlib.sha256(
+        draft.encode()).hexdigest())) + "}"
+    source = c_source(spec)
+    info = write_fmu(path, model_description(spec), source, spec.identifier, cc)
+    return FmuResult(path, spec, time.perf_counter() - t0, info["compiler"], info["library"])

@@ -1,0 +1,281 @@
+"""`netsim fmu`: FMI 2.0 Model Exchange FMUs of linear netlists, checked by FMPy.
+
+References and tolerances:
+
+- FMPy validates each FMU (`fmpy.validation.validate_fmu`: no problem) and reads its
+  modelDescription (`read_model_description`: the probes as outputs with their units, the
+  states and derivatives, no event indicators, an input per `--input`).
+- FMPy simulates it (`simulate_fmu`, CVode, relative tolerance 1e-10, output interval = the
+  netlist's step); each output against `netsim run` (`netsim.simulate`: netsim's own exact
+  integrator, an independent path from the state-space matrices the FMU is compiled from)
+  at the same times: within `TOL` = 1e-6 of the output's peak (issue 17). Measured: the rail
+  model (crank-slider, compiled exactly) 4.7e-9, the DC motor with its gear (electrical and
+  rotational, two couplers) 1.4e-9, the RLC ladder's pulse train (its 12 corners as time
+  events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9.
+- `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
+  an input between communication points in Model Exchange, so a piecewise-constant input
+  is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
+- The C waveforms against netsim's Python ones (`netsim.model.waveforms`), compiled into a
+  small program: every shape, at its corners and between, orders 0..3, within 4 ulps of the
+  value's size (the same float expressions: measured 0 for most, 1 ulp for the crank-slider's
+  jets).
+- Bad input (a law, a stop, an improper output, no compiler, a compiler that fails): exit 2,
+  the message at the netlist, and no file written.
+
+Skipped only when there is no C compiler (cc) on the PATH.
+"""
+from __future__ import annotations
+
+import math
+import shutil
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+
+from conftest import EXAMPLES, NETLISTS, run
+
+pytestmark = pytest.mark.skipif(shutil.which("cc") is None,
+                                reason="no C compiler (cc) on the PATH: an FMU cannot be built")
+fmpy = pytest.importorskip("fmpy", reason="FMPy is not installed (pip install 'netsim[test]')")
+
+TOL = 1e-6          # of each output's peak (issue 17)
+RAIL = NETLISTS / "rail2dof_mech.yaml"
+MOTOR = EXAMPLES / "dc_motor_gear.yaml"
+LADDER = EXAMPLES / "rlc_ladder.yaml"
+RC = EXAMPLES / "rc_step.yaml"
+
+
+def build(netlist, path, *extra):
+    """`netsim fmu NETLIST -o PATH EXTRA...` in-process; the FMU's path."""
+    status, out, err = run(["fmu", netlist, "-o", path, *extra])
+    assert status == 0, err
+    assert f"wrote {path}" in err
+    return path
+
+
+def simulate_fmu(path, net, **kw):
+    """FMPy's CVode run of an FMU over the netlist's transient, at its step."""
+    tr = net.analyses["transient"]
+    return fmpy.simulate_fmu(str(path), solver="CVode", relative_tolerance=1e-10,
+                             output_interval=tr.step, stop_time=tr.stop, record_events=False,
+                             **kw)
+
+
+def worst(fmu_res, ref, outputs) -> dict:
+    """Each output's largest difference from netsim's at netsim's times, over its peak."""
+    assert np.allclose(fmu_res["time"], ref.t, rtol=0, atol=1e-9 * ref.t[-1])
+    out = {}
+    for p in outputs:
+        b = np.asarray(ref[p])
+        out[p] = float(np.abs(fmu_res[p] - b).max() / np.abs(b).max())
+    return out
+
+
+@pytest.fixture(scope="module")
+def rail_fmu(tmp_path_factory):
+    return build(RAIL, tmp_path_factory.mktemp("fmu") / "rail.fmu")
+
+
+def test_rail_fmu_is_valid(rail_fmu):
+    """FMPy finds nothing wrong; the probes are the outputs, with netsim's names and units."""
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    import netsim
+
+    assert validate_fmu(str(rail_fmu)) == []
+    md = read_model_description(str(rail_fmu))
+    net = netsim.load(RAIL)
+    assert md.fmiVersion == "2.0" and md.modelExchange is not None and md.coSimulation is None
+    assert md.modelExchange.modelIdentifier == "rail2dof_mech"
+    assert md.numberOfEventIndicators == 0 and md.numberOfContinuousStates == 7
+    outs = {v.name: v for v in md.modelVariables if v.causality == "output"}
+    assert list(outs) == [p.text for p in net.probes]
+    assert outs["v(body)"].unit == "m/s" and outs["f(Y)"].unit == "N"
+    assert outs["a(body)"].unit == "m/s^2" and outs["x(rail)"].unit == "m"
+    assert not [v for v in md.modelVariables if v.causality == "input"]
+    assert len(md.derivatives) == 7 and len(md.outputs) == 9
+    with zipfile.ZipFile(rail_fmu) as z:
+        names = set(z.namelist())
+    assert {"modelDescription.xml", "binaries/linux64/rail2dof_mech.so",
+            "sources/rail2dof_mech.c", "sources/fmi2Functions.h"} <= names
+
+
+def test_rail_fmu_equals_netsim_run(rail_fmu):
+    """The crank-slider-driven rail model: FMPy's run of the FMU equals netsim run."""
+    import netsim
+
+    net = netsim.load(RAIL)
+    errs = worst(simulate_fmu(rail_fmu, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+def test_dc_motor_fmu_equals_netsim_run(tmp_path):
+    """Multi-domain: the DC motor (an electrical-rotational coupler) and its gear."""
+    import netsim
+
+    path = build(MOTOR, tmp_path / "motor.fmu")
+    net = netsim.load(MOTOR)
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(path)) == []
+    errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+def test_pulse_train_corners_are_time_events(tmp_path):
+    """The RLC ladder's periodic pulse: its corners are the FMU's time events, and the run
+    equals netsim's."""
+    import netsim
+    from netsim.report.fmu import fmu_spec
+
+    net = netsim.load(LADDER)
+    spec = fmu_spec(net)
+    tr = net.analyses["transient"]
+    wave = net.elements["V1"].waveform
+    assert spec.events.tolist() == [b for b in wave.breakpoints(tr.stop) if b < tr.stop]
+    assert len(spec.events) == 12
+    path = build(LADDER, tmp_path / "ladder.fmu")
+    errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+def test_external_input_fed_by_fmpy(tmp_path):
+    """--input V1: the step becomes an FMU input; FMPy's input array equal to the netlist's
+    waveform (5 V from t0 = 1 ms) gives netsim run's outputs."""
+    from fmpy import read_model_description
+
+    import netsim
+
+    path = build(RC, tmp_path / "rc.fmu", "--input", "V1")
+    md = read_model_description(str(path))
+    ins = [v for v in md.modelVariables if v.causality == "input"]
+    assert [(v.name, v.unit, float(v.start)) for v in ins] == [("V1", "V", 0.0)]
+    net = netsim.load(RC)
+    tr = net.analyses["transient"]
+    sig = np.array([(0.0, 0.0), (1e-3, 0.0), (1e-3, 5.0), (tr.stop, 5.0)],
+                   dtype=[("time", float), ("V1", float)])
+    errs = worst(simulate_fmu(path, net, input=sig), netsim.simulate(net),
+                 [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+    # without it the input holds its start value (0 V): the capacitor stays empty
+    idle = simulate_fmu(path, net)
+    assert np.abs(idle["v(out)"]).max() == 0.0
+
+
+def test_external_input_multi_domain(tmp_path):
+    """The DC motor with its supply as the FMU input (12 V throughout, as the netlist's step
+    at 0): the same as netsim run."""
+    import netsim
+
+    path = build(MOTOR, tmp_path / "motor_in.fmu", "--input", "Vs")
+    net = netsim.load(MOTOR)
+    tr = net.analyses["transient"]
+    sig = np.array([(0.0, 12.0), (tr.stop, 12.0)], dtype=[("time", float), ("Vs", float)])
+    errs = worst(simulate_fmu(path, net, input=sig), netsim.simulate(net),
+                 [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+@pytest.mark.parametrize("netlist, where, what", [
+    (EXAMPLES / "duffing.yaml", "duffing.yaml:44:", "K has a nonlinear law"),
+    (EXAMPLES / "bump_stop.yaml", "bump_stop.yaml:46:", "S is a switched element"),
+    (EXAMPLES / "base_step.yaml", "base_step.yaml:31:", "Dirac impulses"),
+    (EXAMPLES / "loudspeaker.yaml", "loudspeaker.yaml:", "v(plus) follows the time derivative"),
+])
+def test_bad_netlists_exit_2_at_the_netlist(tmp_path, netlist, where, what):
+    out = tmp_path / "bad.fmu"
+    status, _, err = run(["fmu", netlist, "-o", out])
+    assert status == 2
+    assert where in err and "error: fmu:" in err and what in err, err
+    assert "Traceback" not in err
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_unknown_input_source(tmp_path):
+    status, _, err = run(["fmu", RAIL, "-o", tmp_path / "x.fmu", "--input", "Q"])
+    assert status == 2 and "input 'Q' is not an element; sources: Y" in err
+
+
+def test_no_compiler_and_failing_compiler_leave_no_file(tmp_path):
+    out = tmp_path / "m.fmu"
+    status, _, err = run(["fmu", RC, "-o", out, "--cc", str(tmp_path / "no-such-cc")])
+    assert status == 2 and "is not found" in err and "install a C compiler" in err
+    status, _, err = run(["fmu", RC, "-o", out, "--cc", shutil.which("false") or "false"])
+    assert status == 2 and "compiling the FMU's C failed" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sampled_waveform_fallback(tmp_path):
+    """A shape the C generator does not know is sampled to a PWL within rtol × peak (a note
+    says so), and the FMU still equals netsim run."""
+    import netsim
+    from netsim.model.waveforms import Waveform
+    from netsim.report.fmu import build_fmu
+
+    class Smooth(Waveform):
+        """5 V (1 − cos(2π·200 t))/2: a shape netsim's C writer has no case for."""
+
+        def _eval(self, t, order, left):
+            w = 2 * math.pi * 200.0
+            if order == 0:
+                return 2.5 * (1.0 - np.cos(w * t))
+            return 2.5 * w ** order * np.cos(w * t + order * math.pi / 2) * (-1.0)
+
+    net = netsim.load(RC)
+    net.elements["V1"].waveform = Smooth()
+    res = build_fmu(net, str(tmp_path / "s.fmu"))
+    assert len(res.spec.notes) == 1 and "sampled as a PWL of" in res.spec.notes[0]
+    assert "rtol 1e-09" in res.spec.notes[0]
+    with zipfile.ZipFile(res.path) as z:
+        assert "sampled as a PWL" in z.read("sources/rc_step.c").decode()
+    errs = worst(simulate_fmu(res.path, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+# ------------------------------------------------------------ the C waveforms themselves
+
+def _c_values(waves, times, tmp_path):
+    """Each (waveform, order) evaluated by its generated C at `times` (ts = t: the piece at t)."""
+    from netsim.report.fmu_waves import CWaves
+
+    cw = CWaves(1.0, 1e-9)
+    names = [cw.input_function(j, w, q, f"w{j}") for j, (w, q) in enumerate(waves)]
+    calls = "\n".join(f'        printf(" %.17g", {n}(t, t));' for n in names)
+    prog = ("#include <math.h>\n#include <stdio.h>\n" + cw.text() +
+            "\nint main(void) {\n    double t;\n    while (scanf(\"%lf\", &t) == 1) {\n"
+            f"{calls}\n        printf(\"\\n\");\n    }}\n    return 0;\n}}\n")
+    src, exe = tmp_path / "w.c", tmp_path / "w"
+    src.write_text(prog)
+    subprocess.run(["cc", "-O2", "-std=c99", "-o", str(exe), str(src), "-lm"], check=True)
+    done = subprocess.run([str(exe)], input="\n".join(repr(float(t)) for t in times),
+                          capture_output=True, text=True, check=True)
+    return np.array([[float(x) for x in line.split()] for line in done.stdout.splitlines()])
+
+
+def test_c_waveforms_equal_netsim_waveforms(tmp_path):
+    from netsim.model import waveforms as wf
+    from netsim.model.delayed import Delayed
+
+    crank = wf.CrankSlider(0.025, 0.084, 7.749261878854822, 0.3)
+    pulse = wf.Pulse(low=-1.0, high=2.0, delay=0.05, rise=0.01, fall=0.02, width=0.03, period=0.1)
+    sharp = wf.Pulse(low=0.0, high=1.0, delay=0.1, rise=0.0, fall=0.0, width=0.2)
+    pwl = wf.PWL([0.0, 0.1, 0.1, 0.4, 0.7], [0.0, 1.0, 3.0, -2.0, 0.5])
+    waves = [(wf.Constant(3.5), 0), (wf.Step(2.0, at=0.25, initial=-1.0), 0),
+             (wf.Sine(1.5, 3.0, phase=0.4, offset=0.2, delay=0.1), 0),
+             (wf.Sine(1.5, 3.0, phase=0.4, offset=0.2, delay=0.1), 2),
+             (pulse, 0), (pulse, 1), (sharp, 0), (pwl, 0), (pwl, 1),
+             (crank, 0), (crank, 1), (crank, 2), (crank, 3),
+             (wf.Derived(crank, 1, 2.5), 0), (wf.Derived(pwl, 1), 0),
+             (Delayed(crank, 0.2), 0), (Delayed(crank, 0.2), 1), (Delayed(pwl, 0.15), 0)]
+    corners = sorted({b for w, _ in waves for b in w.breakpoints(1.0)})
+    times = np.unique(np.concatenate([np.linspace(0.0, 1.0, 401), corners,
+                                      np.nextafter(corners, -np.inf)]))
+    got = _c_values(waves, times, tmp_path)
+    for j, (w, q) in enumerate(waves):
+        want = np.asarray(w(times, q), float)
+        size = max(np.abs(want).max(), 1e-300)
+        err = np.abs(got[:, j] - want).max()
+        assert err <= 4 * np.spacing(size), (j, w, q, err)
