@@ -97,11 +97,13 @@ def check_linear(net) -> None:
 
     for el in net.elements.values():
         if el.law is not None:
-            key = el.etype.law if el.etype.law in getattr(el.raw, "keys", lambda: ())() else None
-            raise InputError(f"fmu: {el.name} has a nonlinear law ({el.etype.law}): an FMU is"
+            raw = el.raw if hasattr(el.raw, "keys") else {}
+            key = next((k for k in (el.etype.law, "model") if k and k in raw), None)
+            what = f"{key}: {raw[key]}" if key == "model" else key or el.etype.name
+            raise InputError(f"fmu: {el.name} has a nonlinear law ({what}): an FMU is"
                              " written for linear networks only", net.where_element(el, key),
-                             "netsim run simulates it; a linear law (k1*x) or a parameter"
-                             " value gives an FMU")
+                             "netsim run simulates it; a law linear in its variable (k1*x) or a"
+                             " parameter value gives an FMU")
         if el.kind in SWITCHED:
             raise InputError(f"fmu: {el.name} is a switched element ({el.etype.name}): an FMU"
                              " is written for linear networks only", el.pos,
@@ -175,13 +177,16 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         fn = cw.input_function(j, w, q, f"{label} of source {nm}")
         how = cw.notes[-1] if len(cw.notes) > n_notes else f"{describe(w)} compiled to C exactly"
         srcs.append(FmuSource(nm, label, unit, cfunc=fn, how=how))
+    x0 = np.asarray(model.x0, float)
+    if getattr(tr, "equilibrium", False):
+        x0 = x0 + equilibrium_shift(net, tr, model.outputs, x0.size)
     u = model.input_signal(np.array([0.0]))[:, 0]
     u0 = np.array([u[names.index(nm)] for nm in ext], float)
-    nominal = state_scales(model, tr.stop)
+    nominal = state_scales(model, tr.stop, x0)
     spec = FmuSpec(
         name=net.name, identifier=identifier(net.name), title=net.title or net.name,
         file=str(net.file), A=model.A, B=model.B, C=model.C, D=model.D,
-        x0=np.asarray(model.x0, float), nominal=nominal, u0=u0, sources=srcs,
+        x0=x0, nominal=nominal, u0=u0, sources=srcs,
         outputs=list(model.outputs), output_units=list(model.output_units),
         output_notes=[f"probe {p} of {net.name}" for p in model.outputs], events=events,
         stop=float(tr.stop), step=float(tr.step), rtol=float(tr.rtol),
@@ -209,7 +214,36 @@ def _note(spec: FmuSpec) -> str:
             f" Time events: {len(spec.events)} waveform breakpoints in (0, {spec.stop:g}] s.")
 
 
-def state_scales(model, stop: float, samples: int = 2000) -> np.ndarray:
+def equilibrium_shift(net, tr, outputs, n: int) -> np.ndarray:
+    """What ``transient: {initial: equilibrium}`` adds to the start state: the reduced start
+    from the static equilibrium (as `netsim run` starts, `engine.static_modes.
+    start_at_equilibrium`) less the one from rest. `state_space` starts from rest (its x0 is
+    that start less the inputs' share, which does not depend on where the stores start), so
+    the difference carries over to its coordinates as it is.
+
+    (When `netsim.analysis.statespace.state_space` honours `equilibrium` itself this is to
+    go: tests/report/test_fmu.py's rail2dof_gravity case then fails, by twice the shift.)
+    """
+    from ..engine.reduce import consistent_start
+    from ..engine.signals import Inputs, prepare
+    from ..engine.static_modes import start_at_equilibrium
+    from ..model.analyses import resolve_probe
+
+    probes = [resolve_probe(net, p, net.where()) for p in outputs]
+    prep = prepare(net, probes, tr.initial)
+    red, system = prep.red, prep.system
+    need = max(len(red.Wk), len(red.Hk))
+    inputs = Inputs(system.inputs)
+    ud = [inputs.at(0.0, k) for k in range(need)]
+    rest = consistent_start(red, system.x0, ud, system.e0)
+    start_at_equilibrium(net, system, tr.initial)
+    eq = consistent_start(red, system.x0, ud, system.e0)
+    shift = np.zeros(n)
+    shift[:rest.size] = eq - rest
+    return shift
+
+
+def state_scales(model, stop: float, x0, samples: int = 2000) -> np.ndarray:
     """Each state's size over 0..stop (the FMU's nominals, which scale the solver's absolute
     tolerance): the peak of |x| on a coarse exact-discretised run (inputs held over each of
     `samples` steps), at least 1e-12 of the largest; 1 for a network whose states stay 0."""
@@ -218,7 +252,7 @@ def state_scales(model, stop: float, samples: int = 2000) -> np.ndarray:
     n, m = model.A.shape[0], model.B.shape[1]
     if n == 0:
         return np.zeros(0)
-    x = np.asarray(model.x0, float).copy()
+    x = np.asarray(x0, float).copy()
     peak = np.abs(x)
     if n <= 400:
         h = stop / samples

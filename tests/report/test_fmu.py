@@ -11,7 +11,9 @@ References and tolerances:
   at the same times: within `TOL` = 1e-6 of the output's peak (issue 17). Measured: the rail
   model (crank-slider, compiled exactly) 4.7e-9, the DC motor with its gear (electrical and
   rotational, two couplers) 1.4e-9, the RLC ladder's pulse train (its 12 corners as time
-  events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9.
+  events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9; rail2dof_gravity
+  (started from its static equilibrium) 1.8e-8, rail4dof_mech (a delayed crank-slider)
+  1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7.
 - `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
   an input between communication points in Model Exchange, so a piecewise-constant input
   is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
@@ -121,6 +123,21 @@ def test_dc_motor_fmu_equals_netsim_run(tmp_path):
     from fmpy.validation import validate_fmu
 
     assert validate_fmu(str(path)) == []
+    errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+@pytest.mark.parametrize("netlist", [
+    EXAMPLES / "rail2dof_gravity.yaml",     # initial: equilibrium (the weights at rest)
+    EXAMPLES / "rail4dof_mech.yaml",        # a delayed crank-slider, 12 states
+    EXAMPLES / "quarter_car.yaml",          # a PWL bump's velocity, its corners as events
+    EXAMPLES / "thermal_ladder.yaml",       # two sources
+], ids=lambda p: p.stem)
+def test_more_examples_equal_netsim_run(tmp_path, netlist):
+    import netsim
+
+    path = build(netlist, tmp_path / "m.fmu")
+    net = netsim.load(netlist)
     errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
     assert max(errs.values()) < TOL, errs
 
