@@ -33,10 +33,9 @@ import stat
 
 from ...errors import InputError, Pos
 from .fast import _GIVE_UP, _fast
-from .full import MAX_ALIAS_NODES, MAX_DEPTH, MAX_NODES, _stream, tab_near
 from .located import LList, LMap
 from .scalars import resolve_plain
-from .source import line_col
+from .source import MAX_ALIAS_NODES, MAX_DEPTH, MAX_NODES, line_col
 
 __all__ = ["MAX_BYTES", "MAX_NODES", "MAX_ALIAS_NODES", "MAX_DEPTH", "LMap", "LList", "Pos",
            "load_text", "load_file", "read_file", "line_col", "tab_near", "resolve_plain"]
@@ -121,3 +120,20 @@ def read_file(path, limit: int | None = None, what: str = "file") -> str:
                          + " ".join(f"0x{c:02x}" for c in bad[:4]) + f": {exc.reason})",
                          Pos(path, *line_col(head, len(head))),
                          "save the file as UTF-8") from None
+
+
+def tab_near(text: str, line: int, col: int):
+    """A tab character near (line, col) of `text` that explains a YAML error there (the full
+    reader's `tab_near`, imported on that error only)."""
+    from .full import tab_near as near
+
+    return near(text, line, col)
+
+
+def _stream(text: str, file: str):
+    """The full reader (`full._stream`); it and PyYAML are imported when the fast reader gives
+    up, not by every netlist (20 ms of each run)."""
+    from .full import _stream as stream
+
+    return stream(text, file)
+

@@ -10,13 +10,12 @@ from __future__ import annotations
 import re
 from bisect import bisect_right
 
-from .full import MAX_NODES
 from .located import LList, LMap, _Block
 from .runs import _NOTHING, _Runs
 from .scalars import _resolve_plain, _Scalars
 from .scanner import _BLANK_LINE, _KEY_LINE, _scan
 from .shapes import _ABSENT, _BAD, _BLANK, _OPS, _compile
-from .source import _FAST_DEPTH, _MAX_KEY, _Mark, _Source, _Unsupported, _line_starts
+from .source import _FAST_DEPTH, _MAX_KEY, MAX_NODES, _Mark, _Source, _Unsupported, _line_starts
 
 
 # The subset: a block mapping at the top; block mappings and sequences below it, indented

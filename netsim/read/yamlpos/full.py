@@ -12,12 +12,7 @@ import yaml
 from ...errors import InputError, Pos
 from .located import LList, LMap
 from .scalars import _PLAIN_CACHE, resolve_plain
-from .source import line_col
-
-
-MAX_NODES = 20_000_000
-MAX_ALIAS_NODES = 100_000  # nodes that aliases may add by repetition
-MAX_DEPTH = 100            # collections nested deeper are refused (a netlist needs ~6 levels)
+from .source import MAX_ALIAS_NODES, MAX_DEPTH, MAX_NODES, line_col  # noqa: F401  (theirs)
 
 
 _PLAIN_TAGS = frozenset((

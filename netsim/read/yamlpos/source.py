@@ -11,6 +11,9 @@ from array import array
 from typing import NamedTuple
 
 
+MAX_NODES = 20_000_000
+MAX_ALIAS_NODES = 100_000  # nodes that aliases may add by repetition
+MAX_DEPTH = 100            # collections nested deeper are refused (a netlist needs ~6 levels)
 _FAST_DEPTH = 20           # block or flow nesting beyond this: the full reader decides
 
 
