@@ -41,6 +41,7 @@ export function createEditor(parent, { text, onChange, getSchema, getExtra = () 
         history(), indentOnInput(), bracketMatching(), closeBrackets(),
         syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
         yaml(),
+        EditorView.lineWrapping,          // a long flow mapping wraps: no sideways scrolling
         autocompletion({ override: [schemaSource(getSchema, getExtra)], activateOnTyping: true }),
         lintGutter(),
         keymap.of([...completionKeymap, ...defaultKeymap, ...historyKeymap, indentWithTab]),

@@ -55,6 +55,7 @@ async function refresh() {
   // check, run, and the open tab's analysis of the current text, at once
   if (busy) { again = true; return; }
   busy = true;
+  document.body.dataset.idle = "0";     // "1" once every answer of the latest state is shown
   const t0 = performance.now();
   try {
     const b = body();
@@ -74,12 +75,13 @@ async function refresh() {
     status(String(e.message || e), "error");
   } finally {
     busy = false;
-    if (again) { again = false; refresh(); }
+    if (again) { again = false; refresh(); } else document.body.dataset.idle = "1";
   }
 }
 
 function schedule() {
   clearTimeout(timer);
+  document.body.dataset.idle = "0";
   timer = setTimeout(refresh, DEBOUNCE_MS);
 }
 
@@ -130,7 +132,7 @@ function showTab(ans) {
     showSvg($("analog-drawing"), ans.svg);
     compareTable($("compare"), ans.compare);
     const mech = state.last.run && state.last.run.transient;
-    overlayPlots($("overlay"), mech, ans.transient, ans.compare ? ans.compare.rows : [], "analog");
+    overlayPlots($("overlay"), mech, ans.transient, ans.compare, "analog");
     $("compare-verdict").textContent = ans.compare ? (ans.compare.ok ? "every pair agrees" : "some pairs differ") : "";
     document.body.dataset.analog = ans.compare && ans.compare.ok ? "ok" : "differs";
   } else {

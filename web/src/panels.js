@@ -79,7 +79,8 @@ export function sliders(parent, params, set, onSet) {
   parent.dataset.names = names;
   parent.replaceChildren();
   for (const p of params) {
-    if (typeof p.value !== "number" || !Number.isFinite(p.value)) continue;
+    // a number the student wrote gets a slider; one computed from others (expression) does not
+    if (typeof p.value !== "number" || !Number.isFinite(p.value) || p.expression) continue;
     const sc = scaleOf(p);
     const row = el("div", { class: "slider", "data-param": p.name });
     const label = el("label", { title: "double-click: back to the netlist's value" });
@@ -127,7 +128,8 @@ export function tfPanel(parent, tf) {
   // G(s), its Bode plot, poles and zeros, and the modes
   parent.replaceChildren();
   if (!tf) return;
-  parent.appendChild(el("p", { class: "latex" }, `${tf.latex || ""}   (input ${tf.input}, output ${tf.output}${tf.unit ? `, ${tf.unit}` : ""})`));
+  parent.appendChild(el("p", { class: "latex" }, tf.text || tf.latex || ""));
+  parent.appendChild(el("p", {}, `input ${tf.input_label || tf.input}, output ${tf.output}${tf.unit ? ` (unit ${tf.unit})` : ""}`));
   const bode = parent.appendChild(el("div", { class: "plots" }));
   if (tf.bode) {
     plot(bode, { title: "|G| (dB)", x: tf.bode.f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode.csv",
@@ -143,8 +145,14 @@ export function tfPanel(parent, tf) {
   table(lists, ["zeros (1/s)"], (tf.zeros || []).map((p) => [cx(p)]));
   if (tf.gain !== undefined) lists.appendChild(el("p", {}, `gain ${fmt(tf.gain)}`));
   if (tf.modes && tf.modes.length) {
-    const keys = [...new Set(tf.modes.flatMap((m) => Object.keys(m)))];
-    table(parent, keys, tf.modes.map((m) => keys.map((k) => (typeof m[k] === "number" ? fmt(m[k]) : JSON.stringify(m[k] ?? "")))), "modes");
+    // every key of the modes, less one that only repeats another (f_n beside natural_frequency_hz)
+    const all = [...new Set(tf.modes.flatMap((m) => Object.keys(m)))];
+    const same = (a, b) => tf.modes.every((m) => JSON.stringify(m[a]) === JSON.stringify(m[b]));
+    const keys = all.filter((k, i) => !all.slice(0, i).some((j) => same(j, k)));
+    const cell = (v) => (typeof v === "number" ? fmt(v)
+      : Array.isArray(v) && v.length === 2 && v.every((x) => typeof x === "number") ? cx(v)
+      : typeof v === "string" ? v : JSON.stringify(v ?? ""));
+    table(parent, keys, tf.modes.map((m) => keys.map((k) => cell(m[k]))), "modes");
   }
 }
 

@@ -104,25 +104,31 @@ export function timePlots(parent, tr, opts = {}) {
   }
 }
 
-export function overlayPlots(parent, mech, analog, rows, name) {
+export function overlayPlots(parent, mech, analog, compare, name) {
   // The paper's Fig. 7: each compare row's two curves on one plot, the source network's
-  // probe solid and the analog's dashed. The analog's curve is drawn scaled by
-  // rms_a/rms_b (the analogy's scale, unit to unit) so the two lie on each other when
-  // they agree; its legend value stays in its own unit.
+  // probe solid and the analog's dashed. The server sends both on the source's time grid,
+  // the analog's already scaled into the source's unit (values_a, values_b, unit); an
+  // answer without them is drawn from the two transients, the analog's curve scaled by
+  // rms_a/rms_b (its legend value then stays in its own unit).
   parent.replaceChildren();
-  if (!mech || !analog) return;
-  const find = (tr, n) => tr.probes.find((p) => p.name === n);
-  for (const r of rows) {
-    const a = find(mech, r.a), b = find(analog, r.b);
-    if (!a || !b) continue;
-    const k = r.rms_b ? r.rms_a / r.rms_b : 1;
-    plot(parent, {
-      title: `${r.a} vs ${r.b}`, x: mech.t, xLabel: "t", xUnit: "s", height: 160,
-      series: [{ label: r.a, unit: a.unit, values: a.values, color: COLORS[0] },
-               { label: `${r.b} (analog)`, unit: b.unit, values: sameTimes(mech.t, analog.t, b.values),
-                 dash: [6, 4], color: COLORS[1], scaleBy: k }],
-      file: `${name || "analog"}_${r.a}_vs_${r.b}.csv`.replace(/[^\w.]+/g, "_"),
-    });
+  if (!compare) return;
+  const find = (tr, n) => tr && tr.probes.find((p) => p.name === n);
+  for (const r of compare.rows) {
+    const file = `${name || "analog"}_${r.a}_vs_${r.b}.csv`.replace(/[^\w.]+/g, "_");
+    let x, series;
+    if (compare.t && r.values_a && r.values_b) {
+      x = compare.t;
+      series = [{ label: r.a, unit: r.unit, values: r.values_a, color: COLORS[0] },
+                { label: `${r.b} (analog)`, unit: r.unit, values: r.values_b, dash: [6, 4], color: COLORS[1] }];
+    } else {
+      const a = find(mech, r.a), b = find(analog, r.b);
+      if (!a || !b) continue;
+      x = mech.t;
+      series = [{ label: r.a, unit: a.unit, values: a.values, color: COLORS[0] },
+                { label: `${r.b} (analog)`, unit: b.unit, values: sameTimes(mech.t, analog.t, b.values),
+                  dash: [6, 4], color: COLORS[1], scaleBy: r.rms_b ? r.rms_a / r.rms_b : 1 }];
+    }
+    plot(parent, { title: `${r.a} vs ${r.b}`, x, xLabel: "t", xUnit: "s", height: 160, series, file });
   }
 }
 
@@ -152,7 +158,7 @@ export function polesZeros(parent, poles, zeros) {
   let s = `<svg xmlns="http://www.w3.org/2000/svg" class="pz" viewBox="0 0 ${W} ${H}" width="${W}" height="${H}">`;
   s += `<line x1="${pad}" x2="${W - pad}" y1="${Y(0)}" y2="${Y(0)}" class="axis"/>`;
   s += `<line x1="${X(0)}" x2="${X(0)}" y1="${pad}" y2="${H - pad}" class="axis"/>`;
-  s += `<text x="${W - pad}" y="${Y(0) - 4}" text-anchor="end">Re (1/s)</text><text x="${X(0) + 4}" y="${pad - 6}">Im</text>`;
+  s += `<text x="${W - 4}" y="${H - 6}" text-anchor="end">Re (1/s)</text><text x="4" y="12">Im (1/s)</text>`;
   for (const [a, b] of poles) {
     const x = X(a), y = Y(b);
     s += `<path d="M${x - 5},${y - 5}L${x + 5},${y + 5}M${x - 5},${y + 5}L${x + 5},${y - 5}" class="pole"><title>pole ${fmt(a)} ${b < 0 ? "−" : "+"} ${fmt(Math.abs(b))}j</title></path>`;

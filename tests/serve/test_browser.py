@@ -1,0 +1,167 @@
+"""The playground in a real headless browser (Debian's chromium, driven by Playwright).
+
+One page on the `server` fixture (the rail model, netlists/rail2dof_mech.yaml), through the
+issue's steps in order: the drawing and plots appear; a typo in a type name is marked on its
+line with the did-you-mean hint; the b1 slider changes the RMS of v(body) to what
+`netsim run --json --set b1=...` gives (reference: that separate process; tolerance: the 4
+significant digits the page shows); the impedance analog's compare rows are all "ok"
+(reference: `netsim compare`'s own verdict, tolerance 1e-6, as the server sends it).
+Screenshots go to a temporary folder (or $NETSIM_SHOTS) and are checked to be real images.
+No browser is downloaded: the system's /usr/bin/chromium is used or the module is skipped.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+RAIL = ROOT / "netlists" / "rail2dof_mech.yaml"
+CHROMIUM = "/usr/bin/chromium"
+
+sync_api = pytest.importorskip("playwright.sync_api",
+                               reason="playwright is not installed (pip install -e '.[test]')")
+pytestmark = pytest.mark.skipif(not os.path.exists(CHROMIUM),
+                                reason=f"{CHROMIUM} is absent (CI installs Debian's chromium)")
+WAIT = 20_000   # ms: the longest wait for one step (a cold first run included)
+
+
+@pytest.fixture(scope="module")
+def shots(tmp_path_factory):
+    """Where screenshots go: $NETSIM_SHOTS (to keep them, e.g. for docs/img), else a tmp dir."""
+    folder = Path(os.environ.get("NETSIM_SHOTS") or tmp_path_factory.mktemp("shots"))
+    folder.mkdir(parents=True, exist_ok=True)
+    return folder
+
+
+@pytest.fixture(scope="module")
+def page(server):
+    """The page at the server's URL (with its token), loaded, every first answer shown.
+
+    The server is warmed first, as `netsim serve` does when it starts (its first requests,
+    three at once from the page, then find the libraries loaded)."""
+    server.srv.warm()
+    with sync_api.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True)
+        pg = browser.new_page(viewport={"width": 1400, "height": 1000})
+        errors = []
+        pg.on("pageerror", lambda e: errors.append(str(e)))
+        pg.goto(server.url)
+        idle(pg)
+        pg.errors = errors
+        yield pg
+        browser.close()
+
+
+def idle(pg):
+    """Wait until the page has shown the answers to its latest state (body[data-idle=1]).
+
+    Waits use locators, never wait_for_function: the server's Content-Security-Policy
+    forbids evaluating strings in the page, and the test keeps it on."""
+    pg.locator("body[data-idle='1']").wait_for(state="attached", timeout=WAIT)
+
+
+def shoot(pg, shots, name):
+    path = shots / name
+    pg.screenshot(path=str(path), full_page=True)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and path.stat().st_size > 20_000
+    return path
+
+
+def probes_of(server):
+    """The rail model's probes and their units, as the server's run reports them."""
+    run = server.post("/api/run", {"text": RAIL.read_text(), "path": str(RAIL), "set": {},
+                                   "client": "test", "seq": 1}).json
+    return [(p["name"], p["unit"]) for p in run["transient"]["probes"]]
+
+
+def test_drawing_and_plots_appear(page, server, shots):
+    probes = probes_of(server)
+    assert page.locator("#drawing svg").count() == 1
+    # the drawing (netsim's own, its text drawn as paths) is the server's, shown whole
+    assert page.locator("#drawing svg path, #drawing svg use").count() > 50
+    # one plot per unit, every probe in the statistics table
+    assert page.locator("#plots .uplot").count() == len({u for _, u in probes})
+    cells = page.locator("#stats td.rms")
+    shown = [cells.nth(i).get_attribute("data-probe") for i in range(cells.count())]
+    assert shown == [n for n, _ in probes]
+    # a slider per parameter the student wrote (the rail model's 9)
+    assert page.locator("#sliders .slider").count() == 9
+    assert page.errors == []
+    shoot(page, shots, "playground.png")
+
+
+def test_typo_marked_with_hint(page, shots):
+    lines = RAIL.read_text().splitlines()
+    row = next(i for i, l in enumerate(lines, 1) if l.lstrip().startswith("B1:"))
+    text = lines[row - 1]
+    page.locator(".cm-line", has_text="B1: {type: damper").click()
+    page.keyboard.press("End")             # then left to just after "damp", as a student would
+    for _ in range(len(text) - (text.index("damper") + len("damp"))):
+        page.keyboard.press("ArrowLeft")
+    page.keyboard.press("Delete")          # damper -> dampr
+    page.keyboard.press("Escape")          # the completion list, if open
+    item = page.locator("#diagnostics li.error")
+    item.wait_for(timeout=WAIT)
+    assert item.get_attribute("data-line") == str(row)
+    assert "did you mean 'damper'" in item.text_content()
+    marked = page.locator(".cm-line .cm-lintRange-error")
+    marked.wait_for(timeout=WAIT)
+    assert marked.text_content() == "dampr"
+    # the marker sits on the typo's line: the row-th line of the editor
+    assert page.locator(".cm-line").nth(row - 1).locator(".cm-lintRange-error").count() == 1
+    shoot(page, shots, "playground_lint.png")
+    page.locator(".cm-content").press("Control+z")
+    sync_api.expect(page.locator("#diagnostics li")).to_have_count(0, timeout=WAIT)
+    idle(page)
+
+
+def test_b1_slider_gives_the_cli_rms(page, shots, tmp_path):
+    before = page.locator('#stats td.rms[data-probe="v(body)"]').text_content()
+    slider = page.locator('.slider[data-param="b1"] input')
+    slider.focus()
+    for _ in range(60):                    # a drag: many input events, runs coalesced
+        page.keyboard.press("ArrowLeft")
+    idle(page)
+    text = page.locator('.slider[data-param="b1"]').get_attribute("data-set")
+    assert re.fullmatch(r"[-+0-9.e]+ N\*s/m", text), text
+    shown = page.locator('#stats td.rms[data-probe="v(body)"]').text_content()
+    assert shown != before
+    cli = subprocess.run([sys.executable, "-m", "netsim", "run", "--json", "--set", f"b1={text}",
+                          "--out", str(tmp_path), str(RAIL)],
+                         capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert cli.returncode == 0, cli.stderr
+    rms = json.loads(cli.stdout)["analyses"]["transient"]["probes"]["v(body)"]["rms"]
+    assert float(shown) == float(f"{rms:.4g}"), (text, shown, rms)
+    shoot(page, shots, "playground_slider.png")
+
+
+def test_impedance_analog_every_row_ok(page, server, shots):
+    page.select_option("#analogy", "impedance")
+    sync_api.expect(page.locator("#analog-netlist")).to_contain_text("impedance analog", timeout=WAIT)
+    idle(page)
+    rows = page.locator("#compare tbody tr")
+    n = rows.count()
+    assert n == len(probes_of(server))
+    verdicts = page.locator("#compare tbody td:last-child").all_text_contents()
+    assert verdicts == ["ok"] * n
+    assert page.locator("#overlay .uplot").count() == n
+    assert page.locator("#analog-drawing svg").count() == 1
+    shoot(page, shots, "playground_impedance.png")
+
+
+def test_transfer_function_tab(page, shots):
+    page.click("#tabs button[data-tab=tf]")
+    page.locator("#tf-out .uplot").first.wait_for(timeout=WAIT)
+    idle(page)
+    assert page.locator("#tf-out .uplot").count() == 2       # |G| and phase
+    assert page.locator("#tf-out svg.pz .pole").count() >= 1
+    assert page.locator("#tf-out table.modes tbody tr").count() >= 1
+    shoot(page, shots, "playground_tf.png")
+    assert page.errors == []
