@@ -19,6 +19,7 @@ drive with Dirac impulses (a displacement that jumps). `fmu_spec` builds the des
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import time
 import uuid
@@ -153,7 +154,8 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         if "improper" not in exc.message:
             raise
         raise InputError(f"fmu: {exc.message}", exc.pos or _probes_pos(net),
-                         "leave that probe out of the FMU (--probe to choose the outputs)") from None
+                         "leave that probe out of the FMU (--probe to choose the outputs)"
+                         ) from None
     internal = [w for nm, w in zip(names, model.waves) if nm not in ext]
     inputs = Inputs(internal)
     if internal and inputs.has_impulses(tr.stop):
@@ -162,7 +164,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         raise InputError(f"fmu: the drive of {', '.join(bad)} carries Dirac impulses (its"
                          " waveform jumps), which an FMU's input cannot", net.where_element(
                              net.elements[bad[0]]), "give the waveform a ramp instead of a jump")
-    if internal and inputs.waves and sum(w.count_breakpoints(tr.stop) for w in internal) > MAX_EVENTS:
+    if sum(w.count_breakpoints(tr.stop) for w in internal) > MAX_EVENTS:
         raise InputError(f"fmu: the waveforms have more than {MAX_EVENTS} breakpoints in"
                          f" 0..{tr.stop:g} s: too many time events for an FMU", net.where())
     events = np.asarray(inputs.breakpoints(tr.stop) if internal else [], float)
@@ -185,7 +187,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     nominal = state_scales(model, tr.stop, x0)
     spec = FmuSpec(
         name=net.name, identifier=identifier(net.name), title=net.title or net.name,
-        file=str(net.file), A=model.A, B=model.B, C=model.C, D=model.D,
+        file=os.path.basename(str(net.file)), A=model.A, B=model.B, C=model.C, D=model.D,
         x0=x0, nominal=nominal, u0=u0, sources=srcs,
         outputs=list(model.outputs), output_units=list(model.output_units),
         output_notes=[f"probe {p} of {net.name}" for p in model.outputs], events=events,

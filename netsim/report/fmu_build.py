@@ -20,7 +20,9 @@ from ..errors import InputError, MissingDependency
 
 HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
 HEADER_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "fmi2")
-CFLAGS = ("-shared", "-fPIC", "-O2", "-std=c99", "-Wall", "-Wno-unused-function")
+# -ffp-contract=off: no fused multiply-adds, so the waveforms round as netsim's Python does
+CFLAGS = ("-shared", "-fPIC", "-O2", "-std=c99", "-ffp-contract=off", "-Wall",
+          "-Wno-unused-function")
 
 
 def fmi_platform() -> tuple:

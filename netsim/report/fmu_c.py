@@ -19,7 +19,7 @@ TEMPLATE = r"""/* @TITLE@
  * An FMI 2.0 Model Exchange FMU written by netsim @VERSION@ (netsim fmu): the exact
  * reduced state-space model of the netlist @FILE@,
  *     dx/dt = A x + B v(t),    y = C x + D v(t),
- * with @NX@ states, @NV@ inputs and @NY@ outputs (the netlist's probes).
+ * with @COUNTS@ (the outputs: the netlist's probes).
  * The parameters are fixed: their values are compiled into A, B, C, D below:
 @PARAMS@
  * Inputs: @INPUTS@
@@ -344,6 +344,10 @@ def _comment(text: str) -> str:
     return str(text).replace("*/", "* /").replace("\n", " ")
 
 
+def _n(k: int, word: str) -> str:
+    return f"{k} {word}" + ("" if k == 1 else "s")
+
+
 def c_source(spec) -> str:
     """The C of an FMU (`netsim.report.fmu.FmuSpec`): the template filled in."""
     from .. import __version__
@@ -365,6 +369,7 @@ def c_source(spec) -> str:
         " *     (none)"
     fill = {
         "@TITLE@": _comment(spec.title), "@VERSION@": __version__, "@FILE@": _comment(spec.file),
+        "@COUNTS@": f"{_n(nx, 'state')}, {_n(nv, 'input')} and {_n(ny, 'output')}",
         "@NX@": str(nx), "@NV@": str(nv), "@NY@": str(ny), "@NU@": str(len(spec.u0)),
         "@NEV@": str(len(spec.events)), "@STOP@": f"{spec.stop:g}", "@GUID@": spec.guid,
         "@EVRTOL@": num(EVENT_RTOL), "@PARAMS@": params, "@INPUTS@": _comment(inputs),

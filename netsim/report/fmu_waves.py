@@ -244,7 +244,8 @@ class CWaves:
             raise InputError(f"fmu: the waveforms need more than {MAX_POINTS} PWL points")
         name = self._name(stem + "_data")
         arrays = c_array(f"{name}_t", times) + c_array(f"{name}_v", values)
-        return self._fn(stem, f"    return ns_pwl(t, ts, order, {name}_t, {name}_v, {n});\n", arrays)
+        body = f"    return ns_pwl(t, ts, order, {name}_t, {name}_v, {n});\n"
+        return self._fn(stem, body, arrays)
 
     def _delayed(self, w) -> str:
         """base(t - delay) from `delay` on, its level at 0- before; a delayed corner chooses
@@ -267,7 +268,8 @@ class CWaves:
         try:
             t, v = sample(_AtOrder(w, order), self.stop, self.rtol)
         except ValueError as exc:
-            raise InputError(f"fmu: the waveform of {label} cannot be written as C: {exc}") from None
+            raise InputError(f"fmu: the waveform of {label} cannot be written as C: {exc}"
+                             ) from None
         self.notes.append(f"{describe(w)}{'' if not order else f' (derivative {order})'} sampled"
                           f" as a PWL of {len(t)} points over 0..{self.stop:g} s: linear"
                           f" interpolation within rtol {self.rtol:g} x its peak of the exact"

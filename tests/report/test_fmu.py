@@ -266,7 +266,8 @@ def _c_values(waves, times, tmp_path):
             f"{calls}\n        printf(\"\\n\");\n    }}\n    return 0;\n}}\n")
     src, exe = tmp_path / "w.c", tmp_path / "w"
     src.write_text(prog)
-    subprocess.run(["cc", "-O2", "-std=c99", "-o", str(exe), str(src), "-lm"], check=True)
+    subprocess.run(["cc", "-O2", "-std=c99", "-ffp-contract=off", "-o", str(exe), str(src), "-lm"],
+                   check=True)
     done = subprocess.run([str(exe)], input="\n".join(repr(float(t)) for t in times),
                           capture_output=True, text=True, check=True)
     return np.array([[float(x) for x in line.split()] for line in done.stdout.splitlines()])
