@@ -98,3 +98,17 @@ def to_control(net, input=None, outputs=None, *, form="ss", input_as="drive", de
 
     return _to(net, input, outputs, form=form, input_as=input_as, derivative=derivative,
                minimal=minimal)
+
+
+def _notebook_display() -> None:
+    """Rich display in Jupyter/IPython (`netsim.notebook`): registered when a shell is running;
+    the check costs nothing elsewhere (IPython is not imported for it)."""
+    import sys
+
+    if "IPython" in sys.modules:
+        from .notebook import activate
+
+        activate()
+
+
+_notebook_display()

@@ -32,7 +32,7 @@ from conftest import PKG_ROOT, netsim_env
 FLOORS = ("base", "read", "model", "engine", "analysis", "analogies", "studies", "report", "serve",
           "cli")
 BASE = {"netsim.errors", "netsim.tables"}
-TOP = {"netsim", "netsim.__main__", "netsim.dual", "netsim.compare"}
+TOP = {"netsim", "netsim.__main__", "netsim.dual", "netsim.compare", "netsim.notebook"}
 # what `netsim --help` must not load (each costs tens to hundreds of milliseconds to import)
 HEAVY = ("numpy", "scipy", "matplotlib", "pint", "sympy", "networkx")
 
