@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 import sys
 
-from ..report.check_text import as_dict, text   # light: no numpy, pint or networkx at import
 from .common import add_json, add_out, add_set, overrides
 
 
@@ -75,9 +74,9 @@ def cmd_check(args) -> int:
     from ..model.netlist import load
     import json
 
-    from ..report.check import explain
-
     from ..model.results import check_name
+    from ..report.check import explain
+    from ..report.check_text import as_dict, text
 
     net = load(args.netlist, overrides=overrides(args.set))
     check_name(net)   # `run` could not name its results after it

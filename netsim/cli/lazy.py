@@ -16,19 +16,20 @@ real module. It is installed by the command line only (``netsim.cli.main.main``)
 """
 from __future__ import annotations
 
-import importlib.abc
-import importlib.util
 import sys
 
 DEFERRED = frozenset({"numpy.testing", "numpy.f2py"})
 
 
-class _Deferring(importlib.abc.MetaPathFinder):
-    """A meta-path finder that wraps the real loader of the DEFERRED modules in a LazyLoader."""
+class _Deferring:
+    """A meta-path finder (the protocol of `importlib.abc.MetaPathFinder`, not its class: that
+    import alone costs 6 ms) wrapping the real loader of the DEFERRED modules in a LazyLoader."""
 
     def find_spec(self, name, path, target=None):
         if name not in DEFERRED:
             return None
+        import importlib.util
+
         for finder in sys.meta_path:
             if finder is self or not hasattr(finder, "find_spec"):
                 continue

@@ -57,7 +57,6 @@ def cmd_run(args) -> int:
     """Run every analysis of a netlist; print the summary (or JSON); write CSV and PNG."""
     from ..engine.transient import simulate_transient
     from ..model.netlist import load
-    from ..report.plotting import plot_transient
     from ..errors import InputError
 
     net = load(args.netlist, overrides=overrides(args.set), probes=args.probe or None)
@@ -100,6 +99,8 @@ def cmd_run(args) -> int:
             entry["events"] = res.events
         report["analyses"]["transient"] = entry
         if args.plot is not None:
+            from ..report.plotting import plot_transient
+
             png = args.plot or os.path.join(out_dir, f"{net.name}.png")
             plot_transient(res, png)
             entry_png = png
