@@ -11,10 +11,11 @@ The FMU is the network's exact reduced state-space model (`netsim.analysis.state
   them; or, for a source named in `external`, an FMU input variable (causality input) that
   carries the drive (a displacement source's velocity), its waveform dropped.
 
-A network with nonlinear laws or switched elements has no such model: an InputError at the
-element (exit 2), as is an output that follows an input's rate (no state-space form) and a
-drive with Dirac impulses (a displacement that jumps). `fmu_spec` builds the description,
-`build_fmu` compiles and zips it (`netsim.report.fmu_build`).
+A drive's Dirac impulse (the velocity of a displacement that jumps by ΔY) is a jump of the
+states by B·ΔY at that event. A network with nonlinear laws or switched elements has no such
+model: an InputError at the element (exit 2), as is an output that follows an input's rate
+(no state-space form) and a drive with the derivative of an impulse. `fmu_spec` builds the
+description, `build_fmu` compiles and zips it (`netsim.report.fmu_build`).
 """
 from __future__ import annotations
 
@@ -65,6 +66,8 @@ class FmuSpec:
     output_units: list
     output_notes: list
     events: np.ndarray
+    jump_at: np.ndarray         # the events (indices) where the states jump, by
+    jumps: np.ndarray           # these rows: B·Δw of a drive's Dirac impulse Δw·δ
     stop: float
     step: float
     rtol: float
@@ -127,7 +130,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     ------
     InputError
         Laws, switched elements, no transient, no probes, an unknown source, an output that
-        follows an input's rate, a drive with impulses, too many events.
+        follows an input's rate, a drive with the derivative of an impulse, too many events.
     """
     from ..analysis.drive import pick_source, sources
     from ..analysis.statespace import state_space
@@ -156,18 +159,15 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         raise InputError(f"fmu: {exc.message}", exc.pos or _probes_pos(net),
                          "leave that probe out of the FMU (--probe to choose the outputs)"
                          ) from None
-    internal = [w for nm, w in zip(names, model.waves) if nm not in ext]
+    cols = [j for j, nm in enumerate(names) if nm not in ext]
+    internal = [model.waves[j] for j in cols]
     inputs = Inputs(internal)
-    if internal and inputs.has_impulses(tr.stop):
-        bad = [nm for nm, w in zip(names, model.waves) if nm not in ext
-               and Inputs([w]).has_impulses(tr.stop)]
-        raise InputError(f"fmu: the drive of {', '.join(bad)} carries Dirac impulses (its"
-                         " waveform jumps), which an FMU's input cannot", net.where_element(
-                             net.elements[bad[0]]), "give the waveform a ramp instead of a jump")
     if sum(w.count_breakpoints(tr.stop) for w in internal) > MAX_EVENTS:
         raise InputError(f"fmu: the waveforms have more than {MAX_EVENTS} breakpoints in"
                          f" 0..{tr.stop:g} s: too many time events for an FMU", net.where())
     events = np.asarray(inputs.breakpoints(tr.stop) if internal else [], float)
+    jump_at, jumps = impulse_jumps(net, inputs, events, model.B[:, cols], [names[j] for j in cols],
+                                   tr.stop)
     cw = CWaves(tr.stop, tr.rtol)
     srcs = []
     for j, (nm, label, unit, w, q) in enumerate(zip(names, model.input_labels, model.input_units,
@@ -191,11 +191,42 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         x0=x0, nominal=nominal, u0=u0, sources=srcs,
         outputs=list(model.outputs), output_units=list(model.output_units),
         output_notes=[f"probe {p} of {net.name}" for p in model.outputs], events=events,
+        jump_at=jump_at, jumps=jumps,
         stop=float(tr.stop), step=float(tr.step), rtol=float(tr.rtol),
         parameters=[(k, str(v)) for k, v in net.parameters.items()], waves_c=cw.text(),
         notes=list(cw.notes))
     spec.note = _note(spec)
     return spec
+
+
+def impulse_jumps(net, inputs, events, B, names, stop):
+    """The state jumps at the events where a drive carries a Dirac impulse Δw·δ (the
+    velocity of a displacement that jumps by Δw): ẋ = A·x + B·v integrates it to
+    x(t+) = x(t−) + B·Δw, which the FMU applies when it handles that event (netsim's
+    integrators do the same, from `Inputs.impulses`). Returns (event indices, jumps).
+
+    Raises
+    ------
+    InputError
+        A drive with the derivative of an impulse (a second-derivative source of a waveform
+        that jumps), which the state-space form cannot take.
+    """
+    n = B.shape[0]
+    if not inputs.waves or not inputs.has_impulses(stop):
+        return np.zeros(0, int), np.zeros((0, n))
+    at, rows = [], []
+    for i, t in enumerate(events.tolist()):
+        imp = inputs.impulses(t, 2)
+        if np.any(imp[1]):
+            bad = names[int(np.flatnonzero(imp[1])[0])]
+            raise InputError(f"fmu: the drive of {bad} carries the derivative of a Dirac"
+                             f" impulse at t = {t:g} s (its waveform jumps), which an FMU"
+                             " cannot take", net.where_element(net.elements[bad]),
+                             "give the waveform a ramp instead of a jump")
+        if np.any(imp[0]):
+            at.append(i)
+            rows.append(B @ imp[0])
+    return np.array(at, int), np.array(rows, float).reshape(len(at), n)
 
 
 def _probes_pos(net) -> Pos:

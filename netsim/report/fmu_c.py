@@ -9,7 +9,7 @@ The matrices are constants: the netlist's parameters are compiled in.
 """
 from __future__ import annotations
 
-from .fmu_waves import c_array, num
+from .fmu_waves import c_array, c_int_array, num
 
 EVENT_RTOL = 2e-9      # an event this close (relative) to the time counts as reached: FMPy
                        # merges one within 1e-9 of a communication point and stops there
@@ -23,7 +23,8 @@ TEMPLATE = r"""/* @TITLE@
  * The parameters are fixed: their values are compiled into A, B, C, D below:
 @PARAMS@
  * Inputs: @INPUTS@
- * Time events: the waveforms' @NEV@ breakpoints in (0, @STOP@] s.
+ * Time events: the waveforms' @NEV@ breakpoints in (0, @STOP@] s (at @NJ@ of them the
+ * states jump by B dw: a drive's impulse dw delta(t - t_k), a displacement's jump).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -36,6 +37,7 @@ TEMPLATE = r"""/* @TITLE@
 #define NS_NY @NY@
 #define NS_NU @NU@
 #define NS_NEV @NEV@
+#define NS_NJ @NJ@               /* events where the states jump (a drive's impulse) */
 #define NS_EVENT_RTOL @EVRTOL@
 
 @MATRICES@
@@ -49,6 +51,7 @@ typedef struct {
     double x[NS_NX + 1];
     double u[NS_NU + 1];        /* the FMU inputs */
     int iev;                    /* the next time event: NS_EVENTS[iev] */
+    int ij;                     /* the next jump: at event NS_JUMP_AT[ij] */
     int logging;
 } Model;
 
@@ -81,18 +84,25 @@ static void ns_eval(const Model *m, double *dx, double *y) {
     }
 }
 
-static void ns_events(Model *m) {    /* pass the events reached; the pieces at the time */
+static int ns_events(Model *m) {     /* pass the events reached; the pieces at the time */
     double ts = m->time;
+    int i, jumped = 0;
     while (m->iev < NS_NEV && NS_EVENTS[m->iev] <= m->time + NS_EVENT_RTOL * fabs(m->time)) {
         if (NS_EVENTS[m->iev] > ts) ts = NS_EVENTS[m->iev];
+        while (m->ij < NS_NJ && NS_JUMP_AT[m->ij] <= m->iev) {   /* x(t+) = x(t-) + B dw */
+            for (i = 0; i < NS_NX; i++) m->x[i] += NS_JUMP[m->ij * NS_NX + i];
+            m->ij++;
+            jumped = 1;
+        }
         m->iev++;
     }
     m->tseg = ts;
+    return jumped;
 }
 
 static void ns_start(Model *m) {
     int i;
-    m->time = 0.0; m->tseg = 0.0; m->iev = 0;
+    m->time = 0.0; m->tseg = 0.0; m->iev = 0; m->ij = 0;
     for (i = 0; i < NS_NX; i++) m->x[i] = NS_X0[i];
     for (i = 0; i < NS_NU; i++) m->u[i] = NS_U0[i];
 }
@@ -153,6 +163,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) { (void)c; return fmi2OK
 fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     Model *m = (Model *)c;
     m->iev = 0;
+    m->ij = 0;
     ns_events(m);
     return fmi2OK;
 }
@@ -246,11 +257,11 @@ fmi2Status fmi2EnterEventMode(fmi2Component c) { (void)c; return fmi2OK; }
 
 fmi2Status fmi2NewDiscreteStates(fmi2Component c, fmi2EventInfo *info) {
     Model *m = (Model *)c;
-    ns_events(m);
+    int jumped = ns_events(m);
     info->newDiscreteStatesNeeded = fmi2False;
     info->terminateSimulation = fmi2False;
     info->nominalsOfContinuousStatesChanged = fmi2False;
-    info->valuesOfContinuousStatesChanged = fmi2False;
+    info->valuesOfContinuousStatesChanged = jumped ? fmi2True : fmi2False;
     info->nextEventTimeDefined = m->iev < NS_NEV ? fmi2True : fmi2False;
     info->nextEventTime = m->iev < NS_NEV ? NS_EVENTS[m->iev] : 0.0;
     return fmi2OK;
@@ -373,7 +384,9 @@ def c_source(spec) -> str:
         "@NX@": str(nx), "@NV@": str(nv), "@NY@": str(ny), "@NU@": str(len(spec.u0)),
         "@NEV@": str(len(spec.events)), "@STOP@": f"{spec.stop:g}", "@GUID@": spec.guid,
         "@EVRTOL@": num(EVENT_RTOL), "@PARAMS@": params, "@INPUTS@": _comment(inputs),
-        "@MATRICES@": mats, "@EVENTS@": c_array("NS_EVENTS", spec.events),
+        "@MATRICES@": mats, "@NJ@": str(len(spec.jump_at)),
+        "@EVENTS@": c_array("NS_EVENTS", spec.events) + c_int_array("NS_JUMP_AT", spec.jump_at)
+        + c_array("NS_JUMP", spec.jumps),
         "@WAVES@": spec.waves_c, "@INPUTCALLS@": "\n".join(calls),
     }
     text = TEMPLATE

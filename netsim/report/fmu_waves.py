@@ -136,6 +136,13 @@ def c_array(name: str, values) -> str:
     return f"static const double {name}[] = {{\n    " + ",\n    ".join(rows) + "\n};\n"
 
 
+def c_int_array(name: str, values) -> str:
+    """``static const int NAME[] = {...};``"""
+    vals = [str(int(v)) for v in np.asarray(values).ravel()] or ["0"]
+    rows = [", ".join(vals[k:k + 16]) for k in range(0, len(vals), 16)]
+    return f"static const int {name}[] = {{\n    " + ",\n    ".join(rows) + "\n};\n"
+
+
 class _AtOrder:
     """The `order`-th derivative of a waveform as a waveform (what a sampled input is)."""
 

@@ -13,7 +13,8 @@ References and tolerances:
   rotational, two couplers) 1.4e-9, the RLC ladder's pulse train (its 12 corners as time
   events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9; rail2dof_gravity
   (started from its static equilibrium) 1.8e-8, rail4dof_mech (a delayed crank-slider)
-  1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7.
+  1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7, base_step (a displacement
+  step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8.
 - `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
   an input between communication points in Model Exchange, so a piecewise-constant input
   is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
@@ -21,8 +22,8 @@ References and tolerances:
   small program: every shape, at its corners and between, orders 0..3, within 4 ulps of the
   value's size (the same float expressions: measured 0 for most, 1 ulp for the crank-slider's
   jets).
-- Bad input (a law, a stop, an improper output, no compiler, a compiler that fails): exit 2,
-  the message at the netlist, and no file written.
+- Bad input (a law, a stop, an improper output, the derivative of an impulse, no compiler,
+  a compiler that fails): exit 2, the message at the netlist, and no file written.
 
 Skipped only when there is no C compiler (cc) on the PATH.
 """
@@ -132,6 +133,7 @@ def test_dc_motor_fmu_equals_netsim_run(tmp_path):
     EXAMPLES / "rail4dof_mech.yaml",        # a delayed crank-slider, 12 states
     EXAMPLES / "quarter_car.yaml",          # a PWL bump's velocity, its corners as events
     EXAMPLES / "thermal_ladder.yaml",       # two sources
+    EXAMPLES / "base_step.yaml",            # a displacement step: the states jump by B·ΔY
 ], ids=lambda p: p.stem)
 def test_more_examples_equal_netsim_run(tmp_path, netlist):
     import netsim
@@ -196,10 +198,73 @@ def test_external_input_multi_domain(tmp_path):
     assert max(errs.values()) < TOL, errs
 
 
+def _instance(path, tmp_path):
+    """An instantiated FMPy FMU2Model of an FMU, with its variables' value references."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Model
+
+    md = read_model_description(str(path))
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(path), str(tmp_path / "x")),
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="t")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    return fmu, {v.name: v.valueReference for v in md.modelVariables}
+
+
+def test_events_choose_the_pieces(tmp_path):
+    """The FMI event protocol, step by step (FMPy's low-level API): the step of rc_step at
+    t0 = 1 ms is the next event time; before the event is handled the old piece goes on (a
+    solver's step past t0 sees 0 V), after it the new one (5 V); the states do not jump."""
+    fmu, vr = _instance(build(RC, tmp_path / "rc.fmu"), tmp_path)
+    info = fmu.newDiscreteStates()
+    assert info[4] and info[5] == 1e-3          # nextEventTimeDefined, nextEventTime
+    fmu.enterContinuousTimeMode()
+    for t in (0.5e-3, 1e-3, 1.5e-3):            # past t0, the event not yet handled
+        fmu.setTime(t)
+        assert fmu.getReal([vr["v(in)"]]) == [0.0]
+    fmu.setTime(1e-3)
+    fmu.enterEventMode()
+    info = fmu.newDiscreteStates()
+    assert not info[4] and not info[3]           # no next event; states unchanged
+    fmu.enterContinuousTimeMode()
+    assert fmu.getReal([vr["v(in)"]]) == [5.0]
+    fmu.setTime(1.5e-3)
+    assert fmu.getReal([vr["v(in)"], vr["i(R1)"]]) == [5.0, 5e-3]   # v(out) still 0: 5 V/1 kΩ
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_a_displacement_jump_makes_the_states_jump(tmp_path):
+    """base_step: at its step (0.2 s) the states jump by B·ΔY: the base moves by Y at once,
+    the mass does not, and the damper's impulse b·Y sets it moving at b·Y/m = 0.04 m/s
+    (netsim's value just after the step)."""
+    import netsim
+
+    fmu, vr = _instance(build(EXAMPLES / "base_step.yaml", tmp_path / "bs.fmu"), tmp_path)
+    info = fmu.newDiscreteStates()
+    assert info[5] == 0.2
+    fmu.enterContinuousTimeMode()
+    fmu.setTime(0.2)
+    before = fmu.getReal([vr["x(mass)"], vr["v(mass)"], vr["x(base)"]])
+    fmu.enterEventMode()
+    info = fmu.newDiscreteStates()
+    assert info[3]                               # valuesOfContinuousStatesChanged
+    after = fmu.getReal([vr["x(mass)"], vr["v(mass)"], vr["x(base)"]])
+    ref = netsim.simulate(netsim.load(EXAMPLES / "base_step.yaml"))
+    k = int(np.argmin(np.abs(ref.t - 0.2)))
+    assert before == [0.0, 0.0, 0.0]
+    assert after[0] == pytest.approx(0.0, abs=1e-15)
+    assert after[2] == pytest.approx(0.01, rel=1e-14)               # x(base) = Y
+    assert after[1] == pytest.approx(ref["v(mass)"][k], rel=1e-12)  # b·Y/m = 0.04 m/s
+    fmu.terminate()
+    fmu.freeInstance()
+
+
 @pytest.mark.parametrize("netlist, where, what", [
     (EXAMPLES / "duffing.yaml", "duffing.yaml:44:", "K has a nonlinear law"),
     (EXAMPLES / "bump_stop.yaml", "bump_stop.yaml:46:", "S is a switched element"),
-    (EXAMPLES / "base_step.yaml", "base_step.yaml:31:", "Dirac impulses"),
     (EXAMPLES / "loudspeaker.yaml", "loudspeaker.yaml:", "v(plus) follows the time derivative"),
 ])
 def test_bad_netlists_exit_2_at_the_netlist(tmp_path, netlist, where, what):
@@ -209,6 +274,20 @@ def test_bad_netlists_exit_2_at_the_netlist(tmp_path, netlist, where, what):
     assert where in err and "error: fmu:" in err and what in err, err
     assert "Traceback" not in err
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_derivative_of_an_impulse_is_refused(tmp_path):
+    """A displacement source driven by a step's derivative: its velocity carries δ', which
+    a state-space form cannot take (exit 2 at the source)."""
+    text = (EXAMPLES / "base_step.yaml").read_text().replace(
+        "waveform: {shape: step, value: Y, at: 0.2 s}}",
+        "waveform: {shape: step, value: 10 mm*s, at: 0.2 s, derivative: 1}}")
+    assert "derivative: 1" in text
+    (tmp_path / "bs.yaml").write_text(text)
+    status, _, err = run(["fmu", tmp_path / "bs.yaml", "-o", tmp_path / "bs.fmu"])
+    assert status == 2 and "bs.yaml:31:3: error: fmu: the drive of Yb carries the derivative" \
+        " of a Dirac impulse at t = 0.2 s" in err, err
+    assert not (tmp_path / "bs.fmu").exists()
 
 
 def test_unknown_input_source(tmp_path):
