@@ -2,27 +2,20 @@
 
 The classes live low (`netsim.model.network.Network`, `netsim.model.results.TransientResult`,
 `netsim.analysis.transfer.TransferFunction`, `netsim.analysis.symbolic.SymbolicTF`,
-`netsim.analogies.compare.Comparison`) and the drawing lives in `netsim.report`, so the
-classes get no ``_repr_*_`` methods (they would import a floor above their own). Instead
-this module registers IPython display formatters for them *by name*
-(``formatter.for_type_by_name``: nothing is imported until an object is shown):
+`netsim.analogies.compare.Comparison`) and their drawings in `netsim.report`, so they get no
+``_repr_*_`` methods (those would import a floor above their own): this module registers
+IPython display formatters for them by name (``for_type_by_name``: nothing is imported
+until an object is shown). A ``Network`` shows its drawing (SVG); a ``TransientResult`` the
+table of ``netsim run`` with its plot (HTML; the plot alone as PNG); a ``TransferFunction``
+G(s) (LaTeX; in HTML with its poles, zeros, DC gain and Bode plot; the plot alone as PNG); a
+``SymbolicTF`` G(s) in the netlist's parameter names (LaTeX); a ``Comparison`` its table, ok
+per pair, with the overlay plot, the paper's Fig. 7 (HTML). Each also gets a short
+``text/plain`` (their dataclass reprs hold whole arrays). A frontend shows the richest MIME
+type of an output only (HTML before LaTeX, SVG, PNG): so the HTML forms carry their plots.
 
-- a ``Network``: its drawing (``image/svg+xml``, `netsim.report.draw.draw_file`);
-- a ``TransientResult``: the summary table of ``netsim run`` (probe, unit, RMS, min, max,
-  mean) with the time plot beneath it (``text/html``), and the plot alone (``image/png``);
-- a ``TransferFunction``: G(s) (``text/latex``) and, in ``text/html``, G(s) for MathJax with
-  its poles, zeros, DC gain and Bode plot; the Bode plot alone (``image/png``);
-- a ``SymbolicTF``: G(s) in the netlist's parameter names (``text/latex``);
-- a ``Comparison``: its table, ok per pair, with the overlay plot (the paper's Fig. 7), in
-  ``text/html`` only (the overlay of many pairs is a large image: not twice).
-
-Every one also gets a short ``text/plain`` form (their dataclass reprs hold whole arrays).
-Frontends show one MIME type per output, the richest (HTML before LaTeX before SVG before
-PNG): hence the HTML forms carry the plot themselves.
-
-`netsim/__init__.py` calls `activate` when IPython is running, so ``import netsim`` in a
-notebook is enough; ``%load_ext netsim.notebook`` does the same by hand. Nothing heavy is
-imported here: the formatters import matplotlib and the report functions when first called.
+``import netsim`` calls `activate` when IPython is loaded; ``%load_ext netsim.notebook``
+registers by hand. Nothing heavy is imported here: the forms import matplotlib and the
+report functions when first called.
 """
 from __future__ import annotations
 
@@ -175,17 +168,13 @@ def result_png(res) -> bytes:
     return _png(transient_figure(_plotted(res)))
 
 
-def result_rows(res) -> list:
-    """(probe, unit, RMS, min, max, mean) per probe, 6 significant digits as `netsim run`."""
-    return [(p, s["unit"], *(f"{s[k]:.6g}" for k in ("rms", "min", "max", "mean")))
-            for p, s in res.stats().items()]
-
-
 def result_html(res) -> str:
     """The summary table (caption: title, points, end time) and the plot beneath it."""
     t_end = f"{float(res.t[-1]):.6g} s" if len(res.t) else "no samples"
     cap = f"{res.title or res.name}: transient, {len(res.t)} points to {t_end}"
-    parts = [_table(("probe", "unit", "RMS", "min", "max", "mean"), result_rows(res), cap)]
+    rows = [(p, s["unit"], *(f"{s[k]:.6g}" for k in ("rms", "min", "max", "mean")))   # as netsim run
+            for p, s in res.stats().items()]
+    parts = [_table(("probe", "unit", "RMS", "min", "max", "mean"), rows, cap)]
     if res.events or res.initial_modes:
         counts = ", ".join(f"{k}: {v}" for k, v in res.event_counts().items())
         parts.append(f"<p>{len(res.events)} mode change(s) ({html.escape(counts)})</p>")
@@ -315,12 +304,6 @@ def symbolic_text(st) -> str:
 
 # ------------------------------------------------------------------ Comparison
 
-def comparison_rows(cmp) -> list:
-    """(pair, RMS A, RMS B scaled, max |A−B|, rel diff, ok) per pair, as `netsim compare`."""
-    return [(f"{p.a} ↔ {p.b}", f"{p.rms_a:.6g}", f"{p.rms_b:.6g}", f"{p.max_abs_diff:.3g}",
-             f"{p.rel_diff:.3g}", "ok" if p.ok else "NO") for p in cmp.pairs]
-
-
 def comparison_text(cmp) -> str:
     """The table of `netsim compare` and its verdict."""
     verdict = "every pair agrees" if cmp.ok else "some pairs differ"
@@ -344,7 +327,9 @@ def comparison_html(cmp) -> str:
     verdict = "every pair agrees" if cmp.ok else "some pairs differ"
     cap = f"{cmp.a_name} vs {cmp.b_name}: max |A−B| ≤ {cmp.tol:g} × RMS A — {verdict}"
     head = ("pair", "RMS A", "RMS B scaled", "max |A−B|", "rel diff", "ok")
-    parts = [_table(head, comparison_rows(cmp), cap)]
+    rows = [(f"{p.a} ↔ {p.b}", f"{p.rms_a:.6g}", f"{p.rms_b:.6g}", f"{p.max_abs_diff:.3g}",
+             f"{p.rel_diff:.3g}", "ok" if p.ok else "NO") for p in cmp.pairs]   # as netsim compare
+    parts = [_table(head, rows, cap)]
     if cmp.unpaired:
         parts.append(f"<p>unpaired probes of A: {html.escape(', '.join(map(str, cmp.unpaired)))}</p>")
     for w in cmp.unit_warnings:
@@ -379,7 +364,7 @@ def _guarded(fn, plots: bool):
                 return fn(obj)
         except _NOT_SHOWN:
             return None
-    return functools.wraps(fn)(form) if hasattr(fn, "__name__") else form
+    return functools.wraps(fn)(form)
 
 
 def _pretty(fn):
