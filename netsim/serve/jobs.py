@@ -22,6 +22,9 @@ from __future__ import annotations
 import contextlib
 import threading
 import time
+from collections import OrderedDict, deque
+
+KEYS = 10_000        # (client, endpoint) pairs whose newest seq is remembered
 
 
 class Superseded(BaseException):
@@ -86,8 +89,9 @@ class Jobs:
     def __init__(self, limit: float = 10.0, workers: int = 2):
         self.limit = limit
         self._lock = threading.Lock()
-        self._latest: dict = {}          # (client, endpoint) -> its newest Job
-        self._slots = threading.BoundedSemaphore(workers)
+        self._latest: dict = {}          # (client, endpoint) -> its newest running Job
+        self._seq: OrderedDict = OrderedDict()   # (client, endpoint) -> the newest seq seen
+        self._slots = Slots(workers)
 
     def start(self, client, endpoint: str, seq) -> Job:
         """A new job; the older one of the same client and endpoint is cancelled.
@@ -100,13 +104,17 @@ class Jobs:
         seq = seq if isinstance(seq, int) and not isinstance(seq, bool) else 0
         job = Job(key, seq, self.limit)
         with self._lock:
-            old = self._latest.get(key)
-            if old is not None and old.seq > seq:
+            if self._seq.get(key, -1) > seq:
                 job.cancelled.set()          # it arrived after a newer one: stale already
-            else:
-                if old is not None:
-                    old.cancelled.set()
-                self._latest[key] = job
+                return job
+            self._seq[key] = seq
+            self._seq.move_to_end(key)
+            while len(self._seq) > KEYS:
+                self._seq.popitem(last=False)
+            old = self._latest.get(key)
+            if old is not None:
+                old.cancelled.set()
+            self._latest[key] = job
         return job
 
     def finish(self, job: Job) -> None:
@@ -125,10 +133,39 @@ class Jobs:
     def slot(self, job: Job):
         """Hold one heavy-work slot for `job`; waiting is checked as the job itself is (a
         superseded job stops waiting, one whose deadline passes while waiting is TooLong)."""
-        while not self._slots.acquire(timeout=0.02):
-            job.check()
+        self._slots.acquire(job)
         try:
             job.check()
             yield
         finally:
             self._slots.release()
+
+
+class Slots:
+    """`n` slots handed out first come, first served (a semaphore's waiters are woken in no
+    order, and under load one request could wait for ever); a waiting job is checked every
+    20 ms, so a superseded or overdue one leaves the queue."""
+
+    def __init__(self, n: int):
+        self.free = n
+        self.cond = threading.Condition()
+        self.queue: deque = deque()
+
+    def acquire(self, job) -> None:
+        """Wait for a slot in arrival order (raises what `job.check` raises)."""
+        me = object()
+        with self.cond:
+            self.queue.append(me)
+            try:
+                while not (self.free > 0 and self.queue[0] is me):
+                    self.cond.wait(0.02)
+                    job.check()
+                self.free -= 1
+            finally:
+                self.queue.remove(me)
+                self.cond.notify_all()
+
+    def release(self) -> None:
+        with self.cond:
+            self.free += 1
+            self.cond.notify_all()
