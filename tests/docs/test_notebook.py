@@ -25,12 +25,13 @@ from conftest import ROOT, netsim_env, run_netsim
 NOTEBOOK = ROOT / "docs" / "notebooks" / "rail2dof.ipynb"
 PAPER = ROOT / "docs" / "paper.md"
 CELL_TIMEOUT = 60        # s, per cell
-TOTAL_LIMIT = 90         # s, the whole notebook with its kernel's start (about 10 s alone)
+TOTAL_LIMIT = 60         # s, the whole notebook with its kernel's start (10 s on an idle machine)
 NUMBER = r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
 
-nbformat = pytest.importorskip("nbformat")
-nbclient = pytest.importorskip("nbclient")
-pytest.importorskip("ipykernel")
+WHY = "the test extras are not installed (pip install 'netsim[test]')"
+nbformat = pytest.importorskip("nbformat", reason=WHY)
+nbclient = pytest.importorskip("nbclient", reason=WHY)
+pytest.importorskip("ipykernel", reason=WHY)
 
 
 @pytest.fixture(scope="module")

@@ -259,6 +259,7 @@ def test_a_comparison_has_a_row_per_pair_with_its_verdict(mech, other, all_ok, m
 # ------------------------------------------------------------------ registration
 
 def _shell():
+    pytest.importorskip("IPython", reason="IPython is not installed (pip install 'netsim[test]')")
     from IPython.core.formatters import DisplayFormatter
 
     return types.SimpleNamespace(display_formatter=DisplayFormatter())
@@ -310,8 +311,10 @@ def test_plotting_keeps_the_sessions_matplotlib_backend(res):
 
 
 def test_import_netsim_under_a_running_shell_registers_the_display():
-    """`import netsim` in an IPython shell registers the forms; with IPython loaded but no
-    shell running, it registers nothing and loads none of the heavy libraries."""
+    """`import netsim` with IPython loaded but no shell running registers nothing and loads
+    none of the heavy libraries; ``%load_ext netsim.notebook`` registers the forms and
+    ``%unload_ext`` removes them; `import netsim` under a running shell registers them."""
+    pytest.importorskip("IPython", reason="IPython is not installed (pip install 'netsim[test]')")
     code = textwrap.dedent(f"""
         import json, sys
         import IPython
@@ -319,15 +322,21 @@ def test_import_netsim_under_a_running_shell_registers_the_display():
         light = [m for m in ("numpy", "matplotlib", "scipy", "sympy") if m in sys.modules]
         from IPython.core.interactiveshell import InteractiveShell
         ip = InteractiveShell.instance()
-        before = sorted(ip.display_formatter.format(netsim.load({str(NETLISTS / 'rail2dof_mech.yaml')!r}))[0])
+        net = netsim.load({str(NETLISTS / 'rail2dof_mech.yaml')!r})
+        forms = lambda: sorted(ip.display_formatter.format(net)[0])
+        seen = [forms()]
+        ip.run_line_magic("load_ext", "netsim.notebook")
+        seen.append(forms())
+        ip.run_line_magic("unload_ext", "netsim.notebook")
+        seen.append(forms())
         ip.run_cell("import importlib, netsim; importlib.reload(netsim)")
-        after = ip.display_formatter.format(netsim.load({str(NETLISTS / 'rail2dof_mech.yaml')!r}))[0]
-        print(json.dumps([light, before, sorted(after), after["image/svg+xml"][:4]]))
+        seen.append(forms())
+        print(json.dumps([light, seen, ip.display_formatter.format(net)[0]["image/svg+xml"][:4]]))
     """)
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        env=netsim_env(), timeout=120)
     assert p.returncode == 0, p.stderr
-    light, before, after, head = json.loads(p.stdout.splitlines()[-1])
+    light, seen, head = json.loads(p.stdout.splitlines()[-1])
     assert light == []
-    assert before == ["text/plain"]
-    assert after == ["image/svg+xml", "text/plain"] and head == "<svg"
+    plain, rich = ["text/plain"], ["image/svg+xml", "text/plain"]
+    assert seen == [plain, rich, plain, rich] and head == "<svg"
