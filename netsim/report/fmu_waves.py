@@ -14,7 +14,8 @@ sets ``ts`` at each event (its time events are the waveforms' breakpoints) and k
 while the solver integrates, so a solver that steps past a corner before the event is
 handled (CVode does, then interpolates back) sees the piece it is on continued smoothly,
 not the jump; after the event the next piece is chosen. At ``t = ts`` the value is netsim's
-right-continuous one.
+right-continuous one. A sampled PWL's own points are not events (only its waveform's
+breakpoints are): it chooses its piece at ``t``.
 """
 from __future__ import annotations
 
@@ -193,9 +194,11 @@ class CWaves:
             order = 0
         fname = f"ns_in_{j}"
         head = f"/* input {j}: {label} */\n" if comment is None else \
-            f"/* input {j}: {label}: {self.notes[-1]} */\n"
+            f"/* input {j}: {label}: {self.notes[-1]};\n   its points are no events: its" \
+            " piece is the one at t */\n"
+        pick = "ts" if comment is None else "t"
         self._defs.append(f"{head}static double {fname}(double t, double ts) {{\n"
-                          f"    return {body}(t, ts, {int(order)});\n}}\n")
+                          f"    (void)ts;\n    return {body}(t, {pick}, {int(order)});\n}}\n")
         return fname
 
     def text(self) -> str:

@@ -14,7 +14,8 @@ References and tolerances:
   events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9; rail2dof_gravity
   (started from its static equilibrium) 1.8e-8, rail4dof_mech (a delayed crank-slider)
   1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7, base_step (a displacement
-  step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8.
+  step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8; a
+  shape the C writer does not know, sampled as a PWL of 90 412 points at rtol 1e-9, 6.1e-9.
 - `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
   an input between communication points in Model Exchange, so a piecewise-constant input
   is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
@@ -304,27 +305,47 @@ def test_no_compiler_and_failing_compiler_leave_no_file(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+class _Bump:
+    """A shape netsim's C writer has no case for: 0 until t1, 2.5 V (1 − cos(ω(t − t1)))
+    until t2 (ω = 2π·300/s), then held; t1 and t2 are its breakpoints (time events), and
+    between them the sampled PWL's own corners are not events."""
+
+    t1, t2, w = 1e-3, 4.5e-3, 2 * math.pi * 300.0
+
+    @classmethod
+    def make(cls):
+        from netsim.model.waveforms import Waveform
+
+        class Bump(Waveform):
+            def _eval(self, t, order, left):
+                after = (t > cls.t2) if left else (t >= cls.t2)
+                tau = np.where(after, cls.t2, t) - cls.t1
+                on = (t > cls.t1) if left else (t >= cls.t1)
+                if order == 0:
+                    v = 2.5 * (1.0 - np.cos(cls.w * tau))
+                else:
+                    v = -2.5 * cls.w ** order * np.cos(cls.w * tau + order * math.pi / 2)
+                    v = np.where(after, 0.0, v)
+                return np.where(on, v, 0.0)
+
+            def breakpoints(self, t_stop):
+                return [b for b in (cls.t1, cls.t2) if 0.0 < b <= t_stop]
+
+        return Bump()
+
+
 def test_sampled_waveform_fallback(tmp_path):
     """A shape the C generator does not know is sampled to a PWL within rtol × peak (a note
-    says so), and the FMU still equals netsim run."""
+    says so), its breakpoints still events, and the FMU still equals netsim run."""
     import netsim
-    from netsim.model.waveforms import Waveform
     from netsim.report.fmu import build_fmu
 
-    class Smooth(Waveform):
-        """5 V (1 − cos(2π·200 t))/2: a shape netsim's C writer has no case for."""
-
-        def _eval(self, t, order, left):
-            w = 2 * math.pi * 200.0
-            if order == 0:
-                return 2.5 * (1.0 - np.cos(w * t))
-            return 2.5 * w ** order * np.cos(w * t + order * math.pi / 2) * (-1.0)
-
     net = netsim.load(RC)
-    net.elements["V1"].waveform = Smooth()
+    net.elements["V1"].waveform = _Bump.make()
     res = build_fmu(net, str(tmp_path / "s.fmu"))
     assert len(res.spec.notes) == 1 and "sampled as a PWL of" in res.spec.notes[0]
     assert "rtol 1e-09" in res.spec.notes[0]
+    assert res.spec.events.tolist() == [_Bump.t1, _Bump.t2]
     with zipfile.ZipFile(res.path) as z:
         assert "sampled as a PWL" in z.read("sources/rc_step.c").decode()
     errs = worst(simulate_fmu(res.path, net), netsim.simulate(net), [p.text for p in net.probes])
