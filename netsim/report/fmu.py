@@ -184,7 +184,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         x0 = x0 + equilibrium_shift(net, tr, model.outputs, x0.size)
     u = model.input_signal(np.array([0.0]))[:, 0]
     u0 = np.array([u[names.index(nm)] for nm in ext], float)
-    nominal = state_scales(model, tr.stop, x0)
+    nominal = state_scales(model, tr.stop, x0, (events[jump_at], jumps))
     spec = FmuSpec(
         name=net.name, identifier=identifier(net.name), title=net.title or net.name,
         file=os.path.basename(str(net.file)), A=model.A, B=model.B, C=model.C, D=model.D,
@@ -276,10 +276,11 @@ def equilibrium_shift(net, tr, outputs, n: int) -> np.ndarray:
     return shift
 
 
-def state_scales(model, stop: float, x0, samples: int = 2000) -> np.ndarray:
+def state_scales(model, stop: float, x0, jumps=((), ()), samples: int = 2000) -> np.ndarray:
     """Each state's size over 0..stop (the FMU's nominals, which scale the solver's absolute
     tolerance): the peak of |x| on a coarse exact-discretised run (inputs held over each of
-    `samples` steps), at least 1e-12 of the largest; 1 for a network whose states stay 0."""
+    `samples` steps, the `jumps` (times, rows) added at the step they fall in), at least
+    1e-12 of the largest; 1 for a network whose states stay 0."""
     from scipy.linalg import expm
 
     n, m = model.A.shape[0], model.B.shape[1]
@@ -295,7 +296,12 @@ def state_scales(model, stop: float, x0, samples: int = 2000) -> np.ndarray:
         Ad, Bd = E[:n, :n], E[:n, n:]
         t = (np.arange(samples) + 0.5) * h
         V = model.input_signal(t) if m else np.zeros((0, samples))
+        kicks = {}
+        for tj, row in zip(*jumps):
+            kicks.setdefault(min(int(tj / h), samples - 1), []).append(row)
         for k in range(samples):
+            for row in kicks.get(k, ()):
+                x = x + row
             x = Ad @ x + Bd @ V[:, k]
             np.maximum(peak, np.abs(x), out=peak)
     top = float(peak.max()) if np.all(np.isfinite(peak)) else 0.0
