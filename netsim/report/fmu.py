@@ -68,9 +68,9 @@ class FmuSpec:
     events: np.ndarray
     jump_at: np.ndarray         # the events (indices) where the states jump, by
     jumps: np.ndarray           # these rows: B·Δw of a drive's Dirac impulse Δw·δ
-    stop: float
-    step: float
-    rtol: float
+    stop: float | None          # the transient's (None: the netlist has none)
+    step: float | None
+    rtol: float | None
     parameters: list
     waves_c: str
     notes: list = field(default_factory=list)
@@ -120,7 +120,8 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     Parameters
     ----------
     net : Network
-        Linear, with a transient analysis and probes (the outputs).
+        Linear, with probes (the outputs); its transient analysis, if any, gives the start
+        state, the span of the time events and the default experiment.
     external : sequence of str
         Sources exposed as FMU inputs instead of their waveforms.
     pos : Pos, optional
@@ -129,7 +130,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     Raises
     ------
     InputError
-        Laws, switched elements, no transient, no probes, an unknown source, an output that
+        Laws, switched elements, no probes, an unknown source, an output that
         follows an input's rate, a drive with the derivative of an impulse, too many events.
     """
     from ..analysis.drive import pick_source, sources
@@ -140,10 +141,6 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
 
     check_linear(net)
     tr = net.analyses.get("transient")
-    if tr is None:
-        raise InputError("fmu: the FMU's start state, time events and default experiment come"
-                         " from the netlist's transient analysis, and it has none", net.where(),
-                         "add analyses: {transient: {stop: 1 s, step: 1 ms}}")
     if not net.probes:
         raise InputError("fmu: the netlist has no probes, and they are the FMU's outputs",
                          net.where(), "add probes: [v(NODE), ...] or give --probe")
@@ -162,13 +159,11 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     cols = [j for j, nm in enumerate(names) if nm not in ext]
     internal = [model.waves[j] for j in cols]
     inputs = Inputs(internal)
-    if sum(w.count_breakpoints(tr.stop) for w in internal) > MAX_EVENTS:
-        raise InputError(f"fmu: the waveforms have more than {MAX_EVENTS} breakpoints in"
-                         f" 0..{tr.stop:g} s: too many time events for an FMU", net.where())
-    events = np.asarray(inputs.breakpoints(tr.stop) if internal else [], float)
+    horizon = event_horizon(net, tr, internal)
+    events = np.asarray(inputs.breakpoints(horizon) if internal else [], float)
     jump_at, jumps = impulse_jumps(net, inputs, events, model.B[:, cols], [names[j] for j in cols],
-                                   tr.stop)
-    cw = CWaves(tr.stop, tr.rtol)
+                                   horizon)
+    cw = CWaves(tr.stop if tr is not None else None, tr.rtol if tr is not None else None)
     srcs = []
     for j, (nm, label, unit, w, q) in enumerate(zip(names, model.input_labels, model.input_units,
                                                     model.waves, model.orders)):
@@ -180,11 +175,12 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         how = cw.notes[-1] if len(cw.notes) > n_notes else f"{describe(w)} compiled to C exactly"
         srcs.append(FmuSource(nm, label, unit, cfunc=fn, how=how))
     x0 = np.asarray(model.x0, float)
-    if getattr(tr, "equilibrium", False):
+    if tr is not None and getattr(tr, "equilibrium", False):
         x0 = x0 + equilibrium_shift(net, tr, model.outputs, x0.size)
     u = model.input_signal(np.array([0.0]))[:, 0]
     u0 = np.array([u[names.index(nm)] for nm in ext], float)
-    nominal = state_scales(model, tr.stop, x0, (events[jump_at], jumps))
+    nominal = state_scales(model, tr.stop, x0, (events[jump_at], jumps)) if tr is not None \
+        else np.ones(x0.size)
     spec = FmuSpec(
         name=net.name, identifier=identifier(net.name), title=net.title or net.name,
         file=os.path.basename(str(net.file)), A=model.A, B=model.B, C=model.C, D=model.D,
@@ -192,11 +188,32 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         outputs=list(model.outputs), output_units=list(model.output_units),
         output_notes=[f"probe {p} of {net.name}" for p in model.outputs], events=events,
         jump_at=jump_at, jumps=jumps,
-        stop=float(tr.stop), step=float(tr.step), rtol=float(tr.rtol),
+        stop=float(tr.stop) if tr is not None else None,
+        step=float(tr.step) if tr is not None else None,
+        rtol=float(tr.rtol) if tr is not None else None,
         parameters=[(k, str(v)) for k, v in net.parameters.items()], waves_c=cw.text(),
         notes=list(cw.notes))
     spec.note = _note(spec)
     return spec
+
+
+def event_horizon(net, tr, waves) -> float:
+    """The time up to which the waveforms' breakpoints are the FMU's events: the transient's
+    stop; without a transient, just past the last breakpoint (InputError for too many, as a
+    periodic pulse has without an end)."""
+    far = 1e300
+    counts = [w.count_breakpoints(tr.stop if tr is not None else far) for w in waves]
+    if sum(counts) > MAX_EVENTS:
+        span = f"0..{tr.stop:g} s" if tr is not None else "the waveforms (with no transient"\
+            " analysis, every breakpoint is an event)"
+        raise InputError(f"fmu: more than {MAX_EVENTS} breakpoints in {span}: too many time"
+                         " events for an FMU", net.where(),
+                         None if tr is not None else "add analyses: {transient: {stop: ...}}:"
+                         " its stop bounds the events")
+    if tr is not None:
+        return float(tr.stop)
+    last = max((max(w.breakpoints(far), default=0.0) for w in waves), default=0.0)
+    return 2.0 * last + 1.0
 
 
 def impulse_jumps(net, inputs, events, B, names, stop):
@@ -242,9 +259,10 @@ def _note(spec: FmuSpec) -> str:
     pars = ", ".join(f"{k} = {v}" for k, v in spec.parameters) or "none"
     ins = "; ".join(f"{s.name} ({s.label}): " + ("FMU input" if s.external is not None else s.how)
                     for s in spec.sources) or "none"
+    span = f"(0, {spec.stop:g}] s" if spec.stop is not None else "t > 0"
     return (f"netsim fmu of {spec.file}: the exact reduced state-space model, {spec.A.shape[0]}"
             f" states. Parameters fixed (compiled into A, B, C, D): {pars}. Inputs: {ins}."
-            f" Time events: {len(spec.events)} waveform breakpoints in (0, {spec.stop:g}] s.")
+            f" Time events: {len(spec.events)} waveform breakpoints in {span}.")
 
 
 def equilibrium_shift(net, tr, outputs, n: int) -> np.ndarray:

@@ -23,7 +23,7 @@ TEMPLATE = r"""/* @TITLE@
  * The parameters are fixed: their values are compiled into A, B, C, D below:
 @PARAMS@
  * Inputs: @INPUTS@
- * Time events: the waveforms' @NEV@ breakpoints in (0, @STOP@] s (at @NJ@ of them the
+ * Time events: the waveforms' @NEV@ breakpoints in @STOP@ (at @NJ@ of them the
  * states jump by B dw: a drive's impulse dw delta(t - t_k), a displacement's jump).
  */
 #include <math.h>
@@ -382,7 +382,7 @@ def c_source(spec) -> str:
         "@TITLE@": _comment(spec.title), "@VERSION@": __version__, "@FILE@": _comment(spec.file),
         "@COUNTS@": f"{_n(nx, 'state')}, {_n(nv, 'input')} and {_n(ny, 'output')}",
         "@NX@": str(nx), "@NV@": str(nv), "@NY@": str(ny), "@NU@": str(len(spec.u0)),
-        "@NEV@": str(len(spec.events)), "@STOP@": f"{spec.stop:g}", "@GUID@": spec.guid,
+        "@NEV@": str(len(spec.events)), "@STOP@": f"(0, {spec.stop:g}] s" if spec.stop is not None else "t > 0", "@GUID@": spec.guid,
         "@EVRTOL@": num(EVENT_RTOL), "@PARAMS@": params, "@INPUTS@": _comment(inputs),
         "@MATRICES@": mats, "@NJ@": str(len(spec.jump_at)),
         "@EVENTS@": c_array("NS_EVENTS", spec.events) + c_int_array("NS_JUMP_AT", spec.jump_at)

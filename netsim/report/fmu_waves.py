@@ -162,9 +162,9 @@ class CWaves:
 
     Parameters
     ----------
-    stop : float
-        The run's end (s): a sampled PWL covers 0..stop.
-    rtol : float
+    stop : float or None
+        The run's end (s): a sampled PWL covers 0..stop (None: no sampling).
+    rtol : float or None
         A sampled PWL stays within rtol × peak of its waveform.
 
     Attributes
@@ -173,8 +173,9 @@ class CWaves:
         One per input written approximately (sampled), saying how.
     """
 
-    def __init__(self, stop: float, rtol: float):
-        self.stop, self.rtol = float(stop), float(rtol)
+    def __init__(self, stop: float | None, rtol: float | None):
+        self.stop = None if stop is None else float(stop)
+        self.rtol = None if rtol is None else float(rtol)
         self._defs: list[str] = []
         self._n = 0
         self.notes: list[str] = []
@@ -275,6 +276,10 @@ class CWaves:
         """A PWL sampled within rtol × peak of the input (spice_waves.sample)."""
         from .spice_waves import describe, sample
 
+        if self.stop is None:
+            raise InputError(f"fmu: the waveform of {label} has no closed form in C, and is"
+                             " sampled over the transient's span: the netlist has no transient",
+                             None, "add analyses: {transient: {stop: ..., step: ...}}")
         try:
             t, v = sample(_AtOrder(w, order), self.stop, self.rtol)
         except ValueError as exc:

@@ -56,6 +56,7 @@ def model_description(spec) -> str:
         out.append('  </UnitDefinitions>')
     out += ['  <LogCategories>', '    <Category name="logStatusError"/>',
             '    <Category name="logAll"/>', '  </LogCategories>',
+            '  <DefaultExperiment startTime="0.0"/>' if spec.stop is None else
             f'  <DefaultExperiment startTime="0.0" stopTime="{num(spec.stop)}"'
             f' tolerance="{num(spec.rtol)}" stepSize="{num(spec.step)}"/>',
             '  <ModelVariables>']

@@ -15,7 +15,8 @@ References and tolerances:
   (started from its static equilibrium) 1.8e-8, rail4dof_mech (a delayed crank-slider)
   1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7, base_step (a displacement
   step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8; a
-  shape the C writer does not know, sampled as a PWL of 90 412 points at rtol 1e-9, 6.1e-9.
+  shape the C writer does not know, sampled as a PWL of 90 412 points at rtol 1e-9, 6.1e-9;
+  rail2dof_tf (no transient: from rest, no default experiment) 9.4e-9.
 - `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
   an input between communication points in Model Exchange, so a piecewise-constant input
   is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
@@ -141,6 +142,25 @@ def test_more_examples_equal_netsim_run(tmp_path, netlist):
 
     path = build(netlist, tmp_path / "m.fmu")
     net = netsim.load(netlist)
+    errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
+    assert max(errs.values()) < TOL, errs
+
+
+def test_a_netlist_without_transient(tmp_path):
+    """rail2dof_tf has only frequency analyses: its FMU starts from rest, has no default
+    stop, and equals netsim run of the same netlist given a transient."""
+    from fmpy import read_model_description
+
+    import netsim
+
+    src = EXAMPLES / "rail2dof_tf.yaml"
+    path = build(src, tmp_path / "tf.fmu")
+    md = read_model_description(str(path))
+    assert md.defaultExperiment.stopTime is None and md.defaultExperiment.tolerance is None
+    text = src.read_text().replace("analyses:\n", "analyses:\n  transient: {stop: 3 s, step: 1 ms,"
+                                   " rtol: 1e-10}\n", 1)
+    net = netsim.loads(text, file=str(tmp_path / "tf.yaml"))
+    assert "transient" in net.analyses
     errs = worst(simulate_fmu(path, net), netsim.simulate(net), [p.text for p in net.probes])
     assert max(errs.values()) < TOL, errs
 
