@@ -129,13 +129,28 @@ def _parameters_anyway(body, files, limits) -> list:
     return parameters(net)
 
 
-def transient_json(res) -> dict:
-    """A TransientResult for the page: times, each probe's values and statistics, events."""
+def samples(a, binary: bool = False):
+    """A long array of samples for JSON: a list of floats (non-finite ones null), or with
+    `binary` ``{"f64": BASE64}``, its little-endian float64 bytes in base64 (NaN and
+    infinities kept). Formatting 54 000 floats as JSON text takes ~50 ms, more than the
+    rest of the answer; the bytes take ~1 ms and decode in the page as a Float64Array."""
+    if not binary:
+        return floats(a)
+    import base64
+
+    import numpy as np
+
+    return {"f64": base64.b64encode(np.ascontiguousarray(a, dtype="<f8").tobytes()).decode("ascii")}
+
+
+def transient_json(res, binary: bool = False) -> dict:
+    """A TransientResult for the page: times, each probe's values and statistics, events
+    (the samples as `samples` gives them)."""
     stats = res.stats()
-    probes = [{"name": p, "unit": u, "values": floats(v),
+    probes = [{"name": p, "unit": u, "values": samples(v, binary),
                **{k: finite(stats[p][k]) for k in ("rms", "min", "max", "mean")}}
               for p, u, v in zip(res.probes, res.units, res.values)]
-    return {"t": floats(res.t), "probes": probes, "events": list(res.events),
+    return {"t": samples(res.t, binary), "probes": probes, "events": _clean(list(res.events)),
             "initial_modes": dict(res.initial_modes), "points": int(len(res.t)),
             "method": res.method}
 
@@ -152,7 +167,8 @@ def run(body, files, job, limits=LIMITS) -> dict:
         job.check()
         tr = net.analyses.get("transient")
         if tr is not None:
-            out["transient"] = transient_json(simulate_transient(net, tr, None, job.progress))
+            res = simulate_transient(net, tr, None, job.progress)
+            out["transient"] = transient_json(res, body.get("binary") is True)
             job.check()
         if "operating_point" in net.analyses:
             from ..analysis.operating_point import operating_point
@@ -219,10 +235,12 @@ def analog(body, files, job, limits=LIMITS) -> dict:
                "compare": None}
         tr = dual.analyses.get("transient")
         if tr is not None:
-            out["transient"] = transient_json(simulate_transient(dual, tr, None, job.progress))
+            binary = body.get("binary") is True
+            out["transient"] = transient_json(simulate_transient(dual, tr, None, job.progress),
+                                              binary)
             job.check()
             cmp = compare(net, dual, tol=float(tol), progress=job.progress)
-            out["compare"] = compare_json(cmp)
+            out["compare"] = compare_json(cmp, binary)
         out["unpaired"] = list(d.unpaired)
         out["svg"] = _drawing(dual, job) if body.get("svg", True) is not False else None
         return out
@@ -234,7 +252,7 @@ def analog(body, files, job, limits=LIMITS) -> dict:
     return out
 
 
-def compare_json(cmp) -> dict:
+def compare_json(cmp, binary: bool = False) -> dict:
     """A Comparison for the page: its verdict, the rows of `netsim compare`'s table and the
     paired curves (A's values, B's scaled into A's units, on A's grid)."""
     rows = []
@@ -242,8 +260,9 @@ def compare_json(cmp) -> dict:
         rows.append({"a": p.a, "b": p.b, "unit": unit, "factor": finite(p.factor),
                      "rms_a": finite(p.rms_a), "rms_b": finite(p.rms_b),
                      "max_abs_diff": finite(p.max_abs_diff), "error": finite(p.rel_diff),
-                     "ok": bool(p.ok), "values_a": floats(a), "values_b": floats(b)})
-    return {"ok": bool(cmp.ok), "tol": cmp.tol, "t": floats(cmp.t), "rows": rows,
+                     "ok": bool(p.ok), "values_a": samples(a, binary),
+                     "values_b": samples(b, binary)})
+    return {"ok": bool(cmp.ok), "tol": cmp.tol, "t": samples(cmp.t, binary), "rows": rows,
             "unpaired": list(cmp.unpaired), "unit_warnings": [str(w) for w in cmp.unit_warnings]}
 
 

@@ -146,6 +146,17 @@ def test_run_with_set_equals_netsim_run_set(server, tmp_path):
         assert np.max(np.abs(a - b)) <= REL * np.max(np.abs(b))
 
 
+def test_run_binary_samples_are_the_same_numbers(server):
+    import base64
+
+    as_list = server.post("/api/run", body(set={"b1": "50 N*s/m"}, svg=False)).json["transient"]
+    as_bin = server.post("/api/run", body(set={"b1": "50 N*s/m"}, svg=False, binary=True)).json["transient"]
+    dec = lambda v: np.frombuffer(base64.b64decode(v["f64"]), "<f8")  # noqa: E731
+    assert np.array_equal(dec(as_bin["t"]), as_list["t"])
+    for a, b in zip(as_list["probes"], as_bin["probes"]):
+        assert np.array_equal(dec(b["values"]), a["values"]) and a["rms"] == b["rms"]
+
+
 def test_run_gives_the_drawing(server):
     r = server.post("/api/run", body())
     svg = r.json["svg"]
