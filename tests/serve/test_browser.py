@@ -11,10 +11,10 @@ No browser is downloaded: the system's /usr/bin/chromium is used or the module i
 """
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -41,22 +41,36 @@ def shots(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def page(server):
-    """The page at the server's URL (with its token), loaded, every first answer shown.
+def browser():
+    """Headless chromium: the system's, never a downloaded one."""
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, headless=True)
+        yield b
+        b.close()
+
+
+def open_page(browser, served):
+    """A new page at a server's URL (with its token), every first answer shown; page
+    errors (uncaught exceptions) collected in `.errors`."""
+    pg = browser.new_page(viewport={"width": 1400, "height": 1000})
+    errors = []
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.goto(served.url)
+    idle(pg)
+    pg.errors = errors
+    return pg
+
+
+@pytest.fixture(scope="module")
+def page(browser, server):
+    """The rail model's page, shared by the steps below in their order.
 
     The server is warmed first, as `netsim serve` does when it starts (its first requests,
     three at once from the page, then find the libraries loaded)."""
     server.srv.warm()
-    with sync_api.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True)
-        pg = browser.new_page(viewport={"width": 1400, "height": 1000})
-        errors = []
-        pg.on("pageerror", lambda e: errors.append(str(e)))
-        pg.goto(server.url)
-        idle(pg)
-        pg.errors = errors
-        yield pg
-        browser.close()
+    pg = open_page(browser, server)
+    yield pg
+    pg.close()
 
 
 def idle(pg):
@@ -74,11 +88,20 @@ def shoot(pg, shots, name):
     return path
 
 
+_SEQ = itertools.count(1)
+
+
+def rail_run(server):
+    """The rail model's transient as the server's /api/run gives it (the test's own client)."""
+    reply = server.post("/api/run", {"text": RAIL.read_text(), "path": str(RAIL), "set": {},
+                                     "client": "browser-test", "seq": next(_SEQ)})
+    assert reply.status == 200 and reply.json["ok"], reply.json
+    return reply.json["transient"]
+
+
 def probes_of(server):
     """The rail model's probes and their units, as the server's run reports them."""
-    run = server.post("/api/run", {"text": RAIL.read_text(), "path": str(RAIL), "set": {},
-                                   "client": "test", "seq": 1}).json
-    return [(p["name"], p["unit"]) for p in run["transient"]["probes"]]
+    return [(p["name"], p["unit"]) for p in rail_run(server)["probes"]]
 
 
 def test_drawing_and_plots_appear(page, server, shots):
@@ -95,6 +118,38 @@ def test_drawing_and_plots_appear(page, server, shots):
     assert page.locator("#sliders .slider").count() == 9
     assert page.errors == []
     shoot(page, shots, "playground.png")
+
+
+def test_plot_hover_zoom_and_csv(page, server):
+    """Hover shows values with units; CSV has the shown points; a drag zooms, and the CSV
+    then holds only the zoomed span. Reference: the run's own points (the server's)."""
+    run = rail_run(server)
+    first = page.locator("#plots .plot").first
+    over = first.locator(".u-over")
+    box = over.bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    values = first.locator(".u-legend .u-value").all_text_contents()
+    assert values[0].endswith(" s") and all(v.endswith(" m/s") for v in values[1:]), values
+
+    def csv():
+        with page.expect_download() as dl:
+            first.locator("button.csv").click()
+        return Path(dl.value.path()).read_text().splitlines()
+
+    whole = csv()
+    assert whole[0] == "t [s],v(body) [m/s],v(bogie) [m/s],v(rail) [m/s]"
+    assert len(whole) - 1 == len(run["t"])
+    assert float(whole[-1].split(",")[1]) == run["probes"][0]["values"][-1]
+    y = box["y"] + box["height"] / 2            # drag over the middle fifth: zoom in x
+    page.mouse.move(box["x"] + 0.4 * box["width"], y)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 0.6 * box["width"], y, steps=5)
+    page.mouse.up()
+    zoomed = csv()
+    t = [float(r.split(",")[0]) for r in zoomed[1:]]
+    assert 0.1 * len(run["t"]) < len(t) < 0.3 * len(run["t"])
+    assert 2.0 < t[0] < t[-1] < 4.0           # the middle of the 6 s run
+    over.dblclick()                          # zoom out again
 
 
 def test_typo_marked_with_hint(page, shots):
@@ -117,7 +172,15 @@ def test_typo_marked_with_hint(page, shots):
     # the marker sits on the typo's line: the row-th line of the editor
     assert page.locator(".cm-line").nth(row - 1).locator(".cm-lintRange-error").count() == 1
     shoot(page, shots, "playground_lint.png")
-    page.locator(".cm-content").press("Control+z")
+    # completion from the schema: at the end of the typo, Ctrl-Space offers the type
+    # names (with the schema's description of each); accepting "damper" mends the line
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("Control+Space")
+    option = page.locator(".cm-tooltip-autocomplete li", has_text="damper")
+    option.first.wait_for(timeout=WAIT)
+    assert "kind D" in option.first.text_content()
+    option.first.click()       # (Enter is ignored for 75 ms after the list opens: a click)
+    sync_api.expect(page.locator(".cm-line").nth(row - 1)).to_have_text(text, timeout=WAIT)
     sync_api.expect(page.locator("#diagnostics li")).to_have_count(0, timeout=WAIT)
     idle(page)
 
@@ -126,8 +189,8 @@ def test_b1_slider_gives_the_cli_rms(page, shots, tmp_path):
     before = page.locator('#stats td.rms[data-probe="v(body)"]').text_content()
     slider = page.locator('.slider[data-param="b1"] input')
     slider.focus()
-    for _ in range(60):                    # a drag: many input events, runs coalesced
-        page.keyboard.press("ArrowLeft")
+    for key in ["PageDown"] * 3 + ["ArrowLeft"] * 5:   # a drag: input events in a burst,
+        page.keyboard.press(key)                       # their runs coalesced by the page
     idle(page)
     text = page.locator('.slider[data-param="b1"]').get_attribute("data-set")
     assert re.fullmatch(r"[-+0-9.e]+ N\*s/m", text), text
@@ -165,3 +228,39 @@ def test_transfer_function_tab(page, shots):
     assert page.locator("#tf-out table.modes tbody tr").count() >= 1
     shoot(page, shots, "playground_tf.png")
     assert page.errors == []
+
+
+def test_examples_menu_opens_one(page):
+    path = "netlists/examples/sdof_free.yaml"
+    first = (ROOT / path).read_text().splitlines()[0]
+    page.select_option("#examples", path)
+    sync_api.expect(page.locator("#path")).to_have_text(path, timeout=WAIT)
+    sync_api.expect(page.locator(".cm-line").first).to_have_text(first, timeout=WAIT)
+    idle(page)
+    assert page.locator("#plots .uplot").count() >= 1
+    # its own parameters' sliders, at its own values (the rail's moved b1 forgotten)
+    rows = page.locator("#sliders .slider")
+    assert [rows.nth(i).get_attribute("data-param") for i in range(rows.count())] == ["m1", "k1", "b1", "v0"]
+    assert page.locator('.slider[data-param="b1"]').get_attribute("data-set") == "2 N*s/m"
+    assert page.errors == []
+
+
+def test_save_writes_the_edited_text(browser, make_server, tmp_path):
+    """Save: the editor's text, written over the served file (a copy in a tmp folder)."""
+    folder = tmp_path / "lab"
+    folder.mkdir()
+    target = folder / "rail.yaml"
+    target.write_text(RAIL.read_text())
+    served = make_server(target, examples=folder)
+    pg = open_page(browser, served)
+    try:
+        pg.locator(".cm-content").click()
+        pg.keyboard.press("Control+End")
+        pg.keyboard.type("# saved from the playground\n")
+        pg.click("#save")
+        sync_api.expect(pg.locator("#status")).to_contain_text("saved", timeout=WAIT)
+        assert target.read_text() == RAIL.read_text() + "# saved from the playground\n"
+        assert sorted(p.name for p in folder.iterdir()) == ["rail.yaml"]   # no temporary left
+        assert pg.errors == []
+    finally:
+        pg.close()

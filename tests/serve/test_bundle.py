@@ -7,6 +7,7 @@ web/src without a rebuild, or a bundle edited by hand, fails here.
 """
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -54,3 +55,78 @@ def test_bundle_is_self_contained():
         text = (STATIC / name).read_text(encoding="utf-8")
         for bad in ('src="http', "src='http", 'href="http', "@import url(", "//cdn."):
             assert bad not in text, f"{name} loads a remote asset ({bad!r})"
+
+
+# ---- the completion walker (web/src/schema.js), run by node on the schema the server sends ----
+
+SCHEMA = ROOT / "netsim" / "model" / "netlist.schema.json"
+RAIL = ROOT / "netlists" / "rail2dof_mech.yaml"
+CURSOR = "@@"
+
+_RUNNER = """
+import { yamlContext, suggest } from %s;
+import fs from "node:fs";
+const schema = JSON.parse(fs.readFileSync(%s, "utf8"));
+const cases = JSON.parse(fs.readFileSync(0, "utf8"));
+const out = cases.map((text) => {
+  const pos = text.indexOf(%s);
+  const ctx = yamlContext(text.replace(%s, ""), pos);
+  return suggest(schema, ctx).map((o) => o.label);
+});
+process.stdout.write(JSON.stringify(out));
+"""
+
+
+def _complete(texts, tmp_path):
+    """The completion labels schema.js offers at the cursor mark of each text."""
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed (CI installs npm, which brings it)")
+    script = tmp_path / "complete.mjs"
+    js = json.dumps
+    script.write_text(_RUNNER % (js((WEB / "src" / "schema.js").as_uri()), js(str(SCHEMA)),
+                                 js(CURSOR), js(CURSOR)))
+    proc = subprocess.run([node, str(script)], input=json.dumps(texts), capture_output=True,
+                          text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
+
+
+def _branch(schemas, key, value):
+    """The `then` of the if/then among `schemas` chosen by key = value (read in Python)."""
+    for s in schemas:
+        cond = s.get("if", {}).get("properties", {}).get(key, {})
+        if cond.get("const") == value:
+            return s["then"]
+    raise KeyError(value)
+
+
+def test_completion_follows_the_schema(tmp_path):
+    """Reference: the schema itself, walked here by hand for each place (tolerance: the same
+    sets of names)."""
+    schema = json.loads(SCHEMA.read_text())
+    element = schema["$defs"]["element"]
+    wave = schema["$defs"]["waveform"]["anyOf"][1]["allOf"]
+    rail = RAIL.read_text()
+    at = lambda old, new: rail.replace(old, new, 1)   # noqa: E731
+    texts = [
+        at("{type: damper, nodes: [bogie, body], b", "{type: dam@@, nodes: [bogie, body], b"),
+        at("{type: damper, nodes: [bogie, body], b: b1}", "{type: damper, @@nodes: [bogie, body]}"),
+        at("  M1: {type: mass", "  X1:\n    type: spring\n    @@\n  M1: {type: mass"),
+        at("shape: crank_slider", "shape: cr@@"),
+        at("  transient: {stop", "  @@\n  transient: {stop"),
+        at("domain: translational", "domain: translational\n@@"),
+        at("domain: translational", "domain: @@"),
+    ]
+    got = [set(x) for x in _complete(texts, tmp_path)]
+    damper = _branch(element["allOf"], "type", "damper")["properties"]
+    spring = _branch(element["allOf"], "type", "spring")["properties"]
+    top = set(schema["properties"]) - {"netsim", "name", "title", "domain", "parameters",
+                                       "elements", "analyses", "probes"}
+    assert got[0] == set(element["properties"]["type"]["enum"])          # every element type
+    assert got[1] == set(damper) - {"type", "nodes"}                     # a damper's other keys
+    assert got[2] == set(spring) - {"type"}
+    assert got[3] == {s["if"]["properties"]["shape"]["const"] for s in wave}
+    assert got[4] == set(schema["properties"]["analyses"]["properties"]) - {"transient"}
+    assert got[5] == top
+    assert got[6] == set(schema["properties"]["domain"]["enum"])

@@ -11,7 +11,7 @@ import "./app.css";
 import { get, post } from "./api.js";
 import { createEditor } from "./editor.js";
 import { timePlots, overlayPlots } from "./plots.js";
-import { showSvg, statsTable, sliders, compareTable, tfPanel, genericPanel } from "./panels.js";
+import { showSvg, statsTable, sliders, compareTable, tfPanel, acPanel, genericPanel } from "./panels.js";
 
 const DEBOUNCE_MS = 150;
 const $ = (id) => document.getElementById(id);
@@ -98,10 +98,10 @@ function showRun(run, t0) {
   statsTable($("stats"), run.transient);
   timePlots($("plots"), run.transient, { name });
   $("transient").hidden = !run.transient;
-  for (const [key, tab] of [["ac", "ac"], ["operating_point", "op"]]) {
-    $(`tabbtn-${tab}`).hidden = !run[key];
-    genericPanel($(`tab-${tab}`), run[key], key);
-  }
+  $("tabbtn-ac").hidden = !run.ac;
+  acPanel($("tab-ac"), run.ac);
+  $("tabbtn-op").hidden = !run.operating_point;
+  genericPanel($("tab-op"), run.operating_point, "operating point");
   if (!run.operating_point && state.tab === "op" || !run.ac && state.tab === "ac") openTab("analog");
   status(`ran in ${Math.round(run.elapsed_ms ?? 0)} ms (page ${Math.round(performance.now() - t0)} ms)`, "ok");
   document.body.dataset.runs = String(Number(document.body.dataset.runs || 0) + 1);

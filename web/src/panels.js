@@ -156,6 +156,21 @@ export function tfPanel(parent, tf) {
   }
 }
 
+export function acPanel(parent, ac) {
+  // The netlist's own ac analysis: each output's magnitude (dB) and phase against f, as the
+  // server sends them ({f, input, probes: [{name, unit, mag_db, phase_deg}]}); another
+  // shape falls back to the generic view
+  parent.replaceChildren();
+  if (!ac) return;
+  if (!Array.isArray(ac.f) || !Array.isArray(ac.probes)) { genericPanel(parent, ac, "ac"); return; }
+  parent.appendChild(el("p", {}, `input ${ac.input}${ac.input_as ? ` (${ac.input_as})` : ""}`));
+  const box = parent.appendChild(el("div", { class: "plots" }));
+  const mag = ac.probes.map((p) => ({ label: `|${p.name}|`, unit: `dB re 1 ${p.unit}`, values: p.mag_db }));
+  const ph = ac.probes.map((p) => ({ label: `∠${p.name}`, unit: "°", values: p.phase_deg }));
+  plot(box, { title: "magnitude (dB)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: mag, file: "ac_magnitude.csv", yLabel: "dB" });
+  plot(box, { title: "phase (°)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: ph, file: "ac_phase.csv" });
+}
+
 function scalars(obj, prefix = "") {
   // [path, value] of every scalar in obj, depth first
   const out = [];

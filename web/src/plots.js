@@ -54,9 +54,10 @@ function widthOf(el) {
   return Math.max(240, Math.floor(el.getBoundingClientRect().width) - 8);
 }
 
-export function plot(parent, { title, x, xLabel, xUnit, series, logX = false, height = 200, file }) {
+export function plot(parent, { title, x, xLabel, xUnit, series, logX = false, height = 200, file, yLabel }) {
   // One uPlot in a card. series: [{label, unit, values, dash?, scaleBy?}] (scaleBy: the
-  // plotted values are values*scaleBy, the legend shows the true value). Returns the uPlot.
+  // plotted values are values*scaleBy, the legend shows the true value); yLabel: the y
+  // axis' title (default: the series' units). Returns the uPlot.
   const box = card(parent, title);
   const opts = {
     width: widthOf(parent.classList.contains("plots") ? box : parent),
@@ -76,7 +77,7 @@ export function plot(parent, { title, x, xLabel, xUnit, series, logX = false, he
       })),
     ],
     axes: [{ label: `${xLabel} (${xUnit})` },
-           { label: [...new Set(series.filter((s) => !s.scaleBy).map((s) => s.unit))].join(", "), size: 60 }],
+           { label: yLabel || [...new Set(series.filter((s) => !s.scaleBy).map((s) => s.unit))].join(", "), size: 60 }],
   };
   const data = [x, ...series.map((s) => (s.scaleBy ? s.values.map((v) => v * s.scaleBy) : s.values))];
   const u = new uPlot(opts, data, box);
