@@ -27,7 +27,8 @@ References and tolerances:
 - Bad input (a law, a stop, an improper output, the derivative of an impulse, no compiler,
   a compiler that fails): exit 2, the message at the netlist, and no file written.
 
-Skipped only when there is no C compiler (cc) on the PATH.
+The tests that build an FMU are skipped only when there is no C compiler (cc) on the PATH;
+the refusals and the missing or failing compiler run everywhere.
 """
 from __future__ import annotations
 
@@ -36,14 +37,14 @@ import shutil
 import subprocess
 import zipfile
 
+import fmpy            # in the test extras (pip install -e '.[test]')
 import numpy as np
 import pytest
 
 from conftest import EXAMPLES, NETLISTS, run
 
-pytestmark = pytest.mark.skipif(shutil.which("cc") is None,
-                                reason="no C compiler (cc) on the PATH: an FMU cannot be built")
-fmpy = pytest.importorskip("fmpy", reason="FMPy is not installed (pip install 'netsim[test]')")
+needs_cc = pytest.mark.skipif(shutil.which("cc") is None,
+                              reason="no C compiler (cc) on the PATH: an FMU cannot be built")
 
 TOL = 1e-6          # of each output's peak (issue 17)
 RAIL = NETLISTS / "rail2dof_mech.yaml"
@@ -83,6 +84,7 @@ def rail_fmu(tmp_path_factory):
     return build(RAIL, tmp_path_factory.mktemp("fmu") / "rail.fmu")
 
 
+@needs_cc
 def test_rail_fmu_is_valid(rail_fmu):
     """FMPy finds nothing wrong; the probes are the outputs, with netsim's names and units."""
     from fmpy import read_model_description
@@ -108,6 +110,7 @@ def test_rail_fmu_is_valid(rail_fmu):
             "sources/rail2dof_mech.c", "sources/fmi2Functions.h"} <= names
 
 
+@needs_cc
 def test_rail_fmu_equals_netsim_run(rail_fmu):
     """The crank-slider-driven rail model: FMPy's run of the FMU equals netsim run."""
     import netsim
@@ -117,6 +120,7 @@ def test_rail_fmu_equals_netsim_run(rail_fmu):
     assert max(errs.values()) < TOL, errs
 
 
+@needs_cc
 def test_dc_motor_fmu_equals_netsim_run(tmp_path):
     """Multi-domain: the DC motor (an electrical-rotational coupler) and its gear."""
     import netsim
@@ -130,6 +134,7 @@ def test_dc_motor_fmu_equals_netsim_run(tmp_path):
     assert max(errs.values()) < TOL, errs
 
 
+@needs_cc
 @pytest.mark.parametrize("netlist", [
     EXAMPLES / "rail2dof_gravity.yaml",     # initial: equilibrium (the weights at rest)
     EXAMPLES / "rail4dof_mech.yaml",        # a delayed crank-slider, 12 states
@@ -146,6 +151,7 @@ def test_more_examples_equal_netsim_run(tmp_path, netlist):
     assert max(errs.values()) < TOL, errs
 
 
+@needs_cc
 def test_a_netlist_without_transient(tmp_path):
     """rail2dof_tf has only frequency analyses: its FMU starts from rest, has no default
     stop, and equals netsim run of the same netlist given a transient."""
@@ -165,6 +171,7 @@ def test_a_netlist_without_transient(tmp_path):
     assert max(errs.values()) < TOL, errs
 
 
+@needs_cc
 def test_pulse_train_corners_are_time_events(tmp_path):
     """The RLC ladder's periodic pulse: its corners are the FMU's time events, and the run
     equals netsim's."""
@@ -182,6 +189,7 @@ def test_pulse_train_corners_are_time_events(tmp_path):
     assert max(errs.values()) < TOL, errs
 
 
+@needs_cc
 def test_external_input_fed_by_fmpy(tmp_path):
     """--input V1: the step becomes an FMU input; FMPy's input array equal to the netlist's
     waveform (5 V from t0 = 1 ms) gives netsim run's outputs."""
@@ -205,6 +213,7 @@ def test_external_input_fed_by_fmpy(tmp_path):
     assert np.abs(idle["v(out)"]).max() == 0.0
 
 
+@needs_cc
 def test_external_input_multi_domain(tmp_path):
     """The DC motor with its supply as the FMU input (12 V throughout, as the netlist's step
     at 0): the same as netsim run."""
@@ -234,6 +243,7 @@ def _instance(path, tmp_path):
     return fmu, {v.name: v.valueReference for v in md.modelVariables}
 
 
+@needs_cc
 def test_events_choose_the_pieces(tmp_path):
     """The FMI event protocol, step by step (FMPy's low-level API): the step of rc_step at
     t0 = 1 ms is the next event time; before the event is handled the old piece goes on (a
@@ -257,6 +267,7 @@ def test_events_choose_the_pieces(tmp_path):
     fmu.freeInstance()
 
 
+@needs_cc
 def test_a_displacement_jump_makes_the_states_jump(tmp_path):
     """base_step: at its step (0.2 s) the states jump by B·ΔY: the base moves by Y at once,
     the mass does not, and the damper's impulse b·Y sets it moving at b·Y/m = 0.04 m/s
@@ -317,12 +328,15 @@ def test_unknown_input_source(tmp_path):
 
 
 def test_no_compiler_and_failing_compiler_leave_no_file(tmp_path):
-    out = tmp_path / "m.fmu"
+    out = tmp_path / "out" / "m.fmu"
     status, _, err = run(["fmu", RC, "-o", out, "--cc", str(tmp_path / "no-such-cc")])
     assert status == 2 and "is not found" in err and "install a C compiler" in err
-    status, _, err = run(["fmu", RC, "-o", out, "--cc", shutil.which("false") or "false"])
-    assert status == 2 and "compiling the FMU's C failed" in err
-    assert list(tmp_path.iterdir()) == []
+    bad = tmp_path / "badcc"
+    bad.write_text("#!/bin/sh\necho 'badcc: error: broken on purpose' >&2\nexit 1\n")
+    bad.chmod(0o755)
+    status, _, err = run(["fmu", RC, "-o", out, "--cc", bad])
+    assert status == 2 and "compiling the FMU's C failed" in err and "broken on purpose" in err
+    assert not out.parent.exists() or list(out.parent.iterdir()) == []
 
 
 class _Bump:
@@ -354,6 +368,7 @@ class _Bump:
         return Bump()
 
 
+@needs_cc
 def test_sampled_waveform_fallback(tmp_path):
     """A shape the C generator does not know is sampled to a PWL within rtol × peak (a note
     says so), its breakpoints still events, and the FMU still equals netsim run."""
@@ -393,6 +408,7 @@ def _c_values(waves, times, tmp_path):
     return np.array([[float(x) for x in line.split()] for line in done.stdout.splitlines()])
 
 
+@needs_cc
 def test_c_waveforms_equal_netsim_waveforms(tmp_path):
     from netsim.model import waveforms as wf
     from netsim.model.delayed import Delayed
