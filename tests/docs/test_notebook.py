@@ -25,7 +25,7 @@ from conftest import ROOT, netsim_env, run_netsim
 NOTEBOOK = ROOT / "docs" / "notebooks" / "rail2dof.ipynb"
 PAPER = ROOT / "docs" / "paper.md"
 CELL_TIMEOUT = 60        # s, per cell
-TOTAL_LIMIT = 60         # s, the whole notebook with its kernel's start (10 s on an idle machine)
+TOTAL_LIMIT = 120        # s, the whole notebook with its kernel's start: 10 s idle, 30 s on a loaded 2-core box
 NUMBER = r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
 
 WHY = "the test extras are not installed (pip install 'netsim[test]')"
