@@ -13,8 +13,9 @@ The FMU is the network's exact reduced state-space model (`netsim.analysis.state
 
 A drive's Dirac impulse (the velocity of a displacement that jumps by ΔY) is a jump of the
 states by B·ΔY at that event. A network with nonlinear laws or switched elements has no such
-model: an InputError at the element (exit 2), as is an output that follows an input's rate
-(no state-space form) and a drive with the derivative of an impulse. `fmu_spec` builds the
+model: an InputError at the element (exit 2), as is a drive with the derivative of an
+impulse. An output that follows a drive's rate takes the drive's derivative as the input
+(`rate_model`), where the drive is compiled and smooth enough; else it is refused too. `fmu_spec` builds the
 description, `build_fmu` compiles and zips it (`netsim.report.fmu_build`).
 """
 from __future__ import annotations
@@ -148,14 +149,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     for name in ext:
         pick_source(net, name, pos or Pos("<command line>"))
     names = [s.name for s in sources(net)]
-    try:
-        model = state_space(net, input=names)
-    except InputError as exc:
-        if "improper" not in exc.message:
-            raise
-        raise InputError(f"fmu: {exc.message}", exc.pos or _probes_pos(net),
-                         "leave that probe out of the FMU (--probe to choose the outputs)"
-                         ) from None
+    model = rate_model(net, names, ext, tr)
     cols = [j for j, nm in enumerate(names) if nm not in ext]
     internal = [model.waves[j] for j in cols]
     inputs = Inputs(internal)
@@ -195,6 +189,52 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         notes=list(cw.notes))
     spec.note = _note(spec)
     return spec
+
+
+def rate_model(net, names, ext, tr, most: int = 3):
+    """`state_space` of the network from all its sources; where an output follows a drive's
+    rate (the voltage of an inductor fed by a current source) and every drive is compiled,
+    the model whose inputs are the drives' N-th derivatives (``derivative=N``, the least N
+    that is proper, up to `most`): the drives and their lower derivatives are then states
+    (an integrator chain from their values at 0) and the C computes the N-th derivative
+    exactly. That needs drives without jumps below order N (no state could take them);
+    else, or with an FMU input among them, the InputError names the output."""
+    from ..analysis.statespace import state_space
+
+    first = None
+    for n in range(most + 1):
+        try:
+            model = state_space(net, input=names, derivative=n)
+        except InputError as exc:
+            if "improper" not in exc.message:
+                raise
+            first = first or exc
+            if ext:
+                break
+            continue
+        if n == 0 or _smooth_below(model.waves, n, tr):
+            return model
+        break
+    raise InputError(f"fmu: {first.message}", first.pos or _probes_pos(net),
+                     "leave that probe out of the FMU (--probe to choose the outputs)"
+                     + (", or compile its source into it (no --input)" if ext else "")) from None
+
+
+def _smooth_below(waves, n: int, tr) -> bool:
+    """Are the drives continuous with their derivatives below order n at every breakpoint
+    (and free of impulses)?"""
+    from ..engine.signals import Inputs
+
+    stop = tr.stop if tr is not None else 1e300
+    if Inputs(waves).has_impulses(stop):
+        return False
+    for w in waves:
+        pts = w.breakpoints(stop)
+        if len(pts) > MAX_EVENTS:
+            return False
+        if any(np.any(w.jumps(t, n - 1)) for t in pts):
+            return False
+    return True
 
 
 def event_horizon(net, tr, waves) -> float:

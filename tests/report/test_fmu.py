@@ -16,7 +16,9 @@ References and tolerances:
   1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7, base_step (a displacement
   step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8; a
   shape the C writer does not know, sampled as a PWL of 90 412 points at rtol 1e-9, 6.1e-9;
-  rail2dof_tf (no transient: from rest, no default experiment) 9.4e-9.
+  rail2dof_tf (no transient: from rest, no default experiment) 9.4e-9; loudspeaker (v(plus)
+  follows di/dt: the FMU's input is the current's derivative, compiled, the current a
+  state) 1.8e-8.
 - `--input`: FMPy's `input=` array equal to the netlist's own waveform (a step: FMPy holds
   an input between communication points in Model Exchange, so a piecewise-constant input
   is fed exactly; its jump is an input event) gives the same outputs as `netsim run`.
@@ -141,6 +143,7 @@ def test_dc_motor_fmu_equals_netsim_run(tmp_path):
     EXAMPLES / "quarter_car.yaml",          # a PWL bump's velocity, its corners as events
     EXAMPLES / "thermal_ladder.yaml",       # two sources
     EXAMPLES / "base_step.yaml",            # a displacement step: the states jump by B·ΔY
+    EXAMPLES / "loudspeaker.yaml",          # v(plus) follows di/dt: the input is d/dt i(amp)
 ], ids=lambda p: p.stem)
 def test_more_examples_equal_netsim_run(tmp_path, netlist):
     import netsim
@@ -297,7 +300,6 @@ def test_a_displacement_jump_makes_the_states_jump(tmp_path):
 @pytest.mark.parametrize("netlist, where, what", [
     (EXAMPLES / "duffing.yaml", "duffing.yaml:44:", "K has a nonlinear law"),
     (EXAMPLES / "bump_stop.yaml", "bump_stop.yaml:46:", "S is a switched element"),
-    (EXAMPLES / "loudspeaker.yaml", "loudspeaker.yaml:", "v(plus) follows the time derivative"),
 ])
 def test_bad_netlists_exit_2_at_the_netlist(tmp_path, netlist, where, what):
     out = tmp_path / "bad.fmu"
@@ -306,6 +308,22 @@ def test_bad_netlists_exit_2_at_the_netlist(tmp_path, netlist, where, what):
     assert where in err and "error: fmu:" in err and what in err, err
     assert "Traceback" not in err
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_an_output_of_an_input_rate_needs_a_smooth_compiled_drive(tmp_path):
+    """loudspeaker's v(plus) follows d/dt i(amp): refused when amp is an FMU input (the FMU
+    would need its derivative) or when its waveform jumps (the chain state i(amp) would)."""
+    src = EXAMPLES / "loudspeaker.yaml"
+    status, _, err = run(["fmu", src, "-o", tmp_path / "a.fmu", "--input", "amp"])
+    assert status == 2 and "loudspeaker.yaml:" in err and "v(plus) follows the time" \
+        " derivative of the input i(amp)" in err and "no --input" in err, err
+    text = src.read_text().replace("waveform: {shape: sine, amplitude: I, frequency: ws}}",
+                                   "waveform: {shape: step, value: I, at: 1 ms}}")
+    assert "shape: step" in text
+    (tmp_path / "ls.yaml").write_text(text)
+    status, _, err = run(["fmu", tmp_path / "ls.yaml", "-o", tmp_path / "b.fmu"])
+    assert status == 2 and "v(plus) follows the time derivative" in err, err
+    assert list(tmp_path.glob("*.fmu")) == []
 
 
 def test_derivative_of_an_impulse_is_refused(tmp_path):
