@@ -133,7 +133,7 @@ class Server(ThreadingHTTPServer):
         """Import and exercise the simulation path once (the first edit is then fast too)."""
         text = ("netsim: 1\nname: warm\ndomain: translational\nelements:\n"
                 "  M: {type: mass, nodes: [a], m: 1 kg}\n  K: {type: spring, nodes: [a, ground], k: 1 N/m}\n"
-                "  F: {type: force_source, nodes: [a, ground], waveform: {shape: step, amplitude: 1 N}}\n"
+                "  F: {type: force_source, nodes: [a, ground], waveform: {shape: step, value: 1 N}}\n"
                 "analyses:\n  transient: {stop: 0.1 s, step: 10 ms}\nprobes: [v(a)]\n")
         job = self.jobs.start(None, "warm", 0)
         for fn in (compute.check, compute.run, compute.tf):

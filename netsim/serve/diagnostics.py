@@ -4,7 +4,8 @@ A diagnostic is the JSON form of one `FILE:LINE:COL: error: MESSAGE (HINT)` line
 command line prints: ``{"line", "col", "severity", "message", "hint"}``, 1-based, from the
 error's own `Pos` (netsim puts every input error at its YAML node, so the editor's marker
 lands where `netsim check` points). Several errors (`InputErrors`) give several diagnostics;
-a simulation error without a position is put at the netlist's first line. Messages are
+a simulation error (`SimulationError`: a singular network, a solver failure) is one too, at
+its position, or at the netlist's first line when it has none. Messages are
 passed as netsim wrote them (the page shows them as text, never as HTML).
 
 `parameters` lists a netlist's `parameters:` for the sliders: each with its text as
@@ -17,7 +18,7 @@ from __future__ import annotations
 import math
 import re
 
-from ..errors import InputErrors, NetsimError, Note, SimulationError
+from ..errors import InputErrors, NetsimError, Note
 
 _NUMBER_UNIT = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
@@ -36,10 +37,7 @@ def from_error(exc: NetsimError) -> list:
     for e in errors:
         pos = e.pos
         line, col = (pos.line, pos.col) if pos is not None and pos.line else (1, 1)
-        message = e.message
-        if isinstance(e, SimulationError) and not message.startswith("simulation"):
-            message = f"simulation: {message}"
-        out.append(diagnostic(line, col, "error", message, e.hint))
+        out.append(diagnostic(line, col, "error", e.message, e.hint))
     return out
 
 

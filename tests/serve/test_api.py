@@ -118,6 +118,36 @@ def test_check_set_of_an_unknown_parameter_is_a_diagnostic(server):
     assert "b1" in r.json["diagnostics"][0]["hint"]
 
 
+SINGULAR = """netsim: 1
+name: sing
+domain: electrical
+elements:
+  V1: {type: voltage_source, nodes: [a, ground], waveform: {shape: step, value: 1 V}}
+  V2: {type: voltage_source, nodes: [a, ground], waveform: {shape: step, value: 2 V}}
+  R1: {type: resistor, nodes: [a, ground], R: 1 ohm}
+analyses:
+  transient: {stop: 1 s, step: 10 ms}
+probes: [v(a)]
+"""
+
+
+@pytest.mark.parametrize("endpoint, command", [("/api/check", "check"), ("/api/run", "run")])
+def test_a_singular_network_is_a_diagnostic_where_netsim_says(server, tmp_path, endpoint, command):
+    f = tmp_path / "sing.yaml"
+    f.write_text(SINGULAR)
+    cli = run_netsim([command, f, *(["--out", tmp_path] if command == "run" else [])])
+    assert cli.returncode == 3                      # a simulation error, not an input error
+    m = re.match(rf"{re.escape(str(f))}:(\d+):(\d+): error: (.*) \((.*)\)$", cli.stderr.strip())
+    assert m, cli.stderr
+    r = server.post(endpoint, {"text": SINGULAR, "path": None})
+    assert r.status == 200 and r.json["ok"] is False
+    (d,) = r.json["diagnostics"]
+    assert (d["line"], d["col"], d["message"], d["hint"]) == (int(m.group(1)), int(m.group(2)),
+                                                               m.group(3), m.group(4))
+    if endpoint == "/api/check":
+        assert r.json["check"]["topology"] is not None and r.json["parameters"] == []
+
+
 # ------------------------------------------------------------------ run
 
 def test_run_with_set_equals_netsim_run_set(server, tmp_path):
