@@ -15,8 +15,10 @@ A drive's Dirac impulse (the velocity of a displacement that jumps by ΔY) is a 
 states by B·ΔY at that event. A network with nonlinear laws or switched elements has no such
 model: an InputError at the element (exit 2), as is a drive with the derivative of an
 impulse. An output that follows a drive's rate takes the drive's derivative as the input
-(`rate_model`), where the drive is compiled and smooth enough; else it is refused too. `fmu_spec` builds the
-description, `build_fmu` compiles and zips it (`netsim.report.fmu_build`).
+(`netsim.report.fmu_model.rate_model`), where the drive is compiled and smooth enough;
+else it is refused too. `fmu_spec` builds the
+description (with `netsim.report.fmu_model`: events, jumps, start, nominals), `build_fmu`
+compiles and zips it (`netsim.report.fmu_build`).
 """
 from __future__ import annotations
 
@@ -30,9 +32,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, Pos
-
-MAX_EVENTS = 2_000_000      # time events an FMU may carry (a fast pulse train over a long run)
-
 
 @dataclass
 class FmuSource:
@@ -135,8 +134,9 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         follows an input's rate, a drive with the derivative of an impulse, too many events.
     """
     from ..analysis.drive import pick_source, sources
-    from ..analysis.statespace import state_space
     from ..engine.signals import Inputs
+    from .fmu_model import (equilibrium_shift, event_horizon, impulse_jumps, rate_model,
+                            state_scales)
     from .fmu_waves import CWaves
     from .spice_waves import describe
 
@@ -191,109 +191,6 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     return spec
 
 
-def rate_model(net, names, ext, tr, most: int = 3):
-    """`state_space` of the network from all its sources; where an output follows a drive's
-    rate (the voltage of an inductor fed by a current source) and every drive is compiled,
-    the model whose inputs are the drives' N-th derivatives (``derivative=N``, the least N
-    that is proper, up to `most`): the drives and their lower derivatives are then states
-    (an integrator chain from their values at 0) and the C computes the N-th derivative
-    exactly. That needs drives without jumps below order N (no state could take them);
-    else, or with an FMU input among them, the InputError names the output."""
-    from ..analysis.statespace import state_space
-
-    first = None
-    for n in range(most + 1):
-        try:
-            model = state_space(net, input=names, derivative=n)
-        except InputError as exc:
-            if "improper" not in exc.message:
-                raise
-            first = first or exc
-            if ext:
-                break
-            continue
-        if n == 0 or _smooth_below(model.waves, n, tr):
-            return model
-        break
-    raise InputError(f"fmu: {first.message}", first.pos or _probes_pos(net),
-                     "leave that probe out of the FMU (--probe to choose the outputs)"
-                     + (", or compile its source into it (no --input)" if ext else "")) from None
-
-
-def _smooth_below(waves, n: int, tr) -> bool:
-    """Are the drives continuous with their derivatives below order n at every breakpoint
-    (and free of impulses)?"""
-    from ..engine.signals import Inputs
-
-    stop = tr.stop if tr is not None else 1e300
-    if Inputs(waves).has_impulses(stop):
-        return False
-    for w in waves:
-        pts = w.breakpoints(stop)
-        if len(pts) > MAX_EVENTS:
-            return False
-        if any(np.any(w.jumps(t, n - 1)) for t in pts):
-            return False
-    return True
-
-
-def event_horizon(net, tr, waves) -> float:
-    """The time up to which the waveforms' breakpoints are the FMU's events: the transient's
-    stop; without a transient, just past the last breakpoint (InputError for too many, as a
-    periodic pulse has without an end)."""
-    far = 1e300
-    counts = [w.count_breakpoints(tr.stop if tr is not None else far) for w in waves]
-    if sum(counts) > MAX_EVENTS:
-        span = f"0..{tr.stop:g} s" if tr is not None else "the waveforms (with no transient"\
-            " analysis, every breakpoint is an event)"
-        raise InputError(f"fmu: more than {MAX_EVENTS} breakpoints in {span}: too many time"
-                         " events for an FMU", net.where(),
-                         None if tr is not None else "add analyses: {transient: {stop: ...}}:"
-                         " its stop bounds the events")
-    if tr is not None:
-        return float(tr.stop)
-    last = max((max(w.breakpoints(far), default=0.0) for w in waves), default=0.0)
-    return 2.0 * last + 1.0
-
-
-def impulse_jumps(net, inputs, events, B, names, stop):
-    """The state jumps at the events where a drive carries a Dirac impulse Δw·δ (the
-    velocity of a displacement that jumps by Δw): ẋ = A·x + B·v integrates it to
-    x(t+) = x(t−) + B·Δw, which the FMU applies when it handles that event (netsim's
-    integrators do the same, from `Inputs.impulses`). Returns (event indices, jumps).
-
-    Raises
-    ------
-    InputError
-        A drive with the derivative of an impulse (a second-derivative source of a waveform
-        that jumps), which the state-space form cannot take.
-    """
-    n = B.shape[0]
-    if not inputs.waves or not inputs.has_impulses(stop):
-        return np.zeros(0, int), np.zeros((0, n))
-    at, rows = [], []
-    for i, t in enumerate(events.tolist()):
-        imp = inputs.impulses(t, 2)
-        if np.any(imp[1]):
-            bad = names[int(np.flatnonzero(imp[1])[0])]
-            raise InputError(f"fmu: the drive of {bad} carries the derivative of a Dirac"
-                             f" impulse at t = {t:g} s (its waveform jumps), which an FMU"
-                             " cannot take", net.where_element(net.elements[bad]),
-                             "give the waveform a ramp instead of a jump")
-        if np.any(imp[0]):
-            at.append(i)
-            rows.append(B @ imp[0])
-    return np.array(at, int), np.array(rows, float).reshape(len(at), n)
-
-
-def _probes_pos(net) -> Pos:
-    """Where the netlist's probes are written (else the netlist)."""
-    try:
-        return net.doc.where("probes")
-    except (AttributeError, KeyError, TypeError):
-        return net.where()
-
-
 def _note(spec: FmuSpec) -> str:
     """The modelDescription's comment: what the FMU is and what is fixed."""
     pars = ", ".join(f"{k} = {v}" for k, v in spec.parameters) or "none"
@@ -303,69 +200,6 @@ def _note(spec: FmuSpec) -> str:
     return (f"netsim fmu of {spec.file}: the exact reduced state-space model, {spec.A.shape[0]}"
             f" states. Parameters fixed (compiled into A, B, C, D): {pars}. Inputs: {ins}."
             f" Time events: {len(spec.events)} waveform breakpoints in {span}.")
-
-
-def equilibrium_shift(net, tr, outputs, n: int) -> np.ndarray:
-    """What ``transient: {initial: equilibrium}`` adds to the start state: the reduced start
-    from the static equilibrium (as `netsim run` starts, `engine.static_modes.
-    start_at_equilibrium`) less the one from rest. `state_space` starts from rest (its x0 is
-    that start less the inputs' share, which does not depend on where the stores start), so
-    the difference carries over to its coordinates as it is.
-
-    (When `netsim.analysis.statespace.state_space` honours `equilibrium` itself this is to
-    go: tests/report/test_fmu.py's rail2dof_gravity case then fails, by twice the shift.)
-    """
-    from ..engine.reduce import consistent_start
-    from ..engine.signals import Inputs, prepare
-    from ..engine.static_modes import start_at_equilibrium
-    from ..model.analyses import resolve_probe
-
-    probes = [resolve_probe(net, p, net.where()) for p in outputs]
-    prep = prepare(net, probes, tr.initial)
-    red, system = prep.red, prep.system
-    need = max(len(red.Wk), len(red.Hk))
-    inputs = Inputs(system.inputs)
-    ud = [inputs.at(0.0, k) for k in range(need)]
-    rest = consistent_start(red, system.x0, ud, system.e0)
-    start_at_equilibrium(net, system, tr.initial)
-    eq = consistent_start(red, system.x0, ud, system.e0)
-    shift = np.zeros(n)
-    shift[:rest.size] = eq - rest
-    return shift
-
-
-def state_scales(model, stop: float, x0, jumps=((), ()), samples: int = 2000) -> np.ndarray:
-    """Each state's size over 0..stop (the FMU's nominals, which scale the solver's absolute
-    tolerance): the peak of |x| on a coarse exact-discretised run (inputs held over each of
-    `samples` steps, the `jumps` (times, rows) added at the step they fall in), at least
-    1e-12 of the largest; 1 for a network whose states stay 0."""
-    from scipy.linalg import expm
-
-    n, m = model.A.shape[0], model.B.shape[1]
-    if n == 0:
-        return np.zeros(0)
-    x = np.asarray(x0, float).copy()
-    peak = np.abs(x)
-    if n <= 400:
-        h = stop / samples
-        M = np.zeros((n + m, n + m))
-        M[:n, :n], M[:n, n:] = model.A * h, model.B * h
-        E = expm(M)
-        Ad, Bd = E[:n, :n], E[:n, n:]
-        t = (np.arange(samples) + 0.5) * h
-        V = model.input_signal(t) if m else np.zeros((0, samples))
-        kicks = {}
-        for tj, row in zip(*jumps):
-            kicks.setdefault(min(int(tj / h), samples - 1), []).append(row)
-        for k in range(samples):
-            for row in kicks.get(k, ()):
-                x = x + row
-            x = Ad @ x + Bd @ V[:, k]
-            np.maximum(peak, np.abs(x), out=peak)
-    top = float(peak.max()) if np.all(np.isfinite(peak)) else 0.0
-    if not top > 0.0:
-        return np.ones(n)
-    return np.maximum(peak, 1e-12 * top)
 
 
 def build_fmu(net, path: str, external=(), *, cc: str | None = None,
