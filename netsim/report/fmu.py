@@ -16,9 +16,8 @@ states by B·ΔY at that event. A network with nonlinear laws or switched elemen
 model: an InputError at the element (exit 2), as is a drive with the derivative of an
 impulse. An output that follows a drive's rate takes the drive's derivative as the input
 (`netsim.report.fmu_model.rate_model`), where the drive is compiled and smooth enough;
-else it is refused too. `fmu_spec` builds the
-description (with `netsim.report.fmu_model`: events, jumps, start, nominals), `build_fmu`
-compiles and zips it (`netsim.report.fmu_build`).
+else it is refused too. `fmu_spec` builds the description (with `netsim.report.fmu_model`:
+events, jumps, start, nominals), `build_fmu` compiles and zips it (`netsim.report.fmu_build`).
 """
 from __future__ import annotations
 
