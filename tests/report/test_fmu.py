@@ -14,7 +14,7 @@ References and tolerances:
   events) 1.6e-8, the step of rc_step fed through an FMU input 1.0e-9; rail2dof_gravity
   (started from its static equilibrium) 1.8e-8, rail4dof_mech (a delayed crank-slider)
   1.6e-8, quarter_car 8.2e-9, thermal_ladder (two sources) 1.1e-7, base_step (a displacement
-  step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 3.9e-8; a
+  step: its velocity's impulse ΔY·δ makes the states jump by B·ΔY at that event) 1.4e-8; a
   shape the C writer does not know, sampled as a PWL of 90 412 points at rtol 1e-9, 6.1e-9;
   rail2dof_tf (no transient: from rest, no default experiment) 9.4e-9; loudspeaker (v(plus)
   follows di/dt: the FMU's input is the current's derivative, compiled, the current a
