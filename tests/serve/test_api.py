@@ -283,3 +283,57 @@ def test_save_writes_atomically_and_refuses_outside(make_server, tmp_path):
     os.symlink(outside, link)
     r = s.post("/api/save", {"path": str(link), "text": "x"})
     assert r.status == 403 and not outside.exists()
+
+
+# ------------------------------------------------------------------ ac, operating point, every netlist
+
+def test_run_ac_and_operating_point_are_netsim_run_s(server, tmp_path):
+    tf_net = ROOT / "netlists" / "examples" / "rail2dof_tf.yaml"
+    r = server.post("/api/run", {"text": tf_net.read_text(), "path": str(tf_net), "svg": False})
+    assert r.status == 200 and r.json["ok"] is True, r.json
+    ac = r.json["ac"]
+    cli = run_netsim(["run", "--json", "--out", tmp_path, tf_net])
+    ref = json.loads(cli.stdout)["analyses"]["ac"]
+    with open(ref["csv"]) as fh:
+        rows = list(csv.reader(fh))
+    cols = np.array(rows[1:], float).T
+    assert np.allclose(ac["f"], cols[0], rtol=REL, atol=0) and ac["input"] == ref["input"]
+    for p in ac["probes"]:
+        k = rows[0].index(f"{p['name']} [dB]")
+        assert rows[0][k - 1] == f"|{p['name']}| [{p['unit']}]"
+        assert np.max(np.abs(np.array(p["mag_db"]) - cols[k])) <= 1e-9
+        ph = np.array(p["phase_deg"])
+        assert np.max(np.abs(ph - cols[k + 1])) <= 1e-9
+    grav = ROOT / "netlists" / "examples" / "rail2dof_gravity.yaml"
+    r = server.post("/api/run", {"text": grav.read_text(), "path": str(grav), "svg": False})
+    assert r.json["ok"] is True, r.json
+    ref = json.loads(run_netsim(["run", "--json", "--out", tmp_path, grav]).stdout)["analyses"]
+    assert r.json["operating_point"] == ref["operating_point"]
+    for p in r.json["transient"]["probes"]:
+        assert close(p["rms"], ref["transient"]["probes"][p["name"]]["rms"])
+
+
+SHIPPED = sorted((ROOT / "netlists").glob("*.yaml")) + sorted((ROOT / "netlists" / "examples").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.name for p in SHIPPED])
+def test_every_shipped_netlist_checks_runs_and_has_a_tf_answer(server, path):
+    """The playground serves whatever elements netsim has: every shipped netlist is checked,
+    run (its probes, each sample finite, where it has a transient) and given a tf answer (a diagnostic where netsim tf
+    refuses, e.g. no source), never an internal error."""
+    import netsim
+
+    net = netsim.load(str(path))
+    text, probes = path.read_text(), [p.text for p in net.probes]
+    c = server.post("/api/check", {"text": text, "path": str(path)})
+    assert c.status == 200 and c.json["ok"] is True, c.json["diagnostics"]
+    r = server.post("/api/run", {"text": text, "path": str(path), "svg": False})
+    assert r.status == 200 and r.json["ok"] is True, r.json["diagnostics"]
+    t = server.post("/api/tf", {"text": text, "path": str(path)})
+    assert t.status == 200 and (t.json["ok"] or t.json["diagnostics"][0]["severity"] == "error")
+    got = r.json["transient"]
+    if "transient" not in net.analyses:
+        assert got is None
+        return
+    assert [p["name"] for p in got["probes"]] == probes
+    assert all(v is not None for p in got["probes"] for v in p["values"])

@@ -301,3 +301,17 @@ def test_serve_warns_when_it_listens_beyond_this_machine(monkeypatch, capsys):
     assert "warning" not in capsys.readouterr().err
     assert main(["serve", "/nonexistent/x.yaml", "--no-browser"]) == 2
     assert app.is_loopback("127.0.0.1") and app.is_loopback("::1") and not app.is_loopback("0.0.0.0")
+
+
+def test_the_page_needs_the_token_and_carries_its_policy(server):
+    r = server.get(f"/?token={server.token}", token=False)
+    assert r.status in (200, 404)            # 404: the page's bundle is not built (the API works)
+    if r.status == 200:
+        assert r.headers["Content-Type"].startswith("text/html")
+        assert "script-src 'self'" in r.headers["Content-Security-Policy"]
+        assert "frame-ancestors 'none'" in r.headers["Content-Security-Policy"]
+    else:
+        assert "not built" in r.json["error"]
+    assert r.headers["Referrer-Policy"] == "no-referrer"     # the token is in the page's URL
+    assert server.get("/?token=nope", token=False).status == 403
+    alive(server)
