@@ -16,7 +16,8 @@ import { showSvg, statsTable, sliders, compareTable, tfPanel, acPanel, genericPa
 const DEBOUNCE_MS = 150;
 const $ = (id) => document.getElementById(id);
 
-const state = { path: null, set: {}, schema: null, params: [], tab: "analog", last: {} };
+const state = { path: null, set: {}, schema: null, params: [], tab: "analog", last: {},
+                diags: { check: [], run: [] } };
 let editor, timer = null, busy = false, again = false;
 
 function status(text, cls = "") {
@@ -25,8 +26,15 @@ function status(text, cls = "") {
   s.className = cls;
 }
 
-function showDiagnostics(diags) {
-  // markers in the editor, and the same messages listed under it (with their hints)
+function showDiagnostics(from, list) {
+  // markers in the editor, and the same messages listed under it (with their hints): the
+  // union of what check and run said of this text (run adds simulation errors), each once
+  state.diags[from] = list || [];
+  const seen = new Set();
+  const diags = [...state.diags.check, ...state.diags.run].filter((d) => {
+    const key = `${d.line}:${d.col}:${d.message}`;
+    return !seen.has(key) && seen.add(key);
+  });
   editor.showDiagnostics(diags);
   const ul = $("diagnostics");
   ul.replaceChildren();
@@ -59,18 +67,15 @@ async function refresh() {
   const t0 = performance.now();
   try {
     const b = body();
-    // each answer shown as it is; one refused request (an error status) does not hide the others
-    const [check, run, extra] = (await Promise.allSettled([post("check", b), post("run", b), tabRequest(b)]))
-      .map((r) => (r.status === "fulfilled" ? r.value : (status(String(r.reason.message || r.reason), "error"), null)));
-    if (check) {
-      showDiagnostics(check.diagnostics);
-      if (check.ok) {
-        state.params = check.parameters || [];
-        sliders($("sliders"), state.params, state.set, () => refresh());
-      }
-    }
-    if (run) showRun(run, t0);
-    if (extra) showTab(extra);
+    // each answer is shown as soon as it arrives (the plots need not wait for the analog);
+    // one refused request (an error status) does not hide the others
+    const shown = (promise, show) => promise.then((ans) => ans && show(ans))
+      .catch((e) => status(String(e.message || e), "error"));
+    await Promise.all([
+      shown(post("check", b), showCheck),
+      shown(post("run", b), (run) => showRun(run, t0)),
+      shown(tabRequest(b), showTab),
+    ]);
   } catch (e) {
     status(String(e.message || e), "error");
   } finally {
@@ -79,15 +84,24 @@ async function refresh() {
   }
 }
 
+function showCheck(check) {
+  showDiagnostics("check", check.diagnostics);
+  if (check.ok) {
+    state.params = check.parameters || [];
+    sliders($("sliders"), state.params, state.set, () => refresh());
+  }
+}
+
 function schedule() {
+  if (state.editAt === undefined) state.editAt = performance.now();   // the first unshown edit
   clearTimeout(timer);
   document.body.dataset.idle = "0";
   timer = setTimeout(refresh, DEBOUNCE_MS);
 }
 
 function showRun(run, t0) {
+  showDiagnostics("run", run.diagnostics);
   if (!run.ok) {
-    showDiagnostics(run.diagnostics);
     const n = (run.diagnostics || []).filter((d) => d.severity === "error").length;
     status(`${n} error${n === 1 ? "" : "s"}: the plots show the last good run`, "error");
     return;
@@ -103,7 +117,16 @@ function showRun(run, t0) {
   $("tabbtn-op").hidden = !run.operating_point;
   genericPanel($("tab-op"), run.operating_point, "operating point");
   if (!run.operating_point && state.tab === "op" || !run.ac && state.tab === "ac") openTab("analog");
-  status(`ran in ${Math.round(run.elapsed_ms ?? 0)} ms (page ${Math.round(performance.now() - t0)} ms)`, "ok");
+  // the figures of this round: the server's time, and the page's from request to plots
+  // (and from the keystroke, the debounce included, when an edit started it)
+  const now = performance.now();
+  let text = `ran in ${Math.round(run.elapsed_ms ?? 0)} ms, plots in ${Math.round(now - t0)} ms`;
+  if (state.editAt !== undefined) {
+    document.body.dataset.editMs = String(Math.round(now - state.editAt));
+    text += ` (${document.body.dataset.editMs} ms after the edit)`;
+    state.editAt = undefined;
+  }
+  status(text, "ok");
   document.body.dataset.runs = String(Number(document.body.dataset.runs || 0) + 1);
 }
 

@@ -3,7 +3,7 @@
 // generic view of the ac and operating-point answers. Nothing here knows an element type:
 // what is shown is what the answers hold.
 
-import { fmt, plot, polesZeros } from "./plots.js";
+import { fmt, plots, polesZeros } from "./plots.js";
 
 const el = (tag, attrs = {}, text) => {
   const e = document.createElement(tag);
@@ -15,6 +15,8 @@ const el = (tag, attrs = {}, text) => {
 export function showSvg(parent, svgText) {
   // The server's drawing (netsim's own SVG), without scripts or event handlers should a
   // netlist's text have smuggled any into it.
+  if (parent.svgText === svgText) return;     // the server's drawing cache: often the same
+  parent.svgText = svgText;
   parent.replaceChildren();
   if (!svgText) return;
   const doc = new DOMParser().parseFromString(svgText, "image/svg+xml");
@@ -124,25 +126,33 @@ export function compareTable(parent, compare) {
     { text: r.ok ? "ok" : "FAIL", attrs: { class: r.ok ? "ok" : "fail" } }]), "compare");
 }
 
+function parts(parent, names) {
+  // parent's named child boxes, made once (so the plots among them can be reused)
+  if (!parent.parts) {
+    parent.parts = {};
+    for (const [name, cls] of names) parent.parts[name] = parent.appendChild(el("div", cls ? { class: cls } : {}));
+  }
+  return parent.parts;
+}
+
 export function tfPanel(parent, tf) {
   // G(s), its Bode plot, poles and zeros, and the modes
-  parent.replaceChildren();
-  if (!tf) return;
-  parent.appendChild(el("p", { class: "latex" }, tf.text || tf.latex || ""));
-  parent.appendChild(el("p", {}, `input ${tf.input_label || tf.input}, output ${tf.output}${tf.unit ? ` (unit ${tf.unit})` : ""}`));
-  const bode = parent.appendChild(el("div", { class: "plots" }));
-  if (tf.bode) {
-    plot(bode, { title: "|G| (dB)", x: tf.bode.f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode.csv",
-                 series: [{ label: "|G|", unit: "dB", values: tf.bode.mag_db }] });
-    plot(bode, { title: "phase (°)", x: tf.bode.f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode_phase.csv",
-                 series: [{ label: "phase", unit: "°", values: tf.bode.phase_deg }] });
-  }
-  const row = parent.appendChild(el("div", { class: "pz-row" }));
-  polesZeros(row, tf.poles || [], tf.zeros || []);
-  const lists = row.appendChild(el("div"));
+  const p = parts(parent, [["head"], ["bode", "plots"], ["pz", "pz-row"], ["modes"]]);
+  for (const k of ["head", "pz", "modes"]) p[k].replaceChildren();
+  if (!tf) { plots(p.bode, []); return; }
+  p.head.appendChild(el("p", { class: "latex" }, tf.text || tf.latex || ""));
+  p.head.appendChild(el("p", {}, `input ${tf.input_label || tf.input}, output ${tf.output}${tf.unit ? ` (unit ${tf.unit})` : ""}`));
+  const f = tf.bode ? tf.bode.f : [];
+  plots(p.bode, tf.bode ? [
+    { title: "|G| (dB)", x: f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode.csv",
+      series: [{ label: "|G|", unit: "dB", values: tf.bode.mag_db }] },
+    { title: "phase (°)", x: f, xLabel: "f", xUnit: "Hz", logX: true, file: "bode_phase.csv",
+      series: [{ label: "phase", unit: "°", values: tf.bode.phase_deg }] }] : []);
+  polesZeros(p.pz, tf.poles || [], tf.zeros || []);
+  const lists = p.pz.appendChild(el("div"));
   const cx = ([a, b]) => `${fmt(a)} ${b < 0 ? "−" : "+"} ${fmt(Math.abs(b))}j`;
-  table(lists, ["poles (1/s)"], (tf.poles || []).map((p) => [cx(p)]));
-  table(lists, ["zeros (1/s)"], (tf.zeros || []).map((p) => [cx(p)]));
+  table(lists, ["poles (1/s)"], (tf.poles || []).map((z) => [cx(z)]));
+  table(lists, ["zeros (1/s)"], (tf.zeros || []).map((z) => [cx(z)]));
   if (tf.gain !== undefined) lists.appendChild(el("p", {}, `gain ${fmt(tf.gain)}`));
   if (tf.modes && tf.modes.length) {
     // every key of the modes, less one that only repeats another (f_n beside natural_frequency_hz)
@@ -152,7 +162,7 @@ export function tfPanel(parent, tf) {
     const cell = (v) => (typeof v === "number" ? fmt(v)
       : Array.isArray(v) && v.length === 2 && v.every((x) => typeof x === "number") ? cx(v)
       : typeof v === "string" ? v : JSON.stringify(v ?? ""));
-    table(parent, keys, tf.modes.map((m) => keys.map((k) => cell(m[k]))), "modes");
+    table(p.modes, keys, tf.modes.map((m) => keys.map((k) => cell(m[k]))), "modes");
   }
 }
 
@@ -160,15 +170,20 @@ export function acPanel(parent, ac) {
   // The netlist's own ac analysis: each output's magnitude (dB) and phase against f, as the
   // server sends them ({f, input, probes: [{name, unit, mag_db, phase_deg}]}); another
   // shape falls back to the generic view
-  parent.replaceChildren();
-  if (!ac) return;
-  if (!Array.isArray(ac.f) || !Array.isArray(ac.probes)) { genericPanel(parent, ac, "ac"); return; }
-  parent.appendChild(el("p", {}, `input ${ac.input}${ac.input_as ? ` (${ac.input_as})` : ""}`));
-  const box = parent.appendChild(el("div", { class: "plots" }));
+  const p = parts(parent, [["head"], ["plots", "plots"], ["other"]]);
+  p.head.replaceChildren();
+  p.other.replaceChildren();
+  if (!ac || !Array.isArray(ac.f) || !Array.isArray(ac.probes)) {
+    plots(p.plots, []);
+    if (ac) genericPanel(p.other, ac, "ac");
+    return;
+  }
+  p.head.appendChild(el("p", {}, `input ${ac.input}${ac.input_as ? ` (${ac.input_as})` : ""}`));
   const mag = ac.probes.map((p) => ({ label: `|${p.name}|`, unit: `dB re 1 ${p.unit}`, values: p.mag_db }));
   const ph = ac.probes.map((p) => ({ label: `∠${p.name}`, unit: "°", values: p.phase_deg }));
-  plot(box, { title: "magnitude (dB)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: mag, file: "ac_magnitude.csv", yLabel: "dB" });
-  plot(box, { title: "phase (°)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: ph, file: "ac_phase.csv" });
+  plots(p.plots, [
+    { title: "magnitude (dB)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: mag, file: "ac_magnitude.csv", yLabel: "dB" },
+    { title: "phase (°)", x: ac.f, xLabel: "f", xUnit: "Hz", logX: true, series: ph, file: "ac_phase.csv" }]);
 }
 
 function scalars(obj, prefix = "") {
@@ -210,9 +225,8 @@ export function genericPanel(parent, data, title) {
       groups.get(leaf).push({ label: p.slice(0, -leaf.length - 1) || leaf, unit: /db/i.test(leaf) ? "dB" : /deg/.test(leaf) ? "°" : "", values: v });
     }
     const box = parent.appendChild(el("div", { class: "plots" }));
-    for (const [leaf, series] of groups) {
-      plot(box, { title: `${title}: ${leaf}`, x, xLabel: "f", xUnit: "Hz", logX: true, series, file: `${title}_${leaf}.csv` });
-    }
+    plots(box, [...groups].map(([leaf, series]) => (
+      { title: `${title}: ${leaf}`, x, xLabel: "f", xUnit: "Hz", logX: true, series, file: `${title}_${leaf}.csv` })));
   }
   const rows = scalars(data).map(([p, v]) => [p, { text: typeof v === "number" ? fmt(v, 6) : String(v), attrs: { class: "num" } }]);
   if (rows.length) table(parent, ["", "value"], rows, "generic");

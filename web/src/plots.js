@@ -79,30 +79,53 @@ export function plot(parent, { title, x, xLabel, xUnit, series, logX = false, he
     axes: [{ label: `${xLabel} (${xUnit})` },
            { label: yLabel || [...new Set(series.filter((s) => !s.scaleBy).map((s) => s.unit))].join(", "), size: 60 }],
   };
-  const data = [x, ...series.map((s) => (s.scaleBy ? s.values.map((v) => v * s.scaleBy) : s.values))];
-  const u = new uPlot(opts, data, box);
+  const u = new uPlot(opts, dataOf({ x, series }), box);
   const names = [`${xLabel} [${xUnit}]`, ...series.map((s) => `${s.label} [${s.unit}]`)];
   box.querySelector(".csv").onclick = () => download(file || `${title}.csv`, csvOf(u, names));
-  new ResizeObserver(() => u.setSize({ width: widthOf(box), height })).observe(box);
+  u.observer = new ResizeObserver(() => u.setSize({ width: widthOf(box), height }));
+  u.observer.observe(box);
   return u;
+}
+
+function dataOf({ x, series }) {
+  // uPlot's data: [x, y1, y2, ...], a scaled series multiplied out
+  return [x, ...series.map((s) => (s.scaleBy ? s.values.map((v) => v * s.scaleBy) : s.values))];
+}
+
+export function plots(parent, specs) {
+  // Show `specs` (plot()'s options, one per plot) in parent. When they are the same plots
+  // as last time (titles, series, units), only the data is swapped: a slider's re-run then
+  // redraws in place, without building the plots anew, and a zoomed plot stays zoomed.
+  const key = JSON.stringify(specs.map((s) => [s.title, s.xLabel, s.xUnit, s.logX, s.height, s.yLabel,
+    s.series.map((x) => [x.label, x.unit, x.scaleBy])]));
+  if (parent.plotKey === key && parent.plots) {
+    parent.plots.forEach((u, i) => {
+      const { min, max } = u.scales.x;
+      const x0 = u.data[0][0], x1 = u.data[0][u.data[0].length - 1];
+      const zoomed = min > x0 || max < x1;
+      u.setData(dataOf(specs[i]));
+      if (zoomed) u.setScale("x", { min, max });
+    });
+    return;
+  }
+  for (const u of parent.plots || []) { u.observer.disconnect(); u.destroy(); }
+  parent.replaceChildren();
+  parent.plotKey = key;
+  parent.plots = specs.map((s) => plot(parent, s));
 }
 
 export function timePlots(parent, tr, opts = {}) {
   // The probes of a transient ({t, probes: [{name, unit, values}]}), one plot per unit.
-  parent.replaceChildren();
-  if (!tr || !tr.t) return;
   const byUnit = new Map();
-  for (const p of tr.probes) {
+  for (const p of (tr && tr.t ? tr.probes : [])) {
     if (!byUnit.has(p.unit)) byUnit.set(p.unit, []);
     byUnit.get(p.unit).push(p);
   }
-  for (const [unit, ps] of byUnit) {
-    plot(parent, {
-      title: `${ps.map((p) => p.name).join(", ")}`, x: tr.t, xLabel: "t", xUnit: "s",
-      series: ps.map((p) => ({ label: p.name, unit: p.unit || unit, values: p.values })),
-      file: `${opts.name || "run"}_${(unit || "1").replace(/[^\w]+/g, "_")}.csv`,
-    });
-  }
+  plots(parent, [...byUnit].map(([unit, ps]) => ({
+    title: ps.map((p) => p.name).join(", "), x: tr.t, xLabel: "t", xUnit: "s",
+    series: ps.map((p) => ({ label: p.name, unit: p.unit || unit, values: p.values })),
+    file: `${opts.name || "run"}_${(unit || "1").replace(/[^\w]+/g, "_")}.csv`,
+  })));
 }
 
 export function overlayPlots(parent, mech, analog, compare, name) {
@@ -111,10 +134,9 @@ export function overlayPlots(parent, mech, analog, compare, name) {
   // the analog's already scaled into the source's unit (values_a, values_b, unit); an
   // answer without them is drawn from the two transients, the analog's curve scaled by
   // rms_a/rms_b (its legend value then stays in its own unit).
-  parent.replaceChildren();
-  if (!compare) return;
   const find = (tr, n) => tr && tr.probes.find((p) => p.name === n);
-  for (const r of compare.rows) {
+  const specs = [];
+  for (const r of compare ? compare.rows : []) {
     const file = `${name || "analog"}_${r.a}_vs_${r.b}.csv`.replace(/[^\w.]+/g, "_");
     let x, series;
     if (compare.t && r.values_a && r.values_b) {
@@ -129,8 +151,9 @@ export function overlayPlots(parent, mech, analog, compare, name) {
                 { label: `${r.b} (analog)`, unit: b.unit, values: sameTimes(mech.t, analog.t, b.values),
                   dash: [6, 4], color: COLORS[1], scaleBy: r.rms_b ? r.rms_a / r.rms_b : 1 }];
     }
-    plot(parent, { title: `${r.a} vs ${r.b}`, x, xLabel: "t", xUnit: "s", height: 160, series, file });
+    specs.push({ title: `${r.a} vs ${r.b}`, x, xLabel: "t", xUnit: "s", height: 160, series, file });
   }
+  plots(parent, specs);
 }
 
 function sameTimes(t, tb, vb) {
