@@ -72,6 +72,9 @@ class Server(ThreadingHTTPServer):
         Overrides of `netsim.serve.compute.LIMITS` (body bytes, seconds, points).
     workers : int
         Heavy computations at once.
+    max_connections : int
+        Open connections at once (each has a thread); beyond, a connection is answered 503
+        and closed at once, so a flood of idle sockets cannot pile up threads.
     """
 
     daemon_threads = True
@@ -79,7 +82,8 @@ class Server(ThreadingHTTPServer):
     request_queue_size = 64
 
     def __init__(self, netlist=None, host: str = "127.0.0.1", port: int = 8765, token=None,
-                 examples="netlists", limits=None, workers: int = 2):
+                 examples="netlists", limits=None, workers: int = 2, max_connections: int = 64):
+        self._connections = threading.BoundedSemaphore(max_connections)
         self.limits = {**compute.LIMITS, **(limits or {})}
         self.token = token or secrets.token_urlsafe(24)
         self.files = Files(netlist, examples)
@@ -102,6 +106,30 @@ class Server(ThreadingHTTPServer):
             for name in (socket.gethostname(), socket.getfqdn()):
                 names.add(name.lower())
         return {f"{n.lower()}:{self.port}" for n in names}
+
+    def process_request(self, request, client_address):
+        """A thread for the connection, if fewer than `max_connections` are open; else 503."""
+        if not self._connections.acquire(blocking=False):
+            body = b'{"error": "too many open connections: try again"}'
+            try:
+                request.sendall(b"HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json"
+                                b"\r\nConnection: close\r\nContent-Length: "
+                                + str(len(body)).encode() + b"\r\n\r\n" + body)
+            except OSError:
+                pass
+            self.shutdown_request(request)
+            return
+        try:
+            super().process_request(request, client_address)
+        except BaseException:
+            self._connections.release()
+            raise
+
+    def process_request_thread(self, request, client_address):
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self._connections.release()
 
     @property
     def url(self) -> str:

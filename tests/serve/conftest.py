@@ -109,14 +109,14 @@ class Served:
         return self.request("POST", path, body, **kw)
 
 
-def _start(netlist=RAIL, limits=None, examples=None, token=TOKEN) -> Served:
+def _start(netlist=RAIL, limits=None, examples=None, token=TOKEN, **kw) -> Served:
     from netsim.serve.app import Server
 
     if netlist is not None:
         path = Path(netlist)
         netlist = str(path if path.is_absolute() else ROOT / path)
     srv = Server(netlist, host="127.0.0.1", port=0,
-                 token=token, examples=str(examples or ROOT / "netlists"), limits=limits)
+                 token=token, examples=str(examples or ROOT / "netlists"), limits=limits, **kw)
     srv.start()
     return Served(srv, token, srv.port)
 
@@ -131,11 +131,12 @@ def server(request):
 
 @pytest.fixture
 def make_server():
-    """make_server(netlist=RAIL, limits=None, examples=None) -> Served, stopped afterwards."""
+    """make_server(netlist=RAIL, limits=None, examples=None, **Server options) -> Served,
+    stopped afterwards."""
     made = []
 
-    def make(netlist=RAIL, limits=None, examples=None):
-        s = _start(netlist, limits, examples)
+    def make(netlist=RAIL, limits=None, examples=None, **kw):
+        s = _start(netlist, limits, examples, **kw)
         made.append(s)
         return s
 

@@ -315,3 +315,19 @@ def test_the_page_needs_the_token_and_carries_its_policy(server):
     assert r.headers["Referrer-Policy"] == "no-referrer"     # the token is in the page's URL
     assert server.get("/?token=nope", token=False).status == 403
     alive(server)
+
+
+def test_a_flood_of_idle_connections_is_turned_away(make_server):
+    s = make_server(max_connections=4)
+    idle = [socket.create_connection(("127.0.0.1", s.port), timeout=10) for _ in range(4)]
+    try:
+        time.sleep(0.2)
+        r = s.get("/api/session")
+        assert r.status == 503 and "too many open connections" in r.json["error"]
+    finally:
+        for sock in idle:
+            sock.close()
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and s.get("/api/session").status != 200:
+        time.sleep(0.05)
+    alive(s)
