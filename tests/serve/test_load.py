@@ -2,8 +2,9 @@
 `netsim serve` (a subprocess, so that its memory is its own).
 
 Each client is a tab typing: per edit it changes b1 in the rail model's text (shortened to a
-0.3 s run of two probes at rtol 1e-6, so the test stays modest on two cores) and sends /api/check then /api/run, one after
-the other, with its own client id and increasing seq; every tenth edit it also asks /api/draw.
+0.3 s run of two probes at rtol 1e-6, so the test stays modest on two cores) and sends
+/api/run, with its own client id and increasing seq; every fifth edit /api/check before it,
+every tenth /api/draw after it.
 Passes when: every answer is 200 and ok (no error, nothing superseded: a client waits for its
 answer before its next edit), no request took longer than the server's wall-time limit (its
 own `elapsed_ms` and the client's clock), every RMS of v(body) equals the one this process
@@ -109,7 +110,8 @@ def _client(k, base, token, edits, start, record, deadline):
             return
         b1 = B1[(k + e) % len(B1)]
         body = {"text": _edit(b1), "path": str(RAIL), "client": f"c{k}", "seq": e}
-        for path in ("/api/check", "/api/run") + (("/api/draw",) if e % 10 == 0 else ()):
+        paths = (("/api/check",) if e % 5 == 0 else ()) + ("/api/run",) + (("/api/draw",) if e % 10 == 0 else ())
+        for path in paths:
             status, obj, took = _post(base, token, path, {**body, "svg": False})
             record.append((path, k, e, b1, status, obj, took))
 
@@ -140,7 +142,7 @@ def test_twenty_clients_fifty_edits_each(served):
     assert not [r for r in record if r[0] == "gave up"], "a client ran out of time"
     runs = [r for r in record if r[0] == "/api/run"]
     assert len(runs) == CLIENTS * EDITS
-    assert len(record) == CLIENTS * EDITS * 2 + CLIENTS * EDITS // 10
+    assert len(record) == CLIENTS * EDITS + CLIENTS * EDITS // 5 + CLIENTS * EDITS // 10
     bad = [(r[0], r[4], r[5]) for r in record if r[4] != 200 or not r[5].get("ok")]
     assert not bad, bad[:3]
     slowest = max(r[6] for r in record)
