@@ -13,7 +13,7 @@ from __future__ import annotations
 
 __version__ = "0.1.0"
 
-__all__ = ["load", "loads", "simulate", "plot", "to_statespace", "to_control", "InputError",
+__all__ = ["load", "loads", "simulate", "plot", "transfer_function", "to_statespace", "to_control", "InputError",
            "SimulationError", "__version__"]
 
 from .errors import InputError, SimulationError  # noqa: E402  (light: no numpy)
@@ -87,6 +87,27 @@ def to_statespace(net, input=None, outputs=None, *, input_as="drive", derivative
     from .analysis.statespace import to_statespace as _to
 
     return _to(net, input, outputs, input_as=input_as, derivative=derivative, minimal=minimal)
+
+
+def transfer_function(net, input=None, output=None, *, input_as="drive"):
+    """The exact transfer function G(s) from a source to a probe, as ``netsim tf`` prints it:
+    numerator and denominator (``.num``, ``.den``), ``.poles``, ``.zeros``, ``.dc_gain``, and
+    its Bode plot and LaTeX form in Jupyter.
+
+    Parameters
+    ----------
+    net : Network
+        From `load` or `loads` (a network with laws or switched elements is linearised at its
+        operating point first).
+    input : str, optional
+        The source element's name (default: the only source); its drive is the input (a
+        displacement_source's velocity), or with ``input_as="waveform"`` its own quantity.
+    output : str, optional
+        A probe such as ``"v(body)"`` (default: the netlist's first probe).
+    """
+    from .analysis.transfer import transfer_function as _tf
+
+    return _tf(net, input, output, input_as=input_as)
 
 
 def to_control(net, input=None, outputs=None, *, form="ss", input_as="drive", derivative=0,

@@ -113,6 +113,17 @@ def test_rail_statespace_is_eq22():
     assert mm.order == 4 and mm.removed == 0
 
 
+def test_public_transfer_function_is_eq22():
+    """netsim.transfer_function (the API's G(s)): v(body) from the rail's drive is eq. (22)
+    (1e-12 per coefficient); with input_as="waveform", x(body)/Y is eq. (22) too."""
+    net = netsim.load(RAIL)
+    n22, d22 = eq22()
+    for output, input_as in (("v(body)", "drive"), ("x(body)", "waveform")):
+        G = netsim.transfer_function(net, "Y", output, input_as=input_as)
+        close(np.asarray(G.num) / G.den[0], n22)
+        close(np.asarray(G.den) / G.den[0], d22)
+
+
 def test_rail_waveform_input_cancels_the_integrator():
     """input_as="waveform": x(body)/Y is eq. (22) itself. The model has 5 states (the
     displacement's integrator); its minimal realisation drops it (the pole at 0 that
