@@ -76,11 +76,20 @@ class Files:
             return self.default_folder()
         if not isinstance(path, str) or "\x00" in path or len(path) > 4096:
             raise Refused(400, "path must be a file name or null")
-        full = os.path.abspath(path)
-        if not any(inside(full, r) for r in self.roots):
+        folder = self._folder_in_roots(path)
+        if folder is None:
             raise Refused(403, f"path {path!r} is outside the folders this server serves"
                                f" ({', '.join(shown(r) for r in self.roots)})")
-        return os.path.dirname(os.path.realpath(full))
+        return folder
+
+    def _folder_in_roots(self, path: str):
+        """The folder of the file `path` (links resolved) if it lies in a root, else None (a
+        folder itself is no file: None, or its parent would widen the confinement)."""
+        real = os.path.realpath(os.path.abspath(path))
+        if os.path.isdir(real):
+            return None
+        folder = os.path.dirname(real)
+        return folder if any(inside(folder, r) for r in self.roots) else None
 
     def session_netlist(self):
         """{"path", "text"} of the served netlist, or None."""
@@ -146,7 +155,7 @@ class Files:
         full = os.path.abspath(path)
         if not full.endswith(SUFFIXES):
             raise Refused(403, f"save writes .yaml files only, not {path!r}")
-        if not any(inside(full, r) for r in self.roots):
+        if self._folder_in_roots(full) is None:
             raise Refused(403, f"save: {path!r} is outside the folders this server may write"
                                f" ({', '.join(shown(r) for r in self.roots)})")
         if not os.path.isdir(os.path.dirname(os.path.realpath(full))):

@@ -187,6 +187,9 @@ def test_table_files_only_under_the_netlist_s_folder(make_server, tmp_path):
     assert r.status == 403 and "outside the folders" in r.json["error"]
     r = s.post("/api/check", {"text": "netsim: 1\n", "path": "/etc/x.yaml"})
     assert r.status == 403
+    for folder in (str(tmp_path / "in"), str(tmp_path / "in") + "/", str(tmp_path / "in" / ".")):
+        r = s.post("/api/run", {"text": _table_netlist("../secret.csv"), "path": folder})
+        assert r.status == 403, folder      # a folder as the path would confine to its parent
     alive(s)
 
 
