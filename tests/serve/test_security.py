@@ -182,6 +182,14 @@ def test_table_files_only_under_the_netlist_s_folder(make_server, tmp_path):
         assert r.status == 200 and r.json["ok"] is False, name
         (d,) = r.json["diagnostics"]
         assert "outside the folder" in d["message"] and d["line"] == 7, (name, d)
+    switch = ("netsim: 1\nname: sw\ndomain: electrical\nelements:\n"
+              "  V: {type: voltage_source, nodes: [a, ground], waveform: 1 V}\n"
+              "  S: {type: switch, nodes: [a, b], r_on: 1 ohm, closed: {shape: table, file: ../secret.csv}}\n"
+              "  R: {type: resistor, nodes: [b, ground], R: 1 ohm}\n"
+              "analyses:\n  transient: {stop: 1 s, step: 10 ms}\nprobes: [v(b)]\n")
+    r = s.post("/api/run", {"text": switch, "path": str(src)})     # a switch's `closed` table too
+    assert r.json["ok"] is False and "outside the folder" in r.json["diagnostics"][0]["message"]
+    assert r.json["diagnostics"][0]["line"] == 6
     # the request's path is the folder's key: one outside the served folders is refused
     r = s.post("/api/run", {"text": _table_netlist("secret.csv"), "path": str(tmp_path / "x.yaml")})
     assert r.status == 403 and "outside the folders" in r.json["error"]
