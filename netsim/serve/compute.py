@@ -20,7 +20,7 @@ from ..errors import InputError, NetsimError, Pos
 from .diagnostics import from_error, from_notes, parameters
 from .freq import ac_result, finite, floats, tf_result
 
-LIMITS = {"body_bytes": 1 << 20, "seconds": 10.0, "points": 200_000, "ac_points": 100_000}
+LIMITS = {"body_bytes": 1 << 20, "seconds": 10.0, "points": 100_000, "ac_points": 100_000}
 ANALOGIES = ("mobility", "impedance")
 
 

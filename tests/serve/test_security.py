@@ -152,7 +152,7 @@ def test_ten_million_points_is_the_server_s_limit(server):
     r = server.post("/api/run", {"text": text, "path": None})
     assert r.status == 200 and r.json["ok"] is False
     (d,) = r.json["diagnostics"]
-    assert "more than the playground runs (200,000)" in d["message"]
+    assert "more than the playground runs (100,000)" in d["message"]
     assert d["hint"].startswith("use a step of at least")
     alive(server)
 
