@@ -102,9 +102,15 @@ class Server(ThreadingHTTPServer):
         names = {"127.0.0.1", "localhost", "[::1]"}
         h = host.strip("[]")
         names.add(f"[{h}]" if ":" in h else h)
-        if h in ("0.0.0.0", "::", ""):       # every interface: the machine's own names too
+        if h in ("0.0.0.0", "::", ""):       # every interface: the machine's names and addresses
             for name in (socket.gethostname(), socket.getfqdn()):
                 names.add(name.lower())
+                try:
+                    for info in socket.getaddrinfo(name, None):
+                        a = info[4][0]
+                        names.add(f"[{a}]" if ":" in a else a)
+                except OSError:
+                    pass
         return {f"{n.lower()}:{self.port}" for n in names}
 
     def process_request(self, request, client_address):
