@@ -20,6 +20,21 @@ on the client's clock, from the request to its JSON decoded:
 
 Prints the median, 95th percentile and maximum of each (ms) and the server's own
 ``elapsed_ms`` median for the run. The machine is shared (2 cores): quote medians.
+
+Measured 2026-12-24 03:49 on the shared 2-core machine (load average 4.6-5.4, other
+sessions running), 100 edits each, ms:
+
+    plots        median 231.0  p95 307.6  max  353.8
+    plots(f64)   median 125.3  p95 200.1  max  227.8
+    check        median   9.9  p95  21.3  max   27.3
+    check+plots  median 240.4  p95 326.8  max  380.6
+    drawing      median 161.3  p95 343.8  max  392.5
+    run+svg      median 334.9  p95 646.0  max 1087.2
+    server's own elapsed_ms of the run (load + simulate): median 121.6
+
+So with ``binary`` the median edit is within the 150 ms target even on the loaded machine,
+its 95th percentile not; what is left is the simulation itself (the exponential integrator
+at rtol 1e-9 over 6001 points: ~85 ms on an idle core).
 """
 from __future__ import annotations
 
