@@ -52,16 +52,19 @@ class Files:
     netlist : str, optional
         The file given on the command line (its folder is a root).
     examples : str, optional
-        The folder of example netlists (listed, one level of subfolders; a root).
+        The folder of example netlists (listed, with its subfolders one level down; a root);
+        when there is none, the served netlist's folder is listed.
     """
 
     def __init__(self, netlist=None, examples=None):
         self.netlist = os.path.abspath(netlist) if netlist else None
         self.examples = os.path.abspath(examples) if examples and os.path.isdir(examples) else None
+        if self.examples is None and self.netlist:      # no netlists/ here: the netlist's folder
+            self.examples = os.path.dirname(self.netlist)
         roots = []
         if self.netlist:
             roots.append(os.path.dirname(self.netlist))
-        if self.examples:
+        if self.examples and self.examples not in roots:
             roots.append(self.examples)
         self.roots = roots or [os.getcwd()]
 
@@ -112,10 +115,12 @@ class Files:
         if not self.examples:
             return []
         out = []
-        for folder, _dirs, names in sorted(os.walk(self.examples)):
-            depth = os.path.relpath(folder, self.examples).count(os.sep)
-            if depth > 1 or os.path.basename(folder).startswith((".", "__")):
-                continue
+        walk = []
+        for folder, dirs, names in os.walk(self.examples):
+            rel = os.path.relpath(folder, self.examples)
+            dirs[:] = [] if rel != "." else [d for d in dirs if not d.startswith((".", "__"))]
+            walk.append((folder, names))
+        for folder, names in sorted(walk):
             group = os.path.relpath(folder, os.path.dirname(self.examples))
             for name in sorted(names):
                 if not name.endswith(SUFFIXES):
