@@ -179,6 +179,7 @@ def test_typo_marked_with_hint(page, shots):
     option = page.locator(".cm-tooltip-autocomplete li", has_text="damper")
     option.first.wait_for(timeout=WAIT)
     assert "kind D" in option.first.text_content()
+    shoot(page, shots, "playground_complete.png")
     option.first.click()       # (Enter is ignored for 75 ms after the list opens: a click)
     sync_api.expect(page.locator(".cm-line").nth(row - 1)).to_have_text(text, timeout=WAIT)
     sync_api.expect(page.locator("#diagnostics li")).to_have_count(0, timeout=WAIT)

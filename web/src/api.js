@@ -11,13 +11,30 @@ const client = Math.random().toString(36).slice(2) + Date.now().toString(36);
 const seqs = {};      // endpoint -> the last seq sent
 const STALE = null;   // what post() returns for a superseded (409) or out-of-order answer
 
+function decode(x) {
+  // Arrays the server sent as bytes ({"f64": base64 of little-endian float64s}, asked for
+  // with `binary: true`: formatting 54 000 floats as JSON text costs the server more than
+  // the rail model's simulation) become Float64Arrays, which uPlot plots as they are.
+  if (Array.isArray(x)) return x.map(decode);
+  if (x && typeof x === "object") {
+    if (typeof x.f64 === "string" && Object.keys(x).length === 1) {
+      const bin = atob(x.f64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      return new Float64Array(bytes.buffer);
+    }
+    for (const k of Object.keys(x)) x[k] = decode(x[k]);
+  }
+  return x;
+}
+
 async function answer(resp) {
   // The JSON body of a response; a refusal (4xx/5xx other than 409) becomes an Error
   // carrying the server's message, so the page can show it in its status line.
   let body = null;
   try { body = await resp.json(); } catch (_) { /* not JSON: say the status */ }
   if (!resp.ok) throw new Error((body && body.error) || `HTTP ${resp.status}`);
-  return body;
+  return decode(body);
 }
 
 export async function get(endpoint, params = {}) {

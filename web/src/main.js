@@ -71,10 +71,15 @@ async function refresh() {
     // one refused request (an error status) does not hide the others
     const shown = (promise, show) => promise.then((ans) => ans && show(ans))
       .catch((e) => status(String(e.message || e), "error"));
+    // the run first, without its drawing (a drawing takes longer than the rail model's
+    // simulation); then the drawing (cached by the server under what it shows: most edits
+    // keep it) and the open tab's analysis, so the main plots never wait for them
     await Promise.all([
       shown(post("check", b), showCheck),
-      shown(post("run", b), (run) => showRun(run, t0)),
-      shown(tabRequest(b), showTab),
+      shown(post("run", { ...b, svg: false, binary: true }), (run) => showRun(run, t0))
+        .then(() => Promise.all([
+          shown(post("draw", b), (d) => d.ok && showSvg($("drawing"), d.svg)),
+          shown(tabRequest(b), showTab)])),
     ]);
   } catch (e) {
     status(String(e.message || e), "error");
@@ -107,7 +112,7 @@ function showRun(run, t0) {
     return;
   }
   state.last.run = run;
-  showSvg($("drawing"), run.svg);
+  if (run.svg) showSvg($("drawing"), run.svg);
   const name = (state.path || "run").split("/").pop().replace(/\.ya?ml$/, "");
   statsTable($("stats"), run.transient);
   timePlots($("plots"), run.transient, { name });
@@ -134,7 +139,7 @@ function showRun(run, t0) {
 
 function tabRequest(b) {
   if (state.tab === "analog") {
-    return post("analog", { ...b, analogy: $("analogy").value, scale: Number($("scale").value) || 1 });
+    return post("analog", { ...b, binary: true, analogy: $("analogy").value, scale: Number($("scale").value) || 1 });
   }
   if (state.tab === "tf") return post("tf", b);
   return Promise.resolve(null);
