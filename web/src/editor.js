@@ -32,23 +32,19 @@ function schemaSource(getSchema, getExtra) {
 
 export function createEditor(parent, { text, onChange, getSchema, getExtra = () => [] }) {
   // The editor in `parent`; onChange(text) on every edit (the caller debounces).
-  const view = new EditorView({
-    parent,
-    state: EditorState.create({
-      doc: text,
-      extensions: [
-        lineNumbers(), highlightActiveLineGutter(), highlightActiveLine(), drawSelection(),
-        history(), indentOnInput(), bracketMatching(), closeBrackets(),
-        syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
-        yaml(),
-        EditorView.lineWrapping,          // a long flow mapping wraps: no sideways scrolling
-        autocompletion({ override: [schemaSource(getSchema, getExtra)], activateOnTyping: true }),
-        lintGutter(),
-        keymap.of([...completionKeymap, ...defaultKeymap, ...historyKeymap, indentWithTab]),
-        EditorView.updateListener.of((u) => { if (u.docChanged) onChange(u.state.doc.toString()); }),
-      ],
-    }),
-  });
+  // the editor's parts, kept to build a fresh state when another file is opened
+  const extensions = [
+    lineNumbers(), highlightActiveLineGutter(), highlightActiveLine(), drawSelection(),
+    history(), indentOnInput(), bracketMatching(), closeBrackets(),
+    syntaxHighlighting(defaultHighlightStyle, { fallback: true }),
+    yaml(),
+    EditorView.lineWrapping,          // a long flow mapping wraps: no sideways scrolling
+    autocompletion({ override: [schemaSource(getSchema, getExtra)], activateOnTyping: true }),
+    lintGutter(),
+    keymap.of([...completionKeymap, ...defaultKeymap, ...historyKeymap, indentWithTab]),
+    EditorView.updateListener.of((u) => { if (u.docChanged) onChange(u.state.doc.toString()); }),
+  ];
+  const view = new EditorView({ parent, state: EditorState.create({ doc: text, extensions }) });
 
   function toRange(doc, d) {
     // a diagnostic's 1-based line:col -> [from, to) over the word there
@@ -62,7 +58,8 @@ export function createEditor(parent, { text, onChange, getSchema, getExtra = () 
     view,
     text: () => view.state.doc.toString(),
     setText(t) {
-      view.dispatch({ changes: { from: 0, to: view.state.doc.length, insert: t } });
+      // another file: a new state (its own undo history; no change event: the caller runs)
+      view.setState(EditorState.create({ doc: t, extensions }));
     },
     showDiagnostics(diags) {
       // the markers (gutter and underline) of the server's diagnostics

@@ -204,7 +204,9 @@ function open(path, text) {
   state.params = [];
   $("sliders").dataset.names = "";
   $("path").textContent = path || "(unsaved)";
-  editor.setText(text);       // its change event schedules the refresh
+  editor.setText(text);
+  state.diags = { check: [], run: [] };
+  refresh();
 }
 
 async function save() {
