@@ -28,7 +28,10 @@ def register(sub) -> None:
 
 def cmd_serve(args) -> int:
     """`netsim serve`: serve until interrupted (exit 0 after Ctrl-C)."""
+    import gc
     import os
+
+    gc.enable()   # `main` turns collections off for one short command; a server runs for hours
 
     from ..serve.app import Server, is_loopback
 

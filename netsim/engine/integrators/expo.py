@@ -184,7 +184,10 @@ class Exponential:
         out = np.empty((self.A.shape[0], n + 1))
         out[:, 0] = y
         per = max(1, WORK // (q * self.width * m))      # spans per chunk
+        progress = self.it.progress
         for i0 in range(0, n, per):
+            if progress is not None:        # the run's progress; a caller may stop it there
+                progress(float(knots[i0]))
             sp = spans[i0:i0 + per]
             starts = (knots[i0:i0 + sp.size, None] + sp[:, None] * (np.arange(m)[None, :] / m)).ravel()
             hs = np.repeat(sp / m, m)
@@ -202,7 +205,10 @@ class Exponential:
         out[:, 0] = y
         frac = np.arange(m) / m
         per = max(1, WORK // (q * self.width * m))
+        progress = self.it.progress
         for i0 in range(0, n, per):
+            if progress is not None:
+                progress(float(knots[i0]))
             sp = spans[i0:i0 + per]
             c = sp.size
             hs = sp / m
