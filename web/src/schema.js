@@ -238,6 +238,7 @@ export function suggest(root, ctx) {
   const seen = new Map();
   const add = (label, type, detail, boost = 0) => {
     const o = seen.get(label);
+    if (detail && detail.startsWith(`${label}: `)) detail = detail.slice(label.length + 2);   // "damper: translational, kind D"
     if (o) { o.boost += 1; if (!o.detail && detail) o.detail = detail; return; }
     seen.set(label, { label, type, detail, boost });
   };
