@@ -20,6 +20,12 @@ const state = { path: null, set: {}, schema: null, params: [], tab: "analog", la
                 diags: { check: [], run: [] } };
 let editor, timer = null, busy = false, again = false;
 
+function shown(promise, show) {
+  // show(answer) as soon as it arrives, unless stale (null); a refusal (an error status)
+  // goes to the status line and does not hide the other answers
+  return promise.then((ans) => ans && show(ans)).catch((e) => status(String(e.message || e), "error"));
+}
+
 function status(text, cls = "") {
   const s = $("status");
   s.textContent = text;
@@ -60,17 +66,13 @@ function body() {
 }
 
 async function refresh() {
-  // check, run, and the open tab's analysis of the current text, at once
+  // check and run the current text, then draw it and run the open tab's analysis
   if (busy) { again = true; return; }
   busy = true;
   document.body.dataset.idle = "0";     // "1" once every answer of the latest state is shown
   const t0 = performance.now();
   try {
     const b = body();
-    // each answer is shown as soon as it arrives (the plots need not wait for the analog);
-    // one refused request (an error status) does not hide the others
-    const shown = (promise, show) => promise.then((ans) => ans && show(ans))
-      .catch((e) => status(String(e.message || e), "error"));
     // the run first, without its drawing (a drawing takes longer than the rail model's
     // simulation); then the drawing (cached by the server under what it shows: most edits
     // keep it) and the open tab's analysis, so the main plots never wait for them
@@ -79,7 +81,7 @@ async function refresh() {
       shown(post("run", { ...b, svg: false, binary: true }), (run) => showRun(run, t0))
         .then(() => Promise.all([
           shown(post("draw", b), (d) => d.ok && showSvg($("drawing"), d.svg)),
-          shown(tabRequest(b), showTab)])),
+          tabRound(b)])),
     ]);
   } catch (e) {
     status(String(e.message || e), "error");
@@ -91,7 +93,7 @@ async function refresh() {
 
 function showCheck(check) {
   showDiagnostics("check", check.diagnostics);
-  if (check.ok) {
+  if (check.ok || (check.parameters && check.parameters.length)) {   // broken below them: still listed
     state.params = check.parameters || [];
     sliders($("sliders"), state.params, state.set, () => refresh());
   }
@@ -137,17 +139,20 @@ function showRun(run, t0) {
 
 // ---- tabs: analog (mobility/impedance), tf, ac, operating point ----
 
-function tabRequest(b) {
-  if (state.tab === "analog") {
-    return post("analog", { ...b, binary: true, analogy: $("analogy").value, scale: Number($("scale").value) || 1 });
+function tabRound(b) {
+  // the open tab's request, its answer shown in that tab (even if another is open by then)
+  const tab = state.tab;
+  if (tab === "analog") {
+    const req = { ...b, binary: true, analogy: $("analogy").value, scale: Number($("scale").value) || 1 };
+    return shown(post("analog", req), (ans) => showTab(tab, ans));
   }
-  if (state.tab === "tf") return post("tf", b);
-  return Promise.resolve(null);
+  if (tab === "tf") return shown(post("tf", b), (ans) => showTab(tab, ans));
+  return Promise.resolve();
 }
 
-function showTab(ans) {
-  const panel = state.tab === "analog" ? $("analog-out") : $("tf-out");
-  const msg = $(`${state.tab}-msg`);
+function showTab(tab, ans) {
+  const panel = tab === "analog" ? $("analog-out") : $("tf-out");
+  const msg = $(`${tab}-msg`);
   if (!ans.ok) {
     msg.textContent = (ans.diagnostics || []).map((d) => `${d.line}:${d.col}: ${d.message}${d.hint ? ` (hint: ${d.hint})` : ""}`).join("\n");
     panel.classList.add("stale");
@@ -155,7 +160,7 @@ function showTab(ans) {
   }
   msg.textContent = "";
   panel.classList.remove("stale");
-  if (state.tab === "analog") {
+  if (tab === "analog") {
     $("analog-netlist").textContent = ans.netlist;
     showSvg($("analog-drawing"), ans.svg);
     compareTable($("compare"), ans.compare);

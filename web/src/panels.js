@@ -76,8 +76,9 @@ export function sliders(parent, params, set, onSet) {
   // One slider per parameter of /api/check. Moving one sets set[name] to the value text
   // shown beside it (the same text `netsim run --set name=TEXT` would take) and calls
   // onSet(); double-clicking the label puts the netlist's own value back.
-  const names = params.map((p) => p.name).join(",");
-  if (parent.dataset.names === names) return;     // same parameters: keep the sliders as moved
+  // the same parameters as written: keep the sliders as they are (moved or not)
+  const names = params.map((p) => `${p.name}=${p.text}`).join(",");
+  if (parent.dataset.names === names) return;
   parent.dataset.names = names;
   parent.replaceChildren();
   for (const p of params) {
