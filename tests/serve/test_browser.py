@@ -17,6 +17,7 @@ import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -261,6 +262,14 @@ def test_save_writes_the_edited_text(browser, make_server, tmp_path):
         pg.click("#save")
         sync_api.expect(pg.locator("#status")).to_contain_text("saved", timeout=WAIT)
         assert target.read_text() == RAIL.read_text() + "# saved from the playground\n"
+        pg.locator(".cm-content").click()       # Ctrl-S in the editor saves too
+        pg.keyboard.press("Control+End")
+        pg.keyboard.type("# and with Ctrl-S\n")
+        pg.keyboard.press("Control+s")
+        deadline = time.monotonic() + WAIT / 1000
+        while not target.read_text().endswith("# and with Ctrl-S\n") and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert target.read_text() == RAIL.read_text() + "# saved from the playground\n# and with Ctrl-S\n"
         assert sorted(p.name for p in folder.iterdir()) == ["rail.yaml"]   # no temporary left
         assert pg.errors == []
     finally:

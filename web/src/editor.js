@@ -30,8 +30,9 @@ function schemaSource(getSchema, getExtra) {
   };
 }
 
-export function createEditor(parent, { text, onChange, getSchema, getExtra = () => [] }) {
-  // The editor in `parent`; onChange(text) on every edit (the caller debounces).
+export function createEditor(parent, { text, onChange, onSave, getSchema, getExtra = () => [] }) {
+  // The editor in `parent`; onChange(text) on every edit (the caller debounces), onSave()
+  // on Ctrl-S (Cmd-S).
   // the editor's parts, kept to build a fresh state when another file is opened
   const extensions = [
     lineNumbers(), highlightActiveLineGutter(), highlightActiveLine(), drawSelection(),
@@ -41,7 +42,8 @@ export function createEditor(parent, { text, onChange, getSchema, getExtra = () 
     EditorView.lineWrapping,          // a long flow mapping wraps: no sideways scrolling
     autocompletion({ override: [schemaSource(getSchema, getExtra)], activateOnTyping: true }),
     lintGutter(),
-    keymap.of([...completionKeymap, ...defaultKeymap, ...historyKeymap, indentWithTab]),
+    keymap.of([{ key: "Mod-s", preventDefault: true, run: () => { if (onSave) onSave(); return true; } },
+               ...completionKeymap, ...defaultKeymap, ...historyKeymap, indentWithTab]),
     EditorView.updateListener.of((u) => { if (u.docChanged) onChange(u.state.doc.toString()); }),
   ];
   const view = new EditorView({ parent, state: EditorState.create({ doc: text, extensions }) });

@@ -231,6 +231,7 @@ async function start() {
   editor = createEditor($("editor"), {
     text: "",
     onChange: schedule,
+    onSave: save,
     getSchema: () => state.schema,
     getExtra: () => state.params.map((p) => ({ label: p.name, detail: p.text })),
   });

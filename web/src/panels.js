@@ -32,7 +32,7 @@ export function showSvg(parent, svgText) {
 }
 
 export function table(parent, head, rows, cls) {
-  // a <table> of strings (a row's cell may be {text, cls} for a marked cell)
+  // a <table> of strings (a cell may be {text, attrs}: a cell with a class or data-*)
   const t = el("table", cls ? { class: cls } : {});
   const tr = el("tr");
   head.forEach((h) => tr.appendChild(el("th", {}, h)));
