@@ -304,11 +304,17 @@ def test_bridge_rectifier():
     assert rel_err(res["i(RL)"], ref / 1000.0) < TOL
 
 
-@pytest.mark.xfail(strict=True, reason="the pair's second diode is released 3.0e-8 s (3e-7 × stop) "
-                   "after the first, where the closed form releases both at once: in the mode "
-                   "between, its current has a double zero there and turns negative")
 def test_bridge_pairs_change_together():
+    """Both diodes of a pair change at the closed form's instant, to 1e-9 × stop (measured
+    7.3e-13 s, 7e-12 × stop), and at one instant: in the mode between (the first released,
+    its partner on) the partner's current has a double zero there and turns negative, so
+    it is released at the same restart, judged by its second derivative (until that was
+    done, 3.0e-8 s later, where rounding let the located zero fall)."""
     res, want, _ = bridge_run()
+    for pr, mo, t in want:
+        ts = {e["t"] for e in res.events if e["element"] in pr and e["to"] == mo
+              and abs(e["t"] - t) < 1e-3}
+        assert len(ts) == 1, (pr, mo, ts)
     worst = max(max(p) for p in pair_errors(res, want))
     assert worst <= TOL * res.t[-1], worst
 

@@ -174,6 +174,51 @@ class Config:
         vals = self.gs.values(rows[:, None])[:, 0] if which else np.zeros(0)
         return vals, rate[which], size[which], dsize[which]
 
+    def guard_derivatives(self, y, t, order):
+        """The guard rows' time derivatives of orders 0 .. `order` at one instant, exact on
+        this mode's solution, and the sizes of the terms each is made of (what it is small
+        against): (D, S), each (order + 1) × rows.
+
+        y⁽ʲ⁺¹⁾ = A·y⁽ʲ⁾ + Σ B_k·u⁽ᵏ⁺ʲ⁾ and rows⁽ʲ⁾ = Py·y⁽ʲ⁾ + Σ P_k·u⁽ᵏ⁺ʲ⁾: the sign of a
+        guard that is zero with zero rate at a restart is that of its first derivative that
+        is not (two diodes of a bridge's pair released at once: the second one's current has
+        a double zero there)."""
+        Py, A = self.gmap.Py, self.red.A
+        D = np.empty((order + 1, Py.shape[0]))
+        S = np.empty_like(D)
+        yj = np.asarray(y, float)
+        for j in range(order + 1):
+            if j:
+                nxt = A @ yj
+                for k, B in enumerate(self.red.Bk):
+                    if np.any(B):
+                        nxt = nxt + B @ self.inputs.at(t, k + j - 1)
+                yj = nxt
+            D[j], S[j] = Py @ yj, np.abs(Py) @ np.abs(yj)
+            for k, P in self.gmap.Pk:
+                u = self.inputs.at(t, k + j)
+                D[j] += P @ u
+                S[j] += np.abs(P) @ np.abs(u)
+        return D, S
+
+    def higher(self, dY, ks, order):
+        """The assembled unknowns' derivatives of orders 2 .. `order` at the knots ks, from
+        the state rates dY there: [Ẍ, ...] (what a guard's higher derivatives are small
+        against, as `unknowns` gives Ẋ for its rate)."""
+        out, yj = [], dY
+        for j in range(2, order + 1):
+            nxt = self.red.A @ yj
+            for k, B in enumerate(self.red.Bk):
+                if np.any(B):
+                    nxt = nxt + B @ self.inputs.at(ks, k + j - 1)
+            yj = nxt
+            X = self.red.T @ yj
+            for k, W in enumerate(self.red.Wk):
+                if np.any(W):
+                    X = X + W @ self.inputs.at(ks, k + j)
+            out.append(X)
+        return out
+
     def evaluate(self, y, t, tau, m):
         """The exact state at t + tau from y at t: e^{Aτ} and the forcing's Gauss quadrature
         on m equal substeps (as many as the march's accepted pass)."""

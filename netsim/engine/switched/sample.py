@@ -7,12 +7,19 @@ own unknowns and integrals): a sine source's sin(π) is 1e-16 of its amplitude, 
 diode that never conducted measures its current against the network's currents. The
 switches' time guards (their waveform − 0.5, by left limits: the stretch ends at a
 breakpoint, where a jump is applied) follow the state guards.
+
+A guard that is zero with zero rate at an instant just resolved (the second diode of a
+bridge's pair, whose current in the mode between has a double zero where the first one was
+released) is judged by its first derivative that is not zero, up to the `ORDER`-th, exact
+on the new mode's solution (`Config.guard_derivatives`), each against TOL of the same two
+scales: its terms there and the largest derivatives of that order the run has seen.
 """
 from __future__ import annotations
 
 import numpy as np
 
 TOL = 1e-9              # a guard within TOL of its terms' size is zero (rounding)
+ORDER = 3               # the highest derivative a guard at a double zero is judged by
 
 
 class Sampler:
@@ -21,11 +28,13 @@ class Sampler:
     def __init__(self, switches):
         self.switches = list(switches)
         self.xs = self.dxs = self.us = None   # the largest |x|, |ẋ|, |u| seen, by class
+        self.hxs = None                       # ... and |x⁽ʲ⁾|, j = 2 .. ORDER
         self._classes = None
 
     def start(self, cfg, x0):
         """The scales at t = 0: the start's own values."""
         self.xs, self.dxs = self.by_class(cfg, np.abs(x0)), np.zeros_like(x0)
+        self.hxs = [np.zeros_like(x0) for _ in range(2, ORDER + 1)]
         self.us = np.abs(cfg.inputs.at(0.0, 0))
 
     def firing(self, cfg, y, t, held, zero=False) -> list:
@@ -34,6 +43,7 @@ class Sampler:
         vals, rates, size, dsize = cfg.guard_now(y, t)
         seen = abs(cfg.gs.Cg) @ self.xs + abs(cfg.gs.Dg) @ self.us
         dseen = abs(cfg.gs.Cg) @ self.dxs
+        flat = None                 # the higher derivatives, once a guard needs them
         out = []
         for g, v, r, s, ds in zip(cfg.gs.guards, vals, rates, size, dsize):
             if g.name in held:
@@ -43,9 +53,45 @@ class Sampler:
             ds = max(ds, float(dseen[rows].max(initial=0.0)))
             tol, dtol = TOL * s + 1e-300, TOL * ds + 1e-300
             fires = v > tol or (v > -tol and r > dtol)
+            if not fires and abs(v) <= tol and abs(r) <= dtol:
+                if flat is None:
+                    flat = self._derivatives(cfg, y, t)
+                if flat is not None:
+                    fires = self._rises(rows, *flat) > 0
             if fires if not zero else (not fires and v > -tol):
                 out.append((g.name, g.target))
         return out
+
+    def _derivatives(self, cfg, y, t):
+        """(D, S, seen): the guard rows' derivatives of orders 0 .. ORDER at (y, t) (rows
+        of D), the sizes of their terms there (S) and, per order, the rows' largest
+        derivatives of that order seen in the run (what each is rounding against, as the
+        value and the rate are); None where the configuration cannot give them exactly (a
+        configuration with laws: the second derivative needs the laws' curvature)."""
+        exact = getattr(cfg, "guard_derivatives", None)
+        if exact is None:
+            return None
+        D, S = exact(y, t, ORDER)
+        Cg = abs(cfg.gs.Cg)
+        seen = [Cg @ self.xs + abs(cfg.gs.Dg) @ self.us, Cg @ self.dxs]
+        seen += [Cg @ h for h in (self.hxs or [])]
+        seen += [np.zeros(D.shape[1])] * (D.shape[0] - len(seen))
+        return D, S, seen
+
+    @staticmethod
+    def _rises(rows, D, S, seen) -> int:
+        """The guard's sign just after the instant (+1 rising, −1 falling, 0 flat to ORDER):
+        the least over its rows of each row's first derivative that is not zero."""
+        sign = 1
+        for i in rows:
+            row = 0
+            for j in range(D.shape[0]):
+                tol = TOL * max(S[j, i], float(seen[j][rows].max(initial=0.0))) + 1e-300
+                if abs(D[j, i]) > tol:
+                    row = 1 if D[j, i] > 0 else -1
+                    break
+            sign = min(sign, row)
+        return sign
 
     def series(self, cfg, Y, ks):
         """Guard values and rates at the knots (guards × knots), the switches' time guards
@@ -83,11 +129,15 @@ class Sampler:
         U = np.abs(cfg.inputs.at(ks, 0)).max(axis=1, initial=0.0)
         xs = self.by_class(cfg, np.abs(X).max(axis=1))
         dxs = self.by_class(cfg, np.abs(dX).max(axis=1))
+        higher = getattr(cfg, "higher", None)
+        hxs = ([self.by_class(cfg, np.abs(H).max(axis=1)) for H in higher(dY, ks, ORDER)]
+               if higher is not None else [np.zeros_like(xs) for _ in range(2, ORDER + 1)])
         if self.xs is None:
-            self.xs, self.dxs, self.us = xs, dxs, U
+            self.xs, self.dxs, self.us, self.hxs = xs, dxs, U, hxs
         else:
             self.xs, self.dxs = np.maximum(self.xs, xs), np.maximum(self.dxs, dxs)
             self.us = np.maximum(self.us, U)
+            self.hxs = [np.maximum(a, b) for a, b in zip(self.hxs or hxs, hxs)]
 
     def by_class(self, cfg, v):
         """Per unknown, the largest of `v` over its class: the across variables, the through
