@@ -85,18 +85,19 @@ class LawBatch:
     def __len__(self) -> int:
         return len(self.codes)
 
-    def eval(self, z):
+    def eval(self, z, quiet=False):
         """(g, dg): arrays of z's shape, law i evaluated at z[..., i] (SI): one value per law,
-        or several rows of them (a Radau step's three stages at once)."""
+        or several rows of them (a Radau step's three stages at once). `quiet`: the caller
+        already ignores floating-point errors (`np.errstate`), as `run` must."""
         z = np.asarray(z, dtype=float)
         if z.ndim == 0 or z.shape[-1] != len(self.codes):
             raise ValueError(f"LawBatch.eval needs {len(self.codes)} values, given {z.shape}")
         if len(self.groups) == 1 and self.groups[0][1] is None:
             shape, _, consts = self.groups[0]
-            return run(shape, consts, z)
+            return run(shape, consts, z, quiet)
         g, dg = np.empty_like(z), np.empty_like(z)
         for shape, idx, consts in self.groups:
-            g[..., idx], dg[..., idx] = run(shape, consts, z[..., idx])
+            g[..., idx], dg[..., idx] = run(shape, consts, z[..., idx], quiet)
         return g, dg
 
 
@@ -115,17 +116,22 @@ def _add(a, b):
 
 
 def _times(d, k):
-    """A derivative times a factor (None stays None)."""
-    return None if d is None else d * k
+    """A derivative times a factor (None stays None; z's own derivative, the float 1.0, gives
+    the factor itself: 1.0·k is k exactly, one array pass fewer)."""
+    if d is None:
+        return None
+    if type(d) is float and d == 1.0:
+        return k
+    return d * k
 
 
 def _power(a, da, b, db):
     """a^b and its derivative: b a constant (b·a^(b−1)·da, 0 for b = 0) or a function of z."""
-    if db is None and np.ndim(b) == 0 and b in (2.0, 3.0):    # the common cases, by products
-        sq = a * a
+    if db is None and (type(b) is float or np.ndim(b) == 0) and b in (2.0, 3.0):
+        sq = a * a                                             # the common cases, by products
         if b == 2.0:
-            return sq, None if da is None else da * (2.0 * a)
-        return sq * a, None if da is None else da * (3.0 * sq)
+            return sq, _times(da, 2.0 * a)
+        return sq * a, _times(da, 3.0 * sq)
     v = a ** b
     if db is None:
         if da is None:
@@ -183,45 +189,48 @@ def _apply(name: str, args: list):
     return v, da * slope(a, v)
 
 
-def run(shape: tuple, consts, z):
+def run(shape: tuple, consts, z, quiet=False):
     """(g, dg) of the code `shape` with constants `consts` (floats, or arrays stacked by
-    `LawBatch`) at z (an array, SI): forward-mode AD, nan outside a function's domain."""
+    `LawBatch`) at z (an array, SI): forward-mode AD, nan outside a function's domain.
+    `quiet`: the caller already ignores floating-point errors (else `run` does)."""
+    if not quiet:
+        with np.errstate(all="ignore"):
+            return run(shape, consts, z, True)
     stack: list = []
     push, pop = stack.append, stack.pop
-    with np.errstate(all="ignore"):
-        for op in shape:
-            code = op[0]
-            if code == "z":
-                push((z, 1.0))
-            elif code == "c":
-                push((consts[op[1]], None))
-            elif code == "neg":
-                a, da = pop()
-                push((-a, _times(da, -1.0)))
-            elif code == "f":
-                n = op[2]
-                args = stack[-n:]
-                del stack[-n:]
-                push(_apply(op[1], args))
+    for op in shape:
+        code = op[0]
+        if code == "z":
+            push((z, 1.0))
+        elif code == "c":
+            push((consts[op[1]], None))
+        elif code == "neg":
+            a, da = pop()
+            push((-a, _times(da, -1.0)))
+        elif code == "f":
+            n = op[2]
+            args = stack[-n:]
+            del stack[-n:]
+            push(_apply(op[1], args))
+        else:
+            b, db = pop()
+            a, da = pop()
+            if code == "+":
+                push((a + b, _add(da, db)))
+            elif code == "-":
+                push((a - b, _add(da, _times(db, -1.0))))
+            elif code == "*":
+                push((a * b, _add(_times(da, b), _times(db, a))))
+            elif code == "/":
+                v = a / b
+                push((v, _add(_times(da, 1.0 / b), _times(db, -v / b))))
             else:
-                b, db = pop()
-                a, da = pop()
-                if code == "+":
-                    push((a + b, _add(da, db)))
-                elif code == "-":
-                    push((a - b, _add(da, _times(db, -1.0))))
-                elif code == "*":
-                    push((a * b, _add(_times(da, b), _times(db, a))))
-                elif code == "/":
-                    v = a / b
-                    push((v, _add(_times(da, 1.0 / b), _times(db, -v / b))))
-                else:
-                    push(_power(a, da, b, db))
-        g, dg = stack[0]
-        g = np.broadcast_to(g, np.shape(z)) + 0.0 if np.shape(g) != np.shape(z) else g
-        dg = np.zeros_like(g) if dg is None else (
-            np.broadcast_to(dg, np.shape(z)) + 0.0 if np.shape(dg) != np.shape(z) else dg)
-        dg = np.where(g != g, g, dg)            # no slope where the law is undefined
+                push(_power(a, da, b, db))
+    g, dg = stack[0]
+    g = np.broadcast_to(g, np.shape(z)) + 0.0 if np.shape(g) != np.shape(z) else g
+    dg = np.zeros_like(g) if dg is None else (
+        np.broadcast_to(dg, np.shape(z)) + 0.0 if np.shape(dg) != np.shape(z) else dg)
+    dg = np.where(g != g, g, dg)            # no slope where the law is undefined
     return g, dg
 
 

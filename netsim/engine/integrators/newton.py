@@ -25,7 +25,8 @@ import scipy.sparse as sp
 
 from ...errors import SimulationError
 from .linsolve import Factored, solver_name
-from .radau5 import RadauMarch, _sample, fill_last, lagrange
+from .newton_march import lagrange_at as lagrange
+from .radau5 import _sample, fill_last
 from .segments import piecewise
 from .sparse import PILOT, Stepper
 
@@ -239,13 +240,13 @@ def _law_probes(st):
     return Cl[:, used].tocsr(), used, st.laws.L[used], pick
 
 
-def _law_sample(st, lawprobe, out, grid, g0, g1, t, h, x, w0, wc):
+def _law_sample(st, lawprobe, out, grid, g0, g1, t, h, X):
     """Replace, in the samples grid[g0:g1] of one step, the interpolated law values by the
-    laws of the interpolated arguments (see `_law_probes`)."""
+    laws of the interpolated arguments (see `_law_probes`); X: the step's nodes (n × 4)."""
     Cl, used, Lu, pick = lawprobe
     Lg, _ = lagrange((grid[g0:g1] - t) / h)
-    z = RadauMarch._stages(Lu, x, w0, wc) @ Lg             # the arguments, interpolated
-    held = RadauMarch._stages(pick, x, w0, wc) @ Lg        # the law unknowns, interpolated
+    z = (Lu @ X) @ Lg                                      # the arguments, interpolated
+    held = (pick @ X) @ Lg                                 # the law unknowns, interpolated
     zfull = np.zeros((z.shape[1], len(st.laws.rows)))
     zfull[:, used] = z.T
     g, _ = st.laws.batch.eval(zfull)
@@ -255,11 +256,8 @@ def _law_sample(st, lawprobe, out, grid, g0, g1, t, h, x, w0, wc):
 def _sample_projected(st, out, grid, g0, g1, step):
     """Probe values at grid[g0:g1] from the step's collocation polynomial in full state, its
     algebraic unknowns re-solved at each time (`LawStepper.project`)."""
-    from .radau5 import T
-
     tq = grid[g0:g1]
-    W = np.column_stack([step.w0, step.wc.real, step.wc.imag])
-    Xn = np.column_stack([step.x, step.x[:, None] + W @ T.T])          # nodes 0, c1, c2, 1
+    Xn = step.X                                                         # nodes 0, c1, c2, 1
     Lg, dLg = lagrange((tq - step.t) / step.h)
     X = st.project(Xn @ Lg, tq)
     vals = st.Cx @ X
@@ -302,8 +300,7 @@ def march(st, grid, t_stop, rtol, atol, seed=None):
             else:
                 _sample(st, out, grid, gi, g1, step.t, step.h, step.P, step.Q)
                 if lawprobe is not None:      # probes of a law's value: g of the argument's
-                    _law_sample(st, lawprobe, out, grid, gi, g1, step.t, step.h, step.x,
-                                step.w0, step.wc)
+                    _law_sample(st, lawprobe, out, grid, gi, g1, step.t, step.h, step.X)
             now["gi"] = g1
 
     def advance(x, seg):

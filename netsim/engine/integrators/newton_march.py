@@ -20,13 +20,32 @@ from types import SimpleNamespace
 import numpy as np
 
 from ...errors import SimulationError
-from .radau5 import DDT, GAMMA, MU, C, RadauMarch, T, TI, lagrange
+from .radau5 import _VANDER_INV, DD, DDT, GAMMA, MU, A, C, RadauMarch, T, TI, lagrange
 
 MAX_NEWTON = 8         # iterations of one step's simplified Newton before it is retried
 KAPPA = 0.03           # Newton stops when its estimated remaining error is below κ × the tolerance
 JAC_REUSE = 0.1       # keep the Jacobian for the next step while Newton contracts faster than this
 _DL1 = lagrange(1.0)[1][:, 0]     # the collocation polynomial's slope at the step's end
 _TIR = TI[0]
+_AI = np.linalg.inv(A)            # the stage equations (A⁻¹/h ⊗ E)·Z = F(x + Z), stage-major
+
+
+def lagrange_at(s):
+    """`radau5.lagrange` (the four Lagrange polynomials of the nodes 0, c1, c2, 1 and their
+    s-derivatives at s, each (4, len(s))), the same products in the same order without
+    numpy's vander and column_stack: a step's samples call it once each."""
+    s = np.asarray(s, float).reshape(-1)
+    V = np.empty((s.size, 4))
+    V[:, 0] = 1.0
+    V[:, 1] = s
+    np.multiply(s, s, out=V[:, 2])
+    np.multiply(V[:, 2], s, out=V[:, 3])
+    dV = np.empty((s.size, 4))
+    dV[:, 0] = 0.0
+    dV[:, 1] = 1.0
+    np.multiply(2, s, out=dV[:, 2])
+    np.multiply(3 * s, s, out=dV[:, 3])
+    return (V @ _VANDER_INV).T, (dV @ _VANDER_INV).T
 
 
 def _by_tic(M):
@@ -50,6 +69,13 @@ class Scales:
         names = st.names or [""] * st.E.shape[0]
         kinds = np.array([nm.split("(", 1)[0] for nm in names])
         self.groups = [np.flatnonzero(kinds == k) for k in sorted(set(kinds.tolist()))]
+        # the same groups for one vectorised pass: the states in group order, each group's
+        # first position there, and each state's group
+        self._order = np.concatenate(self.groups) if self.groups else np.zeros(0, int)
+        self._starts = np.cumsum([0] + [g.size for g in self.groups[:-1]])
+        self._gid = np.empty(self._order.size, int)
+        for k, sel in enumerate(self.groups):
+            self._gid[sel] = k
         self.px = np.zeros(st.E.shape[0])
         self.pp = np.zeros(st.Cx.shape[0])
 
@@ -60,23 +86,36 @@ class Scales:
     def tols(self, x_new, p_new=None):
         """(probe tolerances, state tolerances) with the candidate state (and its probes)
         counted."""
-        px = np.maximum(self.px, np.abs(x_new))
-        sc = px.copy()
-        top = float(px.max(initial=0.0))
-        for sel in self.groups:
-            g = float(px[sel].max(initial=0.0))
-            if g <= 1e-9 * top:          # a kind of state at rounding level only (velocities
-                g = top                  # at rest): held against the largest peak instead
-            sc[sel] = np.maximum(px[sel], 1e-3 * g)
-        stol = self.rtol * sc + self.atol + 1e-300
+        stol = self.state_tols(x_new)
         pp = self.pp if p_new is None else np.maximum(self.pp, np.abs(p_new))
         ptop = float(pp.max(initial=0.0))
         ptol = self.rtol * np.maximum(pp, 1e-3 * ptop) + self.atol + 1e-300
         return ptol, stol
 
+    def state_tols(self, x_new):
+        """The state tolerances of `tols`."""
+        px = np.maximum(self.px, np.abs(x_new))
+        if px.size:
+            gm = np.maximum.reduceat(px[self._order], self._starts)   # each group's peak
+            top = gm.max()
+            # a kind of state at rounding level only (velocities at rest): held against the
+            # largest peak instead
+            gm[gm <= 1e-9 * top] = top
+            sc = np.maximum(px, 1e-3 * gm[self._gid])
+        else:
+            sc = px
+        return self.rtol * sc + self.atol + 1e-300
+
 
 class Marcher:
-    """Adaptive steps of one LawStepper `st` (its matrices, laws and inputs)."""
+    """Adaptive steps of one LawStepper `st` (its matrices, laws and inputs).
+
+    A dense stepper (a small network) takes each step's Newton on the stage equations
+    themselves, (A⁻¹/h ⊗ E + I ⊗ J)·ΔZ = F − (A⁻¹/h ⊗ E)·Z, one real 3n system factored
+    once per Jacobian and step size: the same iterates as the transformed real and complex
+    systems (an exact change of basis), at a third of the calls per iteration, which is
+    what a step of ten unknowns costs (`_DenseSteps`). The sparse stepper keeps the
+    transformed systems, whose factors stay n × n."""
 
     def __init__(self, st, rtol, atol, h_max, t_stop, scales=None):
         self.st, self.h_max, self.t_stop = st, h_max, t_stop
@@ -88,6 +127,8 @@ class Marcher:
         self.prev = None                      # (t1, h, X): the last step's nodes 0, c1, c2, 1
         self.h = None                         # the step the next advance starts with
         self.tstart = _time.monotonic()
+        self.dense = _DenseSteps(st) if st.dense else None
+        self.Cx, self.Cd = (self.dense.Cx, self.dense.Cd) if st.dense else (st.Cx, st.Cd)
 
     def factors(self, h, x):
         if self.jac is None:
@@ -99,7 +140,9 @@ class Marcher:
             if len(self.fac) > 6:
                 self.fac.pop(next(iter(self.fac)))
             st = self.st
-            f = self.fac[h] = (st.factor_with(GAMMA / h, self.jac), st.factor_with(MU / h, self.jac))
+            real = st.factor_with(GAMMA / h, self.jac)
+            other = self.dense.stages(h, self.jac) if self.dense else st.factor_with(MU / h, self.jac)
+            f = self.fac[h] = (real, other)
         return f
 
     def enter(self, x, t, ex=None):
@@ -156,12 +199,35 @@ class Marcher:
             d_old = dnorm
         return None, None, theta
 
+    def _try(self, x, t, h, lands):
+        """One step from (t, x) of length h: None when Newton fails, else (θ, x(t+h), the
+        embedded error vector, the probes' stage values P (and Q of the derivative probes,
+        or None), the nodes X = [x, X₁, X₂, X₃] (n × 4))."""
+        if self.dense is not None:
+            return self.dense.step(self, x, t, h, lands)
+        st = self.st
+        w0, wc, theta = self.newton(x, t, h, lands)
+        if w0 is None:
+            return None
+        wv = np.column_stack([wc.real, wc.imag])
+        x_new = x + T[2, 0] * w0 + wv @ T[2, 1:]
+        real, _ = self.factors(h, x)
+        dz = wv @ (DDT[1:] / h) + (DDT[0] / h) * w0
+        err_v = real.solve(st.Em @ dz + st.f(t, x))
+        P = RadauMarch._stages(st.Cx, x, w0, wc)
+        Q = RadauMarch._stages(st.Cd, x, w0, wc) if st.Cd.nnz else None
+        Zs = wv @ T[:, 1:].T + np.outer(w0, T[:, 0])
+        return theta, x_new, err_v, P, Q, np.column_stack([x, x[:, None] + Zs])
+
     def advance(self, x, t, edge, on_step=None, lands_edge=None):
         """March x from t exactly onto `edge` (a breakpoint, an output time, a knot); each
-        accepted step goes to `on_step(step)` (t, h, t1, x, x_new, w0, wc, P, Q, edge).
-        `lands_edge`: the sources' values at the edge are their left limits (a breakpoint
-        there); by default, unless the edge is the run's stop."""
-        st, t_stop, h_max = self.st, self.t_stop, self.h_max
+        accepted step goes to `on_step(step)` (t, h, t1, x, x_new, X: the nodes [x, X₁, X₂,
+        X₃] of its collocation polynomial, P, Q, edge). `lands_edge`: the sources' values at
+        the edge are their left limits (a breakpoint there); by default, unless the edge is
+        the run's stop."""
+        st, t_stop, h_max, sc = self.st, self.t_stop, self.h_max, self.sc
+        Cx, Cd = self.Cx, self.Cd
+        has_d = st.Cd.nnz > 0
         if lands_edge is None:
             lands_edge = edge < t_stop
         h = self.h0 if self.h is None else max(self.h0, min(self.h, h_max))
@@ -173,8 +239,8 @@ class Marcher:
             if edge - t <= 1e-13 * t_stop:      # (the rest of a stretch within rounding)
                 break
             lands = landing and lands_edge
-            w0, wc, theta = self.newton(x, t, h_try, lands)
-            if w0 is None:                        # Newton failed: fresh Jacobian, half the step
+            tried = self._try(x, t, h_try, lands)
+            if tried is None:                     # Newton failed: fresh Jacobian, half the step
                 st.rejected += 1
                 if self.fresh:
                     h = st.ladder(h_try / 2, h_max)
@@ -185,18 +251,12 @@ class Marcher:
                                           " tiny steps: the laws of"
                                           f" {', '.join(st.laws.names[:5])} keep it from converging")
                 continue
-            wv = np.column_stack([wc.real, wc.imag])
-            x_new = x + T[2, 0] * w0 + wv @ T[2, 1:]
-            real, _ = self.factors(h_try, x)
-            dz = wv @ (DDT[1:] / h_try) + (DDT[0] / h_try) * w0
-            err_v = real.solve(st.Em @ dz + st.f(t, x))
-            P = RadauMarch._stages(st.Cx, x, w0, wc)
-            Q = RadauMarch._stages(st.Cd, x, w0, wc) if st.Cd.nnz else None
+            theta, x_new, err_v, P, Q, X = tried
             p_end = P[:, -1] if Q is None else P[:, -1] + (Q @ _DL1) / h_try
-            ptol, stol = self.sc.tols(x_new, p_end)
-            e_probe = np.abs(st.Cx @ err_v)
-            if st.Cd.nnz:
-                e_probe = e_probe + np.abs(st.Cd @ err_v) / h_try
+            ptol, stol = sc.tols(x_new, p_end)
+            e_probe = np.abs(Cx @ err_v)
+            if has_d:
+                e_probe = e_probe + np.abs(Cd @ err_v) / h_try
             err = max(float(np.max(e_probe / ptol, initial=0.0)),
                       float(np.max(np.abs(err_v) / stol, initial=0.0)))
             if err > 1.0 and h_try > 1e-12 * t_stop:
@@ -208,13 +268,12 @@ class Marcher:
                 self.jac = None                    # the next step takes a fresh Jacobian
             t_new = edge if landing else t + h_try
             if on_step is not None:
-                on_step(SimpleNamespace(t=t, h=h_try, t1=t_new, x=x, x_new=x_new, w0=w0,
-                                        wc=wc, P=P, Q=Q, edge=edge))
-            Zs = wv @ T[:, 1:].T + np.outer(w0, T[:, 0])
-            self.prev = (t_new, h_try, np.column_stack([x, x[:, None] + Zs]))
+                on_step(SimpleNamespace(t=t, h=h_try, t1=t_new, x=x, x_new=x_new, X=X, P=P,
+                                        Q=Q, edge=edge))
+            self.prev = (t_new, h_try, X)
             t, x = t_new, x_new
             self.fresh = False
-            self.sc.see(x, p_end)
+            sc.see(x, p_end)
             st.steps += 1
             if st.progress and st.steps % 200 == 0 and _time.monotonic() - self.tstart > 1:
                 st.progress(t)
@@ -222,3 +281,117 @@ class Marcher:
             raise SimulationError(f"the solution is not finite at t = {t:.6g} s")
         self.h = h
         return x
+
+
+class _DenseSteps:
+    """The steps of a dense stepper with the stage equations in their own coordinates,
+    stages as rows (3 × n): Z = X − x, F the right side at the stages. Newton solves
+    (A⁻¹/h ⊗ E + I ⊗ J)·ΔZ = F(x + Z) − (A⁻¹/h ⊗ E)·Z with LAPACK's LU of that 3n
+    matrix; its iterates are the transformed method's (Z = (T ⊗ I)·W), without the
+    transformations and the complex arithmetic. The sources are evaluated once per stage
+    time (the scalar path, remembered by the stepper: a step's start is the last one's
+    end) and shared by the iterations."""
+
+    def __init__(self, st):
+        from scipy.linalg import lapack
+
+        self.getrf, self.getrs = lapack.dgetrf, lapack.dgetrs
+        self.st = st
+        self.mGT = np.ascontiguousarray(-st.Gm.T)          # X·(−Gᵀ) = (−G·X)ᵀ
+        self.LT = np.ascontiguousarray(st.Lm.T)
+        self.BT = np.ascontiguousarray(st.Bm.T)
+        r = st.rows
+        contiguous = r.size and np.array_equal(r, np.arange(r[0], r[0] + r.size))
+        self.rows = slice(int(r[0]), int(r[0]) + r.size) if contiguous else r   # plain indexing
+        self.Cx, self.Cd = st.Cx.toarray(), st.Cd.toarray()
+        self.pred: dict = {}                               # h/h_old -> the predictor's weights
+        self.waves = bool(st.inputs.waves)
+
+    def stages(self, h, J):
+        """(the LU of A⁻¹/h ⊗ E + I ⊗ J, A⁻¹/h ⊗ E) for the step size h."""
+        K = np.kron(_AI / h, self.st.Em)
+        lu, piv, info = self.getrf(K + np.kron(np.eye(3), J))
+        if info > 0:
+            raise SimulationError("the network's matrix is singular at this step size")
+        return lu, piv, K
+
+    def f(self, Xt, BUt):
+        """The right side f at the stages Xt (rows), B·u there given (`BUt`, or None); inside
+        `step`'s np.errstate."""
+        out = Xt @ self.mGT
+        g, _ = self.st.laws.batch.eval(Xt @ self.LT, True)
+        out[:, self.rows] += g
+        if BUt is not None:
+            out += BUt
+        return out
+
+    def forcing(self, times, lands):
+        """B·u at the stage times (rows), the last one's left limit when it `lands`."""
+        if not self.waves:
+            return None
+        u = self.st.u
+        return np.array([u(times[0]), u(times[1]), u(times[2], lands)]) @ self.BT
+
+    def newton(self, mr, x, t, h, lands, lu, piv, K):
+        """The converged stage increments Z (3 × n) and θ, or (None, θ)."""
+        st, sc = self.st, mr.sc
+        n = x.size
+        times = (t + h * C[0], t + h * C[1], t + h)
+        if mr.prev is not None and mr.prev[0] == t:
+            _, h_old, X = mr.prev
+            r = h / h_old
+            Lt = self.pred.get(r)
+            if Lt is None:
+                if len(self.pred) > 32:
+                    self.pred.clear()
+                Lt = self.pred[r] = np.ascontiguousarray(lagrange_at(1.0 + r * C)[0].T)
+            z = (Lt @ X.T - x).reshape(-1)               # the new nodes, in the old step
+        else:
+            z = np.zeros(3 * n)
+        d_old, theta, stol = None, 1.0, None
+        BUt = self.forcing(times, lands)           # the iterations share the stage times
+        getrs = self.getrs
+        for _ in range(MAX_NEWTON):
+            st.newton_iters += 1
+            F = self.f(x + z.reshape(3, n), BUt)
+            if not np.isfinite(F).all():
+                return None, theta
+            dz = getrs(lu, piv, F.reshape(-1) - K @ z)[0]
+            z = z + dz
+            if stol is None:              # the scales, with the first iterate's stages counted
+                stol = sc.state_tols(np.abs(x + z.reshape(3, n)).max(axis=0))
+            dnorm = float((np.abs(dz.reshape(3, n)) / stol).max())
+            if d_old is not None:
+                theta = dnorm / d_old if d_old > 0 else 0.0
+                if theta >= 0.99:
+                    return None, theta
+                if theta / (1 - theta) * dnorm <= KAPPA:
+                    return z.reshape(3, n), theta
+            elif dnorm <= 1e-3 * KAPPA:
+                return z.reshape(3, n), 0.0
+            d_old = dnorm
+        return None, theta
+
+    def step(self, mr, x, t, h, lands):
+        """As `Marcher._try`, on the dense matrices (floating-point errors ignored: the laws
+        give nan outside their domains, and Newton and the march test what they get)."""
+        real, (lu, piv, K) = mr.factors(h, x)
+        with np.errstate(all="ignore"):
+            return self._step(mr, x, t, h, lands, real, lu, piv, K)
+
+    def _step(self, mr, x, t, h, lands, real, lu, piv, K):
+        Z, theta = self.newton(mr, x, t, h, lands, lu, piv, K)
+        if Z is None:
+            return None
+        st = self.st
+        Xt = np.empty((4, x.size))
+        Xt[0] = x
+        np.add(x, Z, out=Xt[1:])
+        x_new = Xt[3].copy()                       # stiffly accurate: X₃ = x(t + h)
+        BU = st.u(t) @ self.BT if self.waves else None
+        f0 = self.f(x[None, :], BU)[0]
+        err_v = real.solve(st.Em @ ((DD / h) @ Z) + f0)
+        X = Xt.T
+        P = self.Cx @ X
+        Q = self.Cd @ X if st.Cd.nnz else None
+        return theta, x_new, err_v, P, Q, X

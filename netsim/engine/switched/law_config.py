@@ -94,7 +94,7 @@ class LawConfig:
         """The states at the knots ks: the march takes the steps its accuracy needs, landing
         on the last knot only, and the knots between are read from each step's collocation
         polynomial (and their rates from its slope, kept for `rates`)."""
-        from ..integrators.radau5 import T, lagrange
+        from ..integrators.newton_march import lagrange_at as lagrange
 
         mr = self.marcher
         out = np.empty((y.size, ks.size))
@@ -111,8 +111,7 @@ class LawConfig:
                 j += 1
             if j == i:
                 return
-            W = np.column_stack([step.w0, step.wc.real, step.wc.imag])
-            X = np.column_stack([step.x, step.x[:, None] + W @ T.T])      # nodes 0, c1, c2, 1
+            X = step.X                                                   # nodes 0, c1, c2, 1
             Lg, dLg = lagrange((ks[i:j] - step.t) / step.h)
             out[perm, i:j] = X @ Lg
             dout[perm, i:j] = (X @ dLg) / step.h
