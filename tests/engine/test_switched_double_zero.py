@@ -21,7 +21,8 @@
   at t = 0 by rounding), along the step response lower − (F/k)·(1 − e^{−σt}(cos ω_d t +
   σ/ω_d·sin ω_d t)) (σ = b/2m, closed form) to 1e-9 of F/k; with b = 0 the release guard in
   contact is itself zero with zero rate and second derivative −k·F/m < 0: it stays. Pulled
-  away (a > 0) it stays free, x = lower + F·t²/(2m), no event.
+  away (a > 0) it stays free, x = lower + F·t²/(2m), no event. With a force c·t from 0
+  instead, the third derivative decides (closed forms in the test).
 """
 from __future__ import annotations
 
@@ -178,3 +179,39 @@ def test_pulled_at_rest_stays_free(tmp_path, b):
     assert res.initial_modes == {"S1": "free"} and res.events == []
     ref = LO + 10.0 * res.t ** 2 / 2
     assert np.max(np.abs(res["x(m)"] - ref)) <= TOL * abs(ref[-1])
+
+
+RAMP = """\
+netsim: 1
+name: ramp
+domain: translational
+elements:
+  M1: {{type: mass, nodes: [m], m: 1 kg}}
+  S1: {{type: stop, nodes: [m, ground], k: 1e4 N/m, lower: -1 mm}}
+  P1: {{type: force_source, nodes: [m, ground],
+        waveform: {{shape: pwl, points: [[0 s, 0 N], [1 s, {c} N]]}}}}
+probes: [x(m)]
+analyses:
+  transient: {{stop: 0.05 s, step: 1 ms, rtol: 1e-10, initial: {{x(m): -1 mm}}}}
+"""
+
+
+@pytest.mark.parametrize("c", [1000.0, -1000.0])
+def test_ramp_at_rest_judged_by_the_third_derivative(tmp_path, c):
+    """A force c·t from 0 on a mass at rest on the bound: the guard's value, rate and second
+    derivative are 0 at t = 0, its third ±k·c/m decides. Pressing (c > 0): contact at once
+    and it stays (the release guard k·(d − lower) has a triple zero too, third derivative
+    −k·c/m), x = lower − (c/k)·(t − sin(ωt)/ω), ω = sqrt(k/m) (y'' + ω²y = −c·t/m from
+    rest); pulling: free, x = lower + |c|·t³/(6m). To 1e-9 of the motion's largest
+    excursion, no event (before: free, then contact at t = 0 by rounding)."""
+    path = tmp_path / "ramp.yaml"
+    path.write_text(RAMP.format(c=c))
+    net = netsim.load(str(path))
+    res = simulate_transient(net, net.analyses["transient"])
+    t, w = res.t, math.sqrt(K / 1.0)
+    if c > 0:
+        mode, ref = "contact", LO - c / K * (t - np.sin(w * t) / w)
+    else:
+        mode, ref = "free", LO + abs(c) * t ** 3 / 6
+    assert res.initial_modes == {"S1": mode} and res.events == []
+    assert np.max(np.abs(res["x(m)"] - ref)) <= TOL * np.max(np.abs(ref - LO))
