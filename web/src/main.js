@@ -93,6 +93,16 @@ async function refresh() {
 
 function showCheck(check) {
   showDiagnostics("check", check.diagnostics);
+  // what `netsim check` found, in one line under the drawing
+  const c = check.check;
+  if (c) {
+    const n = (x) => (x ? (Array.isArray(x) ? x.length : Object.keys(x).length) : 0);
+    const parts = [`${n(c.nodes)} nodes`, `${n(c.elements)} elements`];
+    if (c.states && c.states.order !== undefined) parts.push(`order ${c.states.order}`);
+    if (c.domains) parts.push(c.domains.join(", "));
+    if (c.analyses) parts.push(`analyses: ${c.analyses.join(", ")}`);
+    $("summary").textContent = parts.join(" · ");
+  }
   if (check.ok || (check.parameters && check.parameters.length)) {   // broken below them: still listed
     state.params = check.parameters || [];
     sliders($("sliders"), state.params, state.set, () => refresh());
