@@ -1,13 +1,17 @@
 """The playground in a real headless browser (Debian's chromium, driven by Playwright).
 
 One page on the `server` fixture (the rail model, netlists/rail2dof_mech.yaml), through the
-issue's steps in order: the drawing and plots appear; a typo in a type name is marked on its
-line with the did-you-mean hint; the b1 slider changes the RMS of v(body) to what
-`netsim run --json --set b1=...` gives (reference: that separate process; tolerance: the 4
-significant digits the page shows); the impedance analog's compare rows are all "ok"
-(reference: `netsim compare`'s own verdict, tolerance 1e-6, as the server sends it).
+issue's steps in order (the tests share the page and run in file order): the drawing and
+plots appear; hover values carry units, a drag zooms and the CSV holds the zoomed span
+(reference: the server's own points, exactly); a typo in a type name is marked on its line
+with the did-you-mean hint, and the schema's completion mends it; the b1 slider changes the
+RMS of v(body) to what `netsim run --json --set b1=...` gives (reference: that separate
+process; tolerance: the 4 significant digits the page shows); the impedance analog's compare
+rows are all "ok" (reference: `netsim compare`'s own verdict, tolerance 1e-6, as the server
+sends it); the tf tab; the examples menu; save (on a copy in a tmp folder).
 Screenshots go to a temporary folder (or $NETSIM_SHOTS) and are checked to be real images.
 No browser is downloaded: the system's /usr/bin/chromium is used or the module is skipped.
+The server's Content-Security-Policy stays on (no `eval`: waits are locators).
 """
 from __future__ import annotations
 
