@@ -31,6 +31,7 @@ constant.
 from __future__ import annotations
 
 import math
+import threading
 from typing import Any
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
 ]
 
 _REGISTRY: Any = None
+_REGISTRY_LOCK = threading.Lock()
 _UNIT_CACHE: dict[str, Any] = {}
 _NAME_CACHE: dict[str, bool] = {}
 _RAD_CACHE: dict[Any, int] = {}
@@ -99,15 +101,22 @@ def _import_pint():
 
 
 def ureg() -> Any:
-    """Return netsim's single `pint.UnitRegistry`, creating it on first use."""
+    """Return netsim's single `pint.UnitRegistry`, creating it on first use.
+
+    Created under a lock: threads that ask at once (the playground's first requests, while
+    it warms up) must share one registry, since pint refuses arithmetic between quantities
+    of two."""
     global _REGISTRY, _CONSTANT_SYMBOLS
     if _REGISTRY is None:
-        pint = _import_pint()
-        try:  # pint's cache of parsed definitions: 0.03 s instead of 0.2 s at every start
-            _REGISTRY = pint.UnitRegistry(cache_folder=":auto:")
-        except Exception:  # an unwritable cache folder must not stop netsim
-            _REGISTRY = pint.UnitRegistry()
-        _CONSTANT_SYMBOLS = _read_constant_symbols()
+        with _REGISTRY_LOCK:
+            if _REGISTRY is None:
+                pint = _import_pint()
+                try:  # pint's cache of parsed definitions: 0.03 s instead of 0.2 s at every start
+                    reg = pint.UnitRegistry(cache_folder=":auto:")
+                except Exception:  # an unwritable cache folder must not stop netsim
+                    reg = pint.UnitRegistry()
+                _CONSTANT_SYMBOLS = _read_constant_symbols()
+                _REGISTRY = reg
     return _REGISTRY
 
 
