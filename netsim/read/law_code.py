@@ -116,13 +116,10 @@ def _add(a, b):
 
 
 def _times(d, k):
-    """A derivative times a factor (None stays None; z's own derivative, the float 1.0, gives
-    the factor itself: 1.0·k is k exactly, one array pass fewer)."""
+    """A derivative times a factor (None stays None; z's own, the float 1.0, gives k: exact)."""
     if d is None:
         return None
-    if type(d) is float and d == 1.0:
-        return k
-    return d * k
+    return k if type(d) is float and d == 1.0 else d * k
 
 
 def _power(a, da, b, db):

@@ -5,7 +5,8 @@ accepted step to a callback (the run samples its probes there; a switched run co
 state at its detection knots).
 
 Newton (Hairer & Wanner IV.8): the stage increments Z = (T ⊗ I)·W solve, in the basis of
-A⁻¹'s eigenvectors, one real system with γ/h·E + J and one complex with (α − iβ)/h·E + J,
+A⁻¹'s eigenvectors, one real system with γ/h·E + J and one complex with (α − iβ)/h·E + J
+(a small, dense network: the one real 3n system of the stages instead, `_DenseSteps`),
 J = G − S·diag(g')·L taken at a step's start and kept while Newton contracts faster than
 JAC_REUSE. Its start is the last step's collocation polynomial continued; it stops when its
 estimated remaining error is below KAPPA of the tolerance, and a step whose Newton does not
@@ -108,14 +109,8 @@ class Scales:
 
 
 class Marcher:
-    """Adaptive steps of one LawStepper `st` (its matrices, laws and inputs).
-
-    A dense stepper (a small network) takes each step's Newton on the stage equations
-    themselves, (A⁻¹/h ⊗ E + I ⊗ J)·ΔZ = F − (A⁻¹/h ⊗ E)·Z, one real 3n system factored
-    once per Jacobian and step size: the same iterates as the transformed real and complex
-    systems (an exact change of basis), at a third of the calls per iteration, which is
-    what a step of ten unknowns costs (`_DenseSteps`). The sparse stepper keeps the
-    transformed systems, whose factors stay n × n."""
+    """Adaptive steps of one LawStepper `st` (its matrices, laws and inputs); a dense
+    stepper's steps by `_DenseSteps`, a sparse one's on the transformed systems (n × n)."""
 
     def __init__(self, st, rtol, atol, h_max, t_stop, scales=None):
         self.st, self.h_max, self.t_stop = st, h_max, t_stop
@@ -257,8 +252,8 @@ class Marcher:
             e_probe = np.abs(Cx @ err_v)
             if has_d:
                 e_probe = e_probe + np.abs(Cd @ err_v) / h_try
-            err = max(float(np.max(e_probe / ptol, initial=0.0)),
-                      float(np.max(np.abs(err_v) / stol, initial=0.0)))
+            err = max(float((e_probe / ptol).max(initial=0.0)),
+                      float((np.abs(err_v) / stol).max(initial=0.0)))
             if err > 1.0 and h_try > 1e-12 * t_stop:
                 st.rejected += 1
                 h = st.ladder(h_try * max(0.125, 0.9 * err ** -0.25), h_max)
@@ -284,21 +279,21 @@ class Marcher:
 
 
 class _DenseSteps:
-    """The steps of a dense stepper with the stage equations in their own coordinates,
-    stages as rows (3 × n): Z = X − x, F the right side at the stages. Newton solves
-    (A⁻¹/h ⊗ E + I ⊗ J)·ΔZ = F(x + Z) − (A⁻¹/h ⊗ E)·Z with LAPACK's LU of that 3n
-    matrix; its iterates are the transformed method's (Z = (T ⊗ I)·W), without the
-    transformations and the complex arithmetic. The sources are evaluated once per stage
-    time (the scalar path, remembered by the stepper: a step's start is the last one's
-    end) and shared by the iterations."""
+    """The steps of a dense stepper (a small network), the stage equations in their own
+    coordinates, stages as rows (3 × n): Z = X − x. Newton solves (A⁻¹/h ⊗ E + I ⊗ J)·ΔZ
+    = F(x + Z) − (A⁻¹/h ⊗ E)·Z with LAPACK's LU of that real 3n matrix: the transformed
+    method's iterates (Z = (T ⊗ I)·W is an exact change of basis), without the transforms
+    and the complex arithmetic, a third of the calls per iteration, which is what a step
+    of ten unknowns costs. The sources are evaluated once per time (the scalar path)."""
 
     def __init__(self, st):
         from scipy.linalg import lapack
 
         self.getrf, self.getrs = lapack.dgetrf, lapack.dgetrs
         self.st = st
-        self.mGT = np.ascontiguousarray(-st.Gm.T)          # X·(−Gᵀ) = (−G·X)ᵀ
-        self.LT = np.ascontiguousarray(st.Lm.T)
+        # X·[−Gᵀ, Lᵀ] = [(−G·X)ᵀ, the laws' arguments]: one product for both
+        self.n = st.Gm.shape[0]
+        self.GL = np.ascontiguousarray(np.hstack([-st.Gm.T, st.Lm.T]))
         self.BT = np.ascontiguousarray(st.Bm.T)
         r = st.rows
         contiguous = r.size and np.array_equal(r, np.arange(r[0], r[0] + r.size))
@@ -318,25 +313,28 @@ class _DenseSteps:
     def f(self, Xt, BUt):
         """The right side f at the stages Xt (rows), B·u there given (`BUt`, or None); inside
         `step`'s np.errstate."""
-        out = Xt @ self.mGT
-        g, _ = self.st.laws.batch.eval(Xt @ self.LT, True)
+        both = Xt @ self.GL
+        out = both[:, :self.n]
+        g, _ = self.st.laws.batch.eval(both[:, self.n:], True)
         out[:, self.rows] += g
         if BUt is not None:
             out += BUt
         return out
 
     def forcing(self, times, lands):
-        """B·u at the stage times (rows), the last one's left limit when it `lands`."""
+        """B·u at the times (rows), the last one's left limit when it `lands`."""
         if not self.waves:
             return None
         u = self.st.u
-        return np.array([u(times[0]), u(times[1]), u(times[2], lands)]) @ self.BT
+        return np.array([u(s) for s in times[:-1]] + [u(times[-1], lands)]) @ self.BT
 
     def newton(self, mr, x, t, h, lands, lu, piv, K):
-        """The converged stage increments Z (3 × n) and θ, or (None, θ)."""
+        """The converged stage increments Z (3 × n), θ and f(t, x) (for the error estimate:
+        evaluated with the first iterate's stages, one pass of the laws for both), or
+        (None, θ, None)."""
         st, sc = self.st, mr.sc
         n = x.size
-        times = (t + h * C[0], t + h * C[1], t + h)
+        times = (t, t + h * C[0], t + h * C[1], t + h)
         if mr.prev is not None and mr.prev[0] == t:
             _, h_old, X = mr.prev
             r = h / h_old
@@ -348,14 +346,22 @@ class _DenseSteps:
             z = (Lt @ X.T - x).reshape(-1)               # the new nodes, in the old step
         else:
             z = np.zeros(3 * n)
-        d_old, theta, stol = None, 1.0, None
-        BUt = self.forcing(times, lands)           # the iterations share the stage times
+        d_old, theta, stol, f0 = None, 1.0, None, None
+        BU = self.forcing(times, lands)       # at t and the stage times, for every iteration
         getrs = self.getrs
         for _ in range(MAX_NEWTON):
             st.newton_iters += 1
-            F = self.f(x + z.reshape(3, n), BUt)
+            if f0 is None:                    # the first: the stages and the step's start
+                Xa = np.empty((4, n))
+                Xa[0] = x
+                np.add(x, z.reshape(3, n), out=Xa[1:])
+                Fa = self.f(Xa, BU)
+                f0, F = Fa[0], Fa[1:]
+                BU = None if BU is None else BU[1:]
+            else:
+                F = self.f(x + z.reshape(3, n), BU)
             if not np.isfinite(F).all():
-                return None, theta
+                return None, theta, None
             dz = getrs(lu, piv, F.reshape(-1) - K @ z)[0]
             z = z + dz
             if stol is None:              # the scales, with the first iterate's stages counted
@@ -364,13 +370,13 @@ class _DenseSteps:
             if d_old is not None:
                 theta = dnorm / d_old if d_old > 0 else 0.0
                 if theta >= 0.99:
-                    return None, theta
+                    return None, theta, None
                 if theta / (1 - theta) * dnorm <= KAPPA:
-                    return z.reshape(3, n), theta
+                    return z.reshape(3, n), theta, f0
             elif dnorm <= 1e-3 * KAPPA:
-                return z.reshape(3, n), 0.0
+                return z.reshape(3, n), 0.0, f0
             d_old = dnorm
-        return None, theta
+        return None, theta, None
 
     def step(self, mr, x, t, h, lands):
         """As `Marcher._try`, on the dense matrices (floating-point errors ignored: the laws
@@ -380,7 +386,7 @@ class _DenseSteps:
             return self._step(mr, x, t, h, lands, real, lu, piv, K)
 
     def _step(self, mr, x, t, h, lands, real, lu, piv, K):
-        Z, theta = self.newton(mr, x, t, h, lands, lu, piv, K)
+        Z, theta, f0 = self.newton(mr, x, t, h, lands, lu, piv, K)
         if Z is None:
             return None
         st = self.st
@@ -388,8 +394,6 @@ class _DenseSteps:
         Xt[0] = x
         np.add(x, Z, out=Xt[1:])
         x_new = Xt[3].copy()                       # stiffly accurate: X₃ = x(t + h)
-        BU = st.u(t) @ self.BT if self.waves else None
-        f0 = self.f(x[None, :], BU)[0]
         err_v = real.solve(st.Em @ ((DD / h) @ Z) + f0)
         X = Xt.T
         P = self.Cx @ X
