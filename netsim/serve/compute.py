@@ -84,6 +84,15 @@ def answer(fn, *args) -> dict:
     return out
 
 
+def timed(out: dict, job, keys) -> dict:
+    """An answer with every one of `keys` present (None where the run stopped before it) and
+    the job's own time, ``elapsed_ms``."""
+    for k in keys:
+        out.setdefault(k, None)
+    out["elapsed_ms"] = round(job.elapsed_ms, 2)
+    return out
+
+
 def check(body, files, job, limits=LIMITS) -> dict:
     """POST /api/check: diagnostics, the parameters (for the sliders) and `netsim check
     --json`'s object. A netlist that loads but is singular: its check object and the
@@ -180,11 +189,7 @@ def run(body, files, job, limits=LIMITS) -> dict:
             out["svg"] = _drawing(net, job)
         return out
 
-    out = answer(go)
-    for k in ("svg", "transient", "operating_point", "ac"):
-        out.setdefault(k, None)
-    out["elapsed_ms"] = round(job.elapsed_ms, 2)
-    return out
+    return timed(answer(go), job, ("svg", "transient", "operating_point", "ac"))
 
 
 def draw(body, files, job, limits=LIMITS) -> dict:
@@ -245,11 +250,7 @@ def analog(body, files, job, limits=LIMITS) -> dict:
         out["svg"] = _drawing(dual, job) if body.get("svg", True) is not False else None
         return out
 
-    out = answer(go)
-    for k in ("netlist", "svg", "transient", "compare"):
-        out.setdefault(k, None)
-    out["elapsed_ms"] = round(job.elapsed_ms, 2)
-    return out
+    return timed(answer(go), job, ("netlist", "svg", "transient", "compare"))
 
 
 def compare_json(cmp, binary: bool = False) -> dict:
