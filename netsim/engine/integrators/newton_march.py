@@ -36,14 +36,10 @@ def lagrange_at(s):
     s-derivatives at s, each (4, len(s))), the same products in the same order without
     numpy's vander and column_stack: a step's samples call it once each."""
     s = np.asarray(s, float).reshape(-1)
-    V = np.empty((s.size, 4))
-    V[:, 0] = 1.0
-    V[:, 1] = s
+    V, dV = np.empty((s.size, 4)), np.empty((s.size, 4))
+    V[:, 0], V[:, 1], dV[:, 0], dV[:, 1] = 1.0, s, 0.0, 1.0
     np.multiply(s, s, out=V[:, 2])
     np.multiply(V[:, 2], s, out=V[:, 3])
-    dV = np.empty((s.size, 4))
-    dV[:, 0] = 0.0
-    dV[:, 1] = 1.0
     np.multiply(2, s, out=dV[:, 2])
     np.multiply(3 * s, s, out=dV[:, 3])
     return (V @ _VANDER_INV).T, (dV @ _VANDER_INV).T
@@ -70,8 +66,7 @@ class Scales:
         names = st.names or [""] * st.E.shape[0]
         kinds = np.array([nm.split("(", 1)[0] for nm in names])
         self.groups = [np.flatnonzero(kinds == k) for k in sorted(set(kinds.tolist()))]
-        # the same groups for one vectorised pass: the states in group order, each group's
-        # first position there, and each state's group
+        # for one pass: the states in group order, each group's start there, each one's group
         self._order = np.concatenate(self.groups) if self.groups else np.zeros(0, int)
         self._starts = np.cumsum([0] + [g.size for g in self.groups[:-1]])
         self._gid = np.empty(self._order.size, int)
@@ -79,33 +74,42 @@ class Scales:
             self._gid[sel] = k
         self.px = np.zeros(st.E.shape[0])
         self.pp = np.zeros(st.Cx.shape[0])
+        self._px = self._seen = None
 
     def see(self, x, p):
-        np.maximum(self.px, np.abs(x), out=self.px)
-        np.maximum(self.pp, np.abs(p), out=self.pp)
+        """Count the state x and its probes p in the peaks (as `tols` did, if for them)."""
+        seen = self._seen
+        if seen is not None and seen[0] is x and seen[1] is p:
+            self.px, self.pp = seen[2], seen[3]
+        else:
+            np.maximum(self.px, np.abs(x), out=self.px)
+            np.maximum(self.pp, np.abs(p), out=self.pp)
+        self._seen = None
 
     def tols(self, x_new, p_new=None):
         """(probe tolerances, state tolerances) with the candidate state (and its probes)
         counted."""
         stol = self.state_tols(x_new)
         pp = self.pp if p_new is None else np.maximum(self.pp, np.abs(p_new))
+        self._seen = (x_new, p_new, self._px, pp)
         ptop = float(pp.max(initial=0.0))
-        ptol = self.rtol * np.maximum(pp, 1e-3 * ptop) + self.atol + 1e-300
-        return ptol, stol
+        return self._floor(self.rtol * np.maximum(pp, 1e-3 * ptop)), stol
+
+    def _floor(self, tol):
+        """tol + atol + 1e-300 (an atol of 0 is not added: tol ≥ 0, so it changes nothing)."""
+        return (tol + self.atol if self.atol else tol) + 1e-300
 
     def state_tols(self, x_new):
         """The state tolerances of `tols`."""
-        px = np.maximum(self.px, np.abs(x_new))
+        px = self._px = np.maximum(self.px, np.abs(x_new))
         if px.size:
             gm = np.maximum.reduceat(px[self._order], self._starts)   # each group's peak
             top = gm.max()
-            # a kind of state at rounding level only (velocities at rest): held against the
-            # largest peak instead
-            gm[gm <= 1e-9 * top] = top
+            gm[gm <= 1e-9 * top] = top      # a kind at rounding level only: the largest peak
             sc = np.maximum(px, 1e-3 * gm[self._gid])
         else:
             sc = px
-        return self.rtol * sc + self.atol + 1e-300
+        return self._floor(self.rtol * sc)
 
 
 class Marcher:

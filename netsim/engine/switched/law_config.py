@@ -97,11 +97,9 @@ class LawConfig:
         from ..integrators.newton_march import lagrange_at as lagrange
 
         mr = self.marcher
-        out = np.empty((y.size, ks.size))
-        dout = np.empty_like(out)
-        out[:, 0] = y
-        dout[:, 0] = self.rate(y, float(ks[0]))
-        perm = self.perm
+        rate0 = self.rate(y, float(ks[0]))
+        outp = np.empty((y.size, ks.size))      # in the stepper's order, laid out at the end
+        doutp = np.empty_like(outp)
         at = {"i": 1}
 
         def collect(step):
@@ -113,11 +111,13 @@ class LawConfig:
                 return
             X = step.X                                                   # nodes 0, c1, c2, 1
             Lg, dLg = lagrange((ks[i:j] - step.t) / step.h)
-            out[perm, i:j] = X @ Lg
-            dout[perm, i:j] = (X @ dLg) / step.h
+            outp[:, i:j] = X @ Lg
+            doutp[:, i:j] = (X @ dLg) / step.h
             at["i"] = j
 
         xp = mr.advance(self._to(y), float(ks[0]), float(ks[-1]), collect, lands_edge=True)
+        out, dout = self._back(outp), self._back(doutp)
+        out[:, 0], dout[:, 0] = y, rate0
         out[:, -1] = self._back(xp)
         self._rates_of = (ks, dout)
         return out
