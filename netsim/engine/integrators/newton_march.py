@@ -15,6 +15,7 @@ length. The local error is Radau5's embedded estimate on the probes and the stat
 """
 from __future__ import annotations
 
+import math
 import time as _time
 from types import SimpleNamespace
 
@@ -364,13 +365,13 @@ class _DenseSteps:
                 BU = None if BU is None else BU[1:]
             else:
                 F = self.f(x + z.reshape(3, n), BU)
-            if not np.isfinite(F).all():
-                return None, theta, None
-            dz = getrs(lu, piv, F.reshape(-1) - K @ z)[0]
+            dz = getrs(lu, piv, (F - (K @ z).reshape(3, n)).reshape(-1))[0]
             z = z + dz
             if stol is None:              # the scales, with the first iterate's stages counted
                 stol = sc.state_tols(np.abs(x + z.reshape(3, n)).max(axis=0))
             dnorm = float((np.abs(dz.reshape(3, n)) / stol).max())
+            if not math.isfinite(dnorm):  # F not finite (the LU's solves carry a nan or an
+                return None, theta, None  # inf of F into Δ, and the max carries it on)
             if d_old is not None:
                 theta = dnorm / d_old if d_old > 0 else 0.0
                 if theta >= 0.99:
