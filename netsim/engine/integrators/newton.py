@@ -5,8 +5,9 @@ Why: a law makes the stage equations nonlinear, so the linear march's one exact 
 step (radau5.py) becomes Newton's iteration on the same transformed stages (Hairer &
 Wanner, Solving ODEs II, IV.8). The Jacobian J = G − S·diag(g'(L·x))·L comes from the laws'
 exact derivatives (never differences); the real and complex matrices γ/h·E + J and
-(α − iβ)/h·E + J are factored once and kept while Newton converges fast (its contraction
-θ below JAC_REUSE), so a nearly linear network pays nearly the linear price. A step whose
+(α − iβ)/h·E + J (a small network: the real 3n matrix of the stages, A⁻¹/h ⊗ E + I ⊗ J,
+`newton_march._DenseSteps`) are factored once and kept while Newton converges fast (its
+contraction θ below JAC_REUSE), so a nearly linear network pays nearly the linear price. A step whose
 Newton does not converge in MAX_NEWTON iterations is retried at half the length with a
 fresh Jacobian.
 
