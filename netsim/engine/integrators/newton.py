@@ -26,8 +26,7 @@ import scipy.sparse as sp
 
 from ...errors import SimulationError
 from .linsolve import Factored, solver_name
-from .newton_march import lagrange_at as lagrange
-from .radau5 import _sample, fill_last
+from .radau5 import _sample, fill_last, lagrange
 from .segments import piecewise
 from .sparse import PILOT, Stepper
 

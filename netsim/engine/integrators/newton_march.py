@@ -22,7 +22,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ...errors import SimulationError
-from .radau5 import _VANDER_INV, DD, DDT, GAMMA, MU, A, C, RadauMarch, T, TI, lagrange
+from .radau5 import DD, DDT, GAMMA, MU, A, C, RadauMarch, T, TI, lagrange
 
 MAX_NEWTON = 8         # iterations of one step's simplified Newton before it is retried
 KAPPA = 0.03           # Newton stops when its estimated remaining error is below κ × the tolerance
@@ -30,20 +30,6 @@ JAC_REUSE = 0.1       # keep the Jacobian for the next step while Newton contrac
 _DL1 = lagrange(1.0)[1][:, 0]     # the collocation polynomial's slope at the step's end
 _TIR = TI[0]
 _AI = np.linalg.inv(A)            # the stage equations (A⁻¹/h ⊗ E)·Z = F(x + Z), stage-major
-
-
-def lagrange_at(s):
-    """`radau5.lagrange` (the four Lagrange polynomials of the nodes 0, c1, c2, 1 and their
-    s-derivatives at s, each (4, len(s))), the same products in the same order without
-    numpy's vander and column_stack: a step's samples call it once each."""
-    s = np.asarray(s, float).reshape(-1)
-    V, dV = np.empty((s.size, 4)), np.empty((s.size, 4))
-    V[:, 0], V[:, 1], dV[:, 0], dV[:, 1] = 1.0, s, 0.0, 1.0
-    np.multiply(s, s, out=V[:, 2])
-    np.multiply(V[:, 2], s, out=V[:, 3])
-    np.multiply(2, s, out=dV[:, 2])
-    np.multiply(3 * s, s, out=dV[:, 3])
-    return (V @ _VANDER_INV).T, (dV @ _VANDER_INV).T
 
 
 def _by_tic(M):
@@ -347,7 +333,7 @@ class _DenseSteps:
             if Lt is None:
                 if len(self.pred) > 32:
                     self.pred.clear()
-                Lt = self.pred[r] = np.ascontiguousarray(lagrange_at(1.0 + r * C)[0].T)
+                Lt = self.pred[r] = np.ascontiguousarray(lagrange(1.0 + r * C)[0].T)
             z = (Lt @ X.T - x).reshape(-1)               # the new nodes, in the old step
         else:
             z = np.zeros(3 * n)

@@ -62,11 +62,19 @@ _VANDER_INV = np.linalg.inv(np.vander(_NODES, 4, increasing=True))
 
 
 def lagrange(s):
-    """Values and s-derivatives of the four Lagrange polynomials at s (each shape (4, len(s)))."""
-    s = np.atleast_1d(np.asarray(s, float))
-    P = np.vander(s, 4, increasing=True) @ _VANDER_INV          # (m, 4)
-    dV = np.column_stack([np.zeros_like(s), np.ones_like(s), 2 * s, 3 * s * s])
-    return P.T, (dV @ _VANDER_INV).T
+    """Values and s-derivatives of the four Lagrange polynomials at s (each shape (4, len(s))).
+
+    The powers are laid out by hand (s, s·s, (s·s)·s: numpy's vander's products, in its
+    order) rather than by vander and column_stack, whose per-call checks cost more than the
+    arithmetic: the steppers call this once for each step's samples."""
+    s = np.asarray(s, float).reshape(-1)
+    V, dV = np.empty((s.size, 4)), np.empty((s.size, 4))
+    V[:, 0], V[:, 1], dV[:, 0], dV[:, 1] = 1.0, s, 0.0, 1.0
+    np.multiply(s, s, out=V[:, 2])
+    np.multiply(V[:, 2], s, out=V[:, 3])
+    np.multiply(2, s, out=dV[:, 2])
+    np.multiply(3 * s, s, out=dV[:, 3])
+    return (V @ _VANDER_INV).T, (dV @ _VANDER_INV).T
 
 
 class RadauMarch:

@@ -94,7 +94,7 @@ class LawConfig:
         """The states at the knots ks: the march takes the steps its accuracy needs, landing
         on the last knot only, and the knots between are read from each step's collocation
         polynomial (and their rates from its slope, kept for `rates`)."""
-        from ..integrators.newton_march import lagrange_at as lagrange
+        from ..integrators.radau5 import lagrange
 
         mr = self.marcher
         rate0 = self.rate(y, float(ks[0]))
