@@ -183,17 +183,13 @@ class Config:
         guard that is zero with zero rate at a restart is that of its first derivative that
         is not (two diodes of a bridge's pair released at once: the second one's current has
         a double zero there)."""
-        Py, A = self.gmap.Py, self.red.A
+        Py = self.gmap.Py
         D = np.empty((order + 1, Py.shape[0]))
         S = np.empty_like(D)
         yj = np.asarray(y, float)
         for j in range(order + 1):
             if j:
-                nxt = A @ yj
-                for k, B in enumerate(self.red.Bk):
-                    if np.any(B):
-                        nxt = nxt + B @ self.inputs.at(t, k + j - 1)
-                yj = nxt
+                yj = self._derivative(yj, t, j)
             D[j], S[j] = Py @ yj, np.abs(Py) @ np.abs(yj)
             for k, P in self.gmap.Pk:
                 u = self.inputs.at(t, k + j)
@@ -201,17 +197,22 @@ class Config:
                 S[j] += np.abs(P) @ np.abs(u)
         return D, S
 
+    def _derivative(self, yj, times, j):
+        """y⁽ʲ⁾ from y⁽ʲ⁻¹⁾ on this mode's reduced ODE: A·y⁽ʲ⁻¹⁾ + Σ B_k·u⁽ᵏ⁺ʲ⁻¹⁾ at `times`
+        (one instant, or the knots as columns)."""
+        nxt = self.red.A @ yj
+        for k, B in enumerate(self.red.Bk):
+            if np.any(B):
+                nxt = nxt + B @ self.inputs.at(times, k + j - 1)
+        return nxt
+
     def higher(self, dY, ks, order):
         """The assembled unknowns' derivatives of orders 2 .. `order` at the knots ks, from
         the state rates dY there: [Ẍ, ...] (what a guard's higher derivatives are small
         against, as `unknowns` gives Ẋ for its rate)."""
         out, yj = [], dY
         for j in range(2, order + 1):
-            nxt = self.red.A @ yj
-            for k, B in enumerate(self.red.Bk):
-                if np.any(B):
-                    nxt = nxt + B @ self.inputs.at(ks, k + j - 1)
-            yj = nxt
+            yj = self._derivative(yj, ks, j)
             X = self.red.T @ yj
             for k, W in enumerate(self.red.Wk):
                 if np.any(W):

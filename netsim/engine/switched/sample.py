@@ -55,26 +55,26 @@ class Sampler:
             fires = v > tol or (v > -tol and r > dtol)
             if not fires and abs(v) <= tol and abs(r) <= dtol:
                 if flat is None:
-                    flat = self._derivatives(cfg, y, t)
+                    flat = self._derivatives(cfg, y, t, seen, dseen)
                 if flat is not None:
                     fires = self._rises(rows, *flat) > 0
             if fires if not zero else (not fires and v > -tol):
                 out.append((g.name, g.target))
         return out
 
-    def _derivatives(self, cfg, y, t):
+    def _derivatives(self, cfg, y, t, seen0, seen1):
         """(D, S, seen): the guard rows' derivatives of orders 0 .. ORDER at (y, t) (rows
         of D), the sizes of their terms there (S) and, per order, the rows' largest
         derivatives of that order seen in the run (what each is rounding against, as the
-        value and the rate are); None where the configuration cannot give them exactly (a
-        configuration with laws: the second derivative needs the laws' curvature)."""
+        value and the rate are: `seen0`, `seen1`, as `firing` has them); None where the
+        configuration cannot give them exactly (a configuration with laws: the second
+        derivative needs the laws' curvature)."""
         exact = getattr(cfg, "guard_derivatives", None)
         if exact is None:
             return None
         D, S = exact(y, t, ORDER)
         Cg = abs(cfg.gs.Cg)
-        seen = [Cg @ self.xs + abs(cfg.gs.Dg) @ self.us, Cg @ self.dxs]
-        seen += [Cg @ h for h in (self.hxs or [])]
+        seen = [seen0, seen1] + [Cg @ h for h in (self.hxs or [])]
         seen += [np.zeros(D.shape[1])] * (D.shape[0] - len(seen))
         return D, S, seen
 
