@@ -115,17 +115,18 @@ class LawStepper(Stepper):
         return out
 
     def forcing(self, times, left=False):
-        """B·u(t_i) at the times (columns), None without sources; a step's last stage may need
-        the sources' left limit (`left`: it lands on a breakpoint)."""
+        """B·u(t_i) at the times (columns), None without sources (`sources`)."""
+        U = self.sources(times, left)
+        return None if U is None else self.Bm @ U.T
+
+    def sources(self, times, left=False):
+        """u(t_i) at a step's few times (rows), None without sources; the last one's left
+        limit with `left` (the step lands on a breakpoint). Time by time: the scalar path is
+        several times cheaper than the vectorised one for three or four times."""
         if not self.inputs.waves:
             return None
-        if len(times) == 1:
-            U = self.u(times[0], left)[:, None]
-        else:                           # all at once
-            U = self.inputs.at(np.asarray(times, float), 0)
-            if left:
-                U[:, -1] = self.u(times[-1], True)
-        return self.Bm @ U
+        u = self.u
+        return np.array([u(s) for s in times[:-1]] + [u(times[-1], left)])
 
     def J(self, x):
         """J = G − S·diag(g'(L·x))·L, the derivative of −f (dense or sparse as the stepper)."""

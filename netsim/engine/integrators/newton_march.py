@@ -291,7 +291,6 @@ class _DenseSteps:
         self.rows = slice(int(r[0]), int(r[0]) + r.size) if contiguous else r   # plain indexing
         self.Cx, self.Cd = st.Cx.toarray(), st.Cd.toarray()
         self.pred: dict = {}                               # h/h_old -> the predictor's weights
-        self.waves = bool(st.inputs.waves)
 
     def stages(self, h, J):
         """(the LU of A⁻¹/h ⊗ E + I ⊗ J, A⁻¹/h ⊗ E) for the step size h."""
@@ -314,10 +313,8 @@ class _DenseSteps:
 
     def forcing(self, times, lands):
         """B·u at the times (rows), the last one's left limit when it `lands`."""
-        if not self.waves:
-            return None
-        u = self.st.u
-        return np.array([u(s) for s in times[:-1]] + [u(times[-1], lands)]) @ self.BT
+        U = self.st.sources(times, lands)
+        return None if U is None else U @ self.BT
 
     def newton(self, mr, x, t, h, lands, lu, piv, K):
         """The converged stage increments Z (3 × n), θ and f(t, x) (for the error estimate:
