@@ -182,7 +182,12 @@ def state_space(net, input=None, outputs=None, *, input_as: str = "drive", deriv
     from ..engine.signals import prepare
 
     tr = net.analyses.get("transient")
-    prep = prepare(net, probes, tr.initial if tr is not None and hasattr(tr, "initial") else ())
+    initial = tr.initial if tr is not None and hasattr(tr, "initial") else ()
+    prep = prepare(net, probes, initial)
+    if lin is None and getattr(tr, "equilibrium", False):   # starts where `netsim run` starts
+        from ..engine.static_modes import start_at_equilibrium
+
+        start_at_equilibrium(net, prep.system, initial)
     cols = [j for _, j in picked]
     orders = [derivative - (src.etype.derivative if input_as == "waveform" else 0)
               for src, _ in picked]

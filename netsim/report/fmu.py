@@ -134,8 +134,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
     """
     from ..analysis.drive import pick_source, sources
     from ..engine.signals import Inputs
-    from .fmu_model import (equilibrium_shift, event_horizon, impulse_jumps, rate_model,
-                            state_scales)
+    from .fmu_model import event_horizon, impulse_jumps, rate_model, state_scales
     from .fmu_waves import CWaves
     from .spice_waves import describe
 
@@ -167,9 +166,7 @@ def fmu_spec(net, external=(), pos: Pos | None = None) -> FmuSpec:
         fn = cw.input_function(j, w, q, f"{label} of source {nm}")
         how = cw.notes[-1] if len(cw.notes) > n_notes else f"{describe(w)} compiled to C exactly"
         srcs.append(FmuSource(nm, label, unit, cfunc=fn, how=how))
-    x0 = np.asarray(model.x0, float)
-    if tr is not None and getattr(tr, "equilibrium", False):
-        x0 = x0 + equilibrium_shift(net, tr, model.outputs, x0.size)
+    x0 = np.asarray(model.x0, float)     # the transient's start (its equilibrium too)
     u = model.input_signal(np.array([0.0]))[:, 0]
     u0 = np.array([u[names.index(nm)] for nm in ext], float)
     nominal = state_scales(model, tr.stop, x0, (events[jump_at], jumps)) if tr is not None \

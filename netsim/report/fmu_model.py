@@ -1,8 +1,7 @@
 """The pieces of an FMU's model that are not its matrices (`netsim fmu`,
 `netsim.report.fmu`): the model itself where an output follows a drive's rate
 (`rate_model`), the span of the time events (`event_horizon`), the state jumps of a drive's
-impulses (`impulse_jumps`), the start from the static equilibrium (`equilibrium_shift`) and
-the states' nominal sizes (`state_scales`).
+impulses (`impulse_jumps`) and the states' nominal sizes (`state_scales`).
 """
 from __future__ import annotations
 
@@ -113,35 +112,6 @@ def _probes_pos(net) -> Pos:
         return net.doc.where("probes")
     except (AttributeError, KeyError, TypeError):
         return net.where()
-
-
-def equilibrium_shift(net, tr, outputs, n: int) -> np.ndarray:
-    """What ``transient: {initial: equilibrium}`` adds to the start state: the reduced start
-    from the static equilibrium (as `netsim run` starts, `engine.static_modes.
-    start_at_equilibrium`) less the one from rest. `state_space` starts from rest (its x0 is
-    that start less the inputs' share, which does not depend on where the stores start), so
-    the difference carries over to its coordinates as it is.
-
-    (When `netsim.analysis.statespace.state_space` honours `equilibrium` itself this is to
-    go: tests/report/test_fmu.py's rail2dof_gravity case then fails, by twice the shift.)
-    """
-    from ..engine.reduce import consistent_start
-    from ..engine.signals import Inputs, prepare
-    from ..engine.static_modes import start_at_equilibrium
-    from ..model.analyses import resolve_probe
-
-    probes = [resolve_probe(net, p, net.where()) for p in outputs]
-    prep = prepare(net, probes, tr.initial)
-    red, system = prep.red, prep.system
-    need = max(len(red.Wk), len(red.Hk))
-    inputs = Inputs(system.inputs)
-    ud = [inputs.at(0.0, k) for k in range(need)]
-    rest = consistent_start(red, system.x0, ud, system.e0)
-    start_at_equilibrium(net, system, tr.initial)
-    eq = consistent_start(red, system.x0, ud, system.e0)
-    shift = np.zeros(n)
-    shift[:rest.size] = eq - rest
-    return shift
 
 
 def state_scales(model, stop: float, x0, jumps=((), ()), samples: int = 2000) -> np.ndarray:

@@ -158,6 +158,19 @@ def test_rail_forced_response_equals_netsim_run(tmp_path):
         assert np.abs(y[k] - ref).max() <= 1e-9 * np.abs(ref).max(), p
 
 
+def test_equilibrium_start_equals_netsim_run(tmp_path):
+    """`initial: equilibrium` (the rail model under gravity): the model's x0 is the start
+    `netsim run` takes, so lsim from it equals the run's CSV to 1e-9 of each probe's peak
+    (from rest instead, x(body) would be off by its whole static sag)."""
+    path = ROOT / "netlists" / "examples" / "rail2dof_gravity.yaml"
+    run = netsim_run(path, tmp_path, "rail2dof_gravity")
+    m = state_space(netsim.load(str(path)), input=["W1", "W2", "Y"])    # the weights and the rail
+    y = richardson(m, 6.0, 5e-4, 1e-3)
+    for k, p in enumerate(m.outputs):
+        ref = run[p]
+        assert np.abs(y[k] - ref).max() <= 1e-9 * np.abs(ref).max(), p
+
+
 def test_rail_control_forced_response_and_names(tmp_path):
     """python-control: a StateSpace named after the netlist, its input the source Y, its outputs
     the probes; forced_response (Richardson over two grids) equals `netsim run` to 1e-9 of peak;
