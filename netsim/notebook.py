@@ -29,6 +29,7 @@ import sys
 import tempfile
 
 from .errors import InputError, SimulationError
+from .report.freq_text import latex_poly, latex_sum  # light: math and the text tables
 
 MAX_DRAWN = 150        # elements: a larger network is not drawn (a drawing that size is unreadable)
 MAX_PLOTTED = 12       # probes or pairs plotted (the tables list every one)
@@ -187,33 +188,6 @@ def result_html(res) -> str:
 
 # ------------------------------------------------------------------ transfer functions
 
-def latex_number(x: float, digits: int = 10) -> str:
-    """A float in LaTeX: ``5572.712624``, ``1.5 \\times 10^{-7}``."""
-    text = f"{x:.{digits}g}"
-    if "e" not in text:
-        return text
-    mant, exp = text.split("e")
-    return f"{mant} \\times 10^{{{int(exp)}}}"
-
-
-def _latex_sum(terms) -> str:
-    """``c_n\\,s^{n} + ... - c_0`` from (power, negative, coefficient LaTeX, is one) per
-    nonzero term, highest power first."""
-    parts = []
-    for p, neg, cs, one in terms:
-        power = "" if p == 0 else ("s" if p == 1 else f"s^{{{p}}}")
-        parts.append(("- " if neg else "+ ") + (cs if not power else power if one else f"{cs}\\,{power}"))
-    text = " ".join(parts) or "0"
-    return text[2:] if text.startswith("+ ") else "-" + text[2:]
-
-
-def latex_poly(c, digits: int = 10) -> str:
-    """A polynomial in s (coefficients highest power first) in LaTeX: ``5572.7\\,s^{2} + 269400``."""
-    deg = len(c) - 1
-    return _latex_sum((deg - i, a < 0, latex_number(abs(a), digits), abs(a) == 1)
-                      for i, a in enumerate(map(float, c)) if a != 0)
-
-
 def _name(text: str) -> str:
     """A probe or source name as upright LaTeX text (``\\mathrm{v(body)}``)."""
     safe = text.replace("\\", "").replace("_", "\\_").replace("{", "").replace("}", "")
@@ -291,7 +265,7 @@ def symbolic_latex(st) -> str:
             c = -c if neg else c
             cs = f"\\left({sp.latex(c)}\\right)" if isinstance(c, sp.Add) else sp.latex(c)
             terms.append((p.degree() - i, neg, cs, c == 1))
-        return _latex_sum(t for t, c in zip(terms, p.all_coeffs()) if c != 0)
+        return latex_sum(t for t, c in zip(terms, p.all_coeffs()) if c != 0)
 
     ratio = f"\\frac{{{_name(st.output or 'y')}}}{{{_name(st.input_label or 'u')}}}"
     return f"$$G(s) = {ratio} = \\frac{{{poly(st.num)}}}{{{poly(st.den)}}}$$"

@@ -217,3 +217,33 @@ def _notes(tf, src) -> list:
                    " over the band of its poles and zeros: a high-order G whose coefficients span"
                    " many decades; the ac analysis solves the network directly at each frequency")
     return out
+
+
+# ------------------------------------------------------------------ G(s) in LaTeX
+
+def latex_number(x: float, digits: int = 10) -> str:
+    """A float in LaTeX: ``5572.712624``, ``1.5 \\times 10^{-7}`` (the notebook's G(s), the
+    playground's tf tab)."""
+    text = f"{x:.{digits}g}"
+    if "e" not in text:
+        return text
+    mant, exp = text.split("e")
+    return f"{mant} \\times 10^{{{int(exp)}}}"
+
+
+def latex_sum(terms) -> str:
+    """``c_n\\,s^{n} + ... - c_0`` from (power, negative, coefficient LaTeX, is one) per
+    nonzero term, highest power first."""
+    parts = []
+    for p, neg, cs, one in terms:
+        power = "" if p == 0 else ("s" if p == 1 else f"s^{{{p}}}")
+        parts.append(("- " if neg else "+ ") + (cs if not power else power if one else f"{cs}\\,{power}"))
+    text = " ".join(parts) or "0"
+    return text[2:] if text.startswith("+ ") else "-" + text[2:]
+
+
+def latex_poly(c, digits: int = 10) -> str:
+    """A polynomial in s (coefficients highest power first) in LaTeX: ``5572.7\\,s^{2} + 269400``."""
+    deg = len(c) - 1
+    return latex_sum((deg - i, a < 0, latex_number(abs(a), digits), abs(a) == 1)
+                      for i, a in enumerate(map(float, c)) if a != 0)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 from ..errors import InputError
+from ..report.freq_text import latex_poly
 
 BODE_POINTS = 801
 
@@ -47,40 +48,11 @@ def _roots(r) -> list:
     return [[finite(z.real + 0.0), finite(z.imag + 0.0)] for z in r]
 
 
-def _coef_text(c: float) -> str:
-    text = f"{c:.6g}"
-    if "e" in text:
-        m, e = text.split("e")
-        text = f"{m} \\cdot 10^{{{int(e)}}}"
-    return text
-
-
-def latex_poly(c) -> str:
-    """A polynomial (highest power first) in s as LaTeX, 6 significant digits."""
-    n = len(c) - 1
-    terms = []
-    for k, a in enumerate(c):
-        a = float(a)
-        if a == 0:
-            continue
-        p = n - k
-        mag = abs(a)
-        coef = "" if (mag == 1 and p > 0) else _coef_text(mag)
-        var = "" if p == 0 else "s" if p == 1 else f"s^{{{p}}}"
-        sep = " " if coef and var else ""
-        sign = "-" if a < 0 else "+"
-        terms.append((sign, f"{coef}{sep}{var}"))
-    if not terms:
-        return "0"
-    first = ("-" if terms[0][0] == "-" else "") + terms[0][1]
-    return first + "".join(f" {s} {t}" for s, t in terms[1:])
-
-
 def latex(tf) -> str:
     """``G(s) = \\frac{num}{den}`` of a TransferFunction."""
     if tf.is_zero:
         return "G(s) = 0"
-    return f"G(s) = \\frac{{{latex_poly(tf.num)}}}{{{latex_poly(tf.den)}}}"
+    return f"G(s) = \\frac{{{latex_poly(tf.num, 6)}}}{{{latex_poly(tf.den, 6)}}}"
 
 
 def tf_result(net, job=None) -> dict:
