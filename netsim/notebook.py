@@ -223,10 +223,10 @@ def _bode_data(tf):
 
     import numpy as np
 
-    from .analysis.responses import frequency_range, resonances
+    from .analysis.responses import BODE_POINTS, frequency_range, resonances
 
     lo, hi = frequency_range(tf)
-    f = np.geomspace(lo, hi, 801)
+    f = np.geomspace(lo, hi, BODE_POINTS)
     marks = []
     if tf.is_proper and not tf.is_zero:
         marks = [("peak ∞" if g == math.inf else f"peak {g:.4g}", fr) for fr, g in resonances(tf, (lo, hi))]

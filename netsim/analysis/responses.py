@@ -151,6 +151,9 @@ def excitation_frequencies(src) -> list:
     return []
 
 
+BODE_POINTS = 801       # the frequencies of a Bode plot over `frequency_range` (tf, notebook, playground)
+
+
 def frequency_range(tf_or_roots, extra=()) -> tuple:
     """(f_lo, f_hi) in Hz spanning the poles, zeros and `extra` frequencies by a decade or more."""
     roots = (np.concatenate([tf_or_roots.poles, tf_or_roots.zeros]) if hasattr(tf_or_roots, "poles")

@@ -137,11 +137,11 @@ def plot_tf(tf, net, path) -> str:
     """The Bode plot of one transfer function, excitation frequencies and resonances marked."""
     import numpy as np
 
-    from ..analysis.responses import excitation_frequencies, frequency_range, resonances
+    from ..analysis.responses import BODE_POINTS, excitation_frequencies, frequency_range, resonances
 
     exc = excitation_frequencies(net.elements[tf.input])
     lo, hi = frequency_range(tf, [f for _, f in exc])
-    f = np.geomspace(lo, hi, 801)
+    f = np.geomspace(lo, hi, BODE_POINTS)
     marks = [(lab, fe) for lab, fe in exc]
     if tf.is_proper and not tf.is_zero:
         marks += [("peak ∞" if g == math.inf else f"peak {g:.4g}", fr)

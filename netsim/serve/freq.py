@@ -4,7 +4,7 @@ LaTeX) and the netlist's own `ac` analysis, as JSON for the page.
 They are what `netsim tf` and `netsim run`'s ac analysis compute, through the same functions
 of the floors below (`netsim.analysis.linearise.linear_io`, `transfer.transfer_function`,
 `responses`, `modes`), without the files they write: the page plots the numbers itself.
-The Bode grid is the one `netsim tf --plot` draws (801 points spanning the poles, zeros and
+The Bode grid is the one `netsim tf --plot` draws (`BODE_POINTS` points spanning the poles, zeros and
 the source's excitation frequencies by a decade). Infinite or NaN numbers (a pole at 0 gives
 an infinite magnitude there) are sent as null: JSON has no infinity.
 """
@@ -14,8 +14,6 @@ import math
 
 from ..errors import InputError
 from ..report.freq_text import latex_poly
-
-BODE_POINTS = 801
 
 
 def finite(x):
@@ -66,7 +64,7 @@ def tf_result(net, job=None) -> dict:
 
     from ..analysis.linearise import linear_io
     from ..analysis.modes import modes
-    from ..analysis.responses import excitation_frequencies, frequency_range
+    from ..analysis.responses import BODE_POINTS, excitation_frequencies, frequency_range
     from ..analysis.transfer import transfer_function
     from ..model.freq_spec import TF_KEYS, check_fields, input_as, source_name, where
 
