@@ -80,11 +80,15 @@ def solve(c: circuits.Circuit, rtol=RTOL, atol=ATOL, extra_times=None) -> np.nda
     while gi < tq.size:
         vals[:, gi] = y[pix]
         gi += 1
+    return unsorted(vals, order, t_out.size, extra_times is not None)
+
+
+def unsorted(vals, order, n_out: int, extra: bool):
+    """The values at the sorted query times `vals` put back in the order asked (`order`: the
+    sorting's permutation); with `extra`, the pair (the output grid's n_out, the rest)."""
     out = np.empty_like(vals)
     out[:, order] = vals
-    if extra_times is None:
-        return out
-    return out[:, : t_out.size], out[:, t_out.size:]
+    return (out[:, :n_out], out[:, n_out:]) if extra else out
 
 
 def _key(c, rtol, atol):
